@@ -1,0 +1,63 @@
+cmake_minimum_required(VERSION 3.25)
+project(relume VERSION 0.1.0 LANGUAGES CXX)
+
+# Options: everything defaults to what a developer on Debian 12 wants.
+option(RELUME_WERROR "Treat compiler warnings as errors (CI turns this on)" OFF)
+option(RELUME_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(RELUME_BUILD_BENCH "Build the Google Benchmark programs in bench/" ON)
+option(RELUME_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM)
+  set(CMAKE_CXX_COMPILER_LAUNCHER "${CCACHE_PROGRAM}")
+endif()
+
+# Every dependency is a Debian 12 package (see README.md for the apt-get line).
+find_package(Vulkan 1.3 REQUIRED)
+find_package(glslang REQUIRED CONFIG)
+find_package(glfw3 3.3 REQUIRED CONFIG)
+find_package(glm REQUIRED CONFIG)
+find_package(TinyGLTF REQUIRED CONFIG)
+# Debian 12's OpenImageIOConfig.cmake names tools and Python modules that the -dev package does not
+# install, so it fails unless openimageio-tools and python3-openimageio are present: use its .pc file.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(OpenImageIO REQUIRED IMPORTED_TARGET OpenImageIO>=2.4)
+find_package(CLI11 REQUIRED CONFIG)
+find_package(nlohmann_json 3.10 REQUIRED CONFIG)
+find_package(Threads REQUIRED)
+
+# Warnings apply to our own targets only (imported targets are unaffected). Vulkan structs are written
+# `VkX info{VK_STRUCTURE_TYPE_X}` (the rest zero-initialised by the language), which
+# -Wmissing-field-initializers would flag on every line.
+add_library(relume_warnings INTERFACE)
+target_compile_options(relume_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
+                       -Wno-sign-conversion -Wno-missing-field-initializers $<$<BOOL:${RELUME_WERROR}>:-Werror>)
+if(RELUME_SANITIZE)
+  target_compile_options(relume_warnings INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer)
+  target_link_options(relume_warnings INTERFACE -fsanitize=address,undefined)
+endif()
+
+list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
+include(RelumeShaders)
+
+add_subdirectory(tools/shaderc)
+add_subdirectory(shaders)
+add_subdirectory(engine)
+add_subdirectory(prerender)
+add_subdirectory(cli)
+
+if(RELUME_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(RELUME_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

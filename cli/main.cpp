@@ -1,0 +1,54 @@
+#include <cstdio>
+#include <exception>
+
+#include <CLI/CLI.hpp>
+
+#include "cli/commands.h"
+#include "engine/gpu/error.h"
+#include "engine/image/cpu_image.h"
+
+int main(int argc, char** argv) {
+  using namespace relume::cli;
+  CLI::App app{"Relume: real 3D lighting for 2D games (pre-rendered sprites lit on the GPU)", "relume"};
+  app.set_version_flag("--version", std::string("relume ") + RELUME_VERSION);
+  app.require_subcommand(1);
+
+  GlobalOptions global;
+  app.add_flag("--validation", global.validation,
+               "Enable the Khronos validation layers (also RELUME_VALIDATION=1); a missing layer is an error");
+  app.add_option("--device", global.device,
+                 "Vulkan device to use: its index in `relume info` or part of its name (also RELUME_DEVICE)");
+
+  app.add_subcommand("info", "List the Vulkan devices, the one chosen and why, its driver and limits");
+
+  DemoOptions demo;
+  CLI::App* demo_cmd = app.add_subcommand("demo", "Render the demo scene headless to a PNG (or show it in a window)");
+  demo_cmd->add_option("--out", demo.out, "PNG file to write")->capture_default_str();
+  demo_cmd->add_option("--width", demo.width, "Image width in pixels")->capture_default_str()->check(CLI::Range(1, 16384));
+  demo_cmd->add_option("--height", demo.height, "Image height in pixels")->capture_default_str()->check(CLI::Range(1, 16384));
+  demo_cmd->add_flag("--window", demo.window, "Show the demo in a window instead of writing a PNG");
+  demo_cmd->add_option("--frames", demo.frames, "With --window: close after this many frames (0 = when closed)");
+  demo_cmd->add_option("--screenshot", demo.screenshot, "With --window: save the last frame shown to this PNG");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    int code = app.exit(e);
+    return code == 0 ? kOk : kUsage;
+  }
+
+  try {
+    if (app.got_subcommand("info")) return run_info(global);
+    if (app.got_subcommand("demo")) return run_demo(global, demo);
+  } catch (const relume::gpu::VulkanError& e) {
+    std::fprintf(stderr, "relume: GPU error: %s\n", e.what());
+    return kGpuError;
+  } catch (const relume::ImageFileError& e) {
+    std::fprintf(stderr, "relume: %s\n", e.what());
+    return kBadInput;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "relume: %s\n", e.what());
+    return kGpuError;
+  }
+  return kUsage;
+}

@@ -1,0 +1,37 @@
+// Vulkan errors as exceptions that carry the VkResult's name and what was being done.
+#pragma once
+
+#include <stdexcept>
+#include <string>
+#include <string_view>
+
+#include <vulkan/vulkan_core.h>
+
+namespace relume::gpu {
+
+const char* vk_result_name(VkResult result);
+
+class VulkanError : public std::runtime_error {
+ public:
+  VulkanError(VkResult result, std::string_view doing);
+  VkResult result() const { return result_; }
+
+ private:
+  VkResult result_;
+};
+
+// For calls that must succeed: anything but VK_SUCCESS throws, naming `doing`
+// ("creating the logical device", "waiting for the one-shot fence").
+inline void check(VkResult result, std::string_view doing) {
+  if (result != VK_SUCCESS) throw VulkanError(result, doing);
+}
+
+// For swapchain calls: suboptimal and out-of-date are not errors, they ask for a new swapchain.
+// Returns true when the swapchain must be recreated.
+inline bool check_swapchain(VkResult result, std::string_view doing) {
+  if (result == VK_SUBOPTIMAL_KHR || result == VK_ERROR_OUT_OF_DATE_KHR) return true;
+  check(result, doing);
+  return false;
+}
+
+}  // namespace relume::gpu

@@ -1,0 +1,50 @@
+// Images on the CPU: what render targets are read back into and what layer files are made of.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <filesystem>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace relume {
+
+enum class PixelType : uint8_t { u8, u16, f32 };
+
+size_t pixel_type_size(PixelType type);
+
+struct CpuImage {
+  uint32_t width = 0;
+  uint32_t height = 0;
+  uint32_t channels = 0;
+  PixelType type = PixelType::u8;
+  std::vector<std::byte> pixels;  // rows top to bottom, tightly packed, channels interleaved
+
+  static CpuImage make(uint32_t width, uint32_t height, uint32_t channels, PixelType type);
+  size_t pixel_bytes() const { return channels * pixel_type_size(type); }
+  size_t row_bytes() const { return width * pixel_bytes(); }
+  const std::byte* pixel(uint32_t x, uint32_t y) const { return pixels.data() + y * row_bytes() + x * pixel_bytes(); }
+  std::byte* pixel(uint32_t x, uint32_t y) { return pixels.data() + y * row_bytes() + x * pixel_bytes(); }
+  uint8_t u8(uint32_t x, uint32_t y, uint32_t c) const { return uint8_t(pixel(x, y)[c]); }
+};
+
+// File errors name the file and what was wrong with it.
+class ImageFileError : public std::runtime_error {
+ public:
+  ImageFileError(const std::filesystem::path& path, const std::string& problem)
+      : std::runtime_error(path.string() + ": " + problem) {}
+};
+
+// Writes PNG (8 or 16 bit) or EXR (float) chosen by the extension, through a temporary file and a
+// rename, so a failure never leaves a half-written image behind.
+void write_image_file(const std::filesystem::path& path, const CpuImage& image);
+
+// Reads a PNG after checking its signature and size, with OpenImageIO's PNG reader only (no fallback
+// to other readers, see NOTES.md).
+struct ReadLimits {
+  uint32_t max_dimension = 16384;
+};
+CpuImage read_png_file(const std::filesystem::path& path, const ReadLimits& limits = {});
+
+}  // namespace relume

@@ -1,0 +1,104 @@
+// The only translation unit that includes OpenImageIO (a heavy header).
+#include <array>
+#include <cstring>
+#include <fstream>
+#include <system_error>
+
+#include <OpenImageIO/imageio.h>
+
+#include "engine/image/cpu_image.h"
+
+namespace relume {
+
+size_t pixel_type_size(PixelType type) {
+  switch (type) {
+    case PixelType::u8: return 1;
+    case PixelType::u16: return 2;
+    case PixelType::f32: return 4;
+  }
+  return 1;
+}
+
+CpuImage CpuImage::make(uint32_t width, uint32_t height, uint32_t channels, PixelType type) {
+  CpuImage image;
+  image.width = width;
+  image.height = height;
+  image.channels = channels;
+  image.type = type;
+  image.pixels.resize(size_t(width) * height * channels * pixel_type_size(type));
+  return image;
+}
+
+namespace {
+
+OIIO::TypeDesc oiio_type(PixelType type) {
+  switch (type) {
+    case PixelType::u8: return OIIO::TypeDesc::UINT8;
+    case PixelType::u16: return OIIO::TypeDesc::UINT16;
+    case PixelType::f32: return OIIO::TypeDesc::FLOAT;
+  }
+  return OIIO::TypeDesc::UINT8;
+}
+
+}  // namespace
+
+void write_image_file(const std::filesystem::path& path, const CpuImage& image) {
+  if (image.width == 0 || image.height == 0 || image.channels == 0 || image.channels > 4)
+    throw ImageFileError(path, "cannot write an image of " + std::to_string(image.width) + "x" +
+                                   std::to_string(image.height) + "x" + std::to_string(image.channels));
+  if (image.pixels.size() != size_t(image.height) * image.row_bytes())
+    throw ImageFileError(path, "pixel buffer size does not match the image dimensions");
+
+  // The temporary keeps the real extension last, so OpenImageIO picks the same format for it.
+  std::filesystem::path temp = path.parent_path() / (".tmp-" + path.filename().string());
+  std::string temp_name = temp.string();
+  std::unique_ptr<OIIO::ImageOutput> out = OIIO::ImageOutput::create(path.string());
+  if (!out) throw ImageFileError(path, "no image writer for this extension: " + OIIO::geterror());
+  OIIO::ImageSpec spec(int(image.width), int(image.height), int(image.channels), oiio_type(image.type));
+  // Deterministic output: no timestamps or software tags that change between runs.
+  spec.attribute("oiio:ColorSpace", "");
+  if (!out->open(temp_name, spec)) throw ImageFileError(path, "cannot open for writing: " + out->geterror());
+  bool ok = out->write_image(oiio_type(image.type), image.pixels.data());
+  ok = out->close() && ok;
+  if (!ok) {
+    std::error_code ignored;
+    std::filesystem::remove(temp, ignored);
+    throw ImageFileError(path, "writing failed: " + out->geterror());
+  }
+  std::error_code ec;
+  std::filesystem::rename(temp, path, ec);
+  if (ec) {
+    std::filesystem::remove(temp, ec);
+    throw ImageFileError(path, "cannot move the finished file into place: " + ec.message());
+  }
+}
+
+CpuImage read_png_file(const std::filesystem::path& path, const ReadLimits& limits) {
+  std::ifstream file(path, std::ios::binary);
+  if (!file) throw ImageFileError(path, "cannot open");
+  std::array<unsigned char, 8> signature{};
+  file.read(reinterpret_cast<char*>(signature.data()), signature.size());
+  static constexpr std::array<unsigned char, 8> kPng = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+  if (file.gcount() != 8 || signature != kPng) throw ImageFileError(path, "not a PNG file (bad signature)");
+  file.close();
+
+  OIIO::ImageSpec config;
+  config.attribute("oiio:UnassociatedAlpha", 1);  // keep straight alpha as stored
+  std::unique_ptr<OIIO::ImageInput> in = OIIO::ImageInput::create("png");
+  OIIO::ImageSpec spec;
+  if (!in || !in->open(path.string(), spec, config))
+    throw ImageFileError(path, "cannot decode: " + (in ? in->geterror() : OIIO::geterror()));
+  if (spec.width <= 0 || spec.height <= 0 || uint32_t(spec.width) > limits.max_dimension ||
+      uint32_t(spec.height) > limits.max_dimension)
+    throw ImageFileError(path, "image size " + std::to_string(spec.width) + "x" + std::to_string(spec.height) +
+                                   " is outside 1.." + std::to_string(limits.max_dimension));
+  if (spec.nchannels < 1 || spec.nchannels > 4)
+    throw ImageFileError(path, std::to_string(spec.nchannels) + " channels (1 to 4 are supported)");
+  PixelType type = spec.format.size() > 1 ? PixelType::u16 : PixelType::u8;
+  CpuImage image = CpuImage::make(uint32_t(spec.width), uint32_t(spec.height), uint32_t(spec.nchannels), type);
+  if (!in->read_image(0, 0, 0, spec.nchannels, oiio_type(type), image.pixels.data()))
+    throw ImageFileError(path, "cannot decode pixels: " + in->geterror());
+  return image;
+}
+
+}  // namespace relume

@@ -1,0 +1,57 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+find_program(SPIRV_VAL spirv-val REQUIRED)
+find_program(XVFB_RUN xvfb-run REQUIRED)
+
+# Every test runs on lavapipe (pinned, so results do not depend on the machine's GPU) with the
+# validation layers on; any validation message fails the test that caused it.
+set(LAVAPIPE_ICD /usr/share/vulkan/icd.d/lvp_icd.x86_64.json)
+set(RELUME_TEST_ENV
+  VK_ICD_FILENAMES=${LAVAPIPE_ICD}
+  VK_DRIVER_FILES=${LAVAPIPE_ICD}
+  RELUME_VALIDATION=1)
+
+add_executable(relume_tests
+  unit_test.cpp
+  render_test.cpp
+  validation_test.cpp
+  spirv_val_test.cpp)
+target_link_libraries(relume_tests PRIVATE relume_engine relume_prerender GTest::gtest_main relume_warnings)
+target_compile_definitions(relume_tests PRIVATE RELUME_SPIRV_VAL="${SPIRV_VAL}")
+gtest_discover_tests(relume_tests PROPERTIES ENVIRONMENT "${RELUME_TEST_ENV}" DISCOVERY_TIMEOUT 60)
+
+# The windowed path needs an X server: the whole binary runs under Xvfb.
+add_executable(relume_window_tests window_test.cpp)
+target_link_libraries(relume_window_tests PRIVATE relume_engine GTest::gtest_main relume_warnings)
+add_test(NAME Window.PresentsResizesAndCaptures
+         COMMAND ${XVFB_RUN} -a -s "-screen 0 1024x768x24" $<TARGET_FILE:relume_window_tests>)
+set_tests_properties(Window.PresentsResizesAndCaptures PROPERTIES ENVIRONMENT "${RELUME_TEST_ENV}" TIMEOUT 120)
+
+# The executable as a user runs it.
+set(CLI_OUT ${CMAKE_CURRENT_BINARY_DIR}/cli-out)
+add_test(NAME Cli.Version COMMAND relume --version)
+set_tests_properties(Cli.Version PROPERTIES PASS_REGULAR_EXPRESSION "relume ${PROJECT_VERSION}")
+add_test(NAME Cli.Help COMMAND relume --help)
+set_tests_properties(Cli.Help PROPERTIES PASS_REGULAR_EXPRESSION "info.*demo")
+add_test(NAME Cli.UnknownOptionIsAUsageError COMMAND relume demo --no-such-option)
+set_tests_properties(Cli.UnknownOptionIsAUsageError PROPERTIES WILL_FAIL TRUE)
+add_test(NAME Cli.InfoNamesLlvmpipe COMMAND relume info)
+set_tests_properties(Cli.InfoNamesLlvmpipe PROPERTIES ENVIRONMENT "${RELUME_TEST_ENV}"
+                     PASS_REGULAR_EXPRESSION "chosen: \\[[0-9]+\\] llvmpipe.*driver: llvmpipe"
+                     FAIL_REGULAR_EXPRESSION "validation (error|warning)")
+add_test(NAME Cli.UnknownDeviceIsAnError COMMAND relume --device no-such-gpu info)
+set_tests_properties(Cli.UnknownDeviceIsAnError PROPERTIES ENVIRONMENT "${RELUME_TEST_ENV}" WILL_FAIL TRUE)
+# A requested but missing validation layer is an error, not a silent run without validation.
+add_test(NAME Cli.MissingValidationLayerIsAnError
+         COMMAND ${CMAKE_COMMAND} -E env VK_LAYER_PATH=${CMAKE_CURRENT_BINARY_DIR}/no-layers
+                 VK_ICD_FILENAMES=${LAVAPIPE_ICD} $<TARGET_FILE:relume> --validation info)
+set_tests_properties(Cli.MissingValidationLayerIsAnError PROPERTIES
+                     PASS_REGULAR_EXPRESSION "VK_ERROR_LAYER_NOT_PRESENT")
+add_test(NAME Cli.DemoWritesPng COMMAND ${CMAKE_COMMAND}
+         -DRELUME=$<TARGET_FILE:relume> -DOUT=${CLI_OUT}/demo.png
+         -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_demo_test.cmake)
+set_tests_properties(Cli.DemoWritesPng PROPERTIES ENVIRONMENT "${RELUME_TEST_ENV}")
+
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/shaderc/CMakeLists.txt)
+  add_subdirectory(shaderc)
+endif()

@@ -1,0 +1,6 @@
+#ifndef LIGHT_H
+#define LIGHT_H
+float light_scale() {
+  return 0.5;
+}
+#endif

@@ -1,0 +1,57 @@
+// The windowed platform under a real X server (ctest runs this binary under xvfb-run): frames are
+// presented, a resize rebuilds the swapchain, and a screenshot of the presented image shows the pattern.
+#include <gtest/gtest.h>
+
+#include "engine/demo/test_pattern.h"
+#include "engine/gpu/context.h"
+#include "engine/platform/swapchain.h"
+#include "engine/platform/window.h"
+
+namespace relume::test {
+namespace {
+
+TEST(Window, PresentsResizesAndCaptures) {
+  gpu::Instance instance({.validation = true, .extensions = platform::Window::required_instance_extensions()});
+  {
+    platform::Window window({.title = "relume window test", .width = 320, .height = 200});
+    platform::Surface surface(instance.get(), window);
+    gpu::Device device(instance, {.present_surface = surface.get()});
+    platform::Swapchain swapchain(device, surface.get(), window);
+    demo::TestPattern pattern(device, swapchain.format());
+    auto draw = [&] {
+      window.poll_events();
+      return swapchain.draw([&](VkCommandBuffer cmd, const gpu::FrameTarget& frame) { pattern.record(cmd, frame, 0); });
+    };
+
+    int presented = 0;
+    for (int i = 0; i < 5; ++i) presented += draw() == platform::FrameResult::presented;
+    EXPECT_EQ(presented, 5);
+    EXPECT_EQ(swapchain.extent().width, 320u);
+    uint32_t builds = swapchain.rebuild_count();
+
+    window.set_size(400, 240);
+    for (int i = 0; i < 200 && swapchain.extent().width != 400; ++i) {
+      draw();
+      window.wait_events(0.01);
+    }
+    EXPECT_EQ(swapchain.extent().width, 400u);
+    EXPECT_EQ(swapchain.extent().height, 240u);
+    EXPECT_GT(swapchain.rebuild_count(), builds);
+
+    swapchain.request_capture();
+    for (int i = 0; i < 20 && draw() != platform::FrameResult::presented; ++i) {}
+    std::optional<CpuImage> shot = swapchain.take_capture();
+    ASSERT_TRUE(shot.has_value()) << "the surface should allow TRANSFER_SRC on lavapipe";
+    EXPECT_EQ(shot->width, 400u);
+    // Top-left is the white bar at 0.75, sRGB-encoded by the swapchain format: about 225.
+    EXPECT_NEAR(shot->u8(2, 2, 0), 225, 2);
+    EXPECT_NEAR(shot->u8(2, 2, 1), 225, 2);
+    // The yellow bar has no blue.
+    EXPECT_EQ(shot->u8(400 / 8 + 5, 2, 2), 0);
+    device.wait_idle();
+  }
+  EXPECT_EQ(instance.validation_counts().total(), 0u);
+}
+
+}  // namespace
+}  // namespace relume::test
