@@ -83,9 +83,11 @@ function(relume_add_shader_library target)
     set(spv "${gen_root}/spv/${id}.spv")
     set(depfile "${gen_root}/deps/${id}.d")
     file(RELATIVE_PATH label "${CMAKE_SOURCE_DIR}" "${input}")
-    # The header is the first output: the depfile names it as its target.
+    # The .spv comes first: it is the depfile's target and always rewritten, while header and
+    # source keep their timestamps when unchanged (so editing a shader's code recompiles only
+    # its .cpp, and a comment-only edit recompiles nothing).
     add_custom_command(
-      OUTPUT "${header}" "${source}" "${spv}"
+      OUTPUT "${spv}" "${header}" "${source}"
       COMMAND "${shaderc}" --input "${input}" --name "${shader}" --source-label "${label}" ${common_args}
               --out-header "${header}" --out-source "${source}" --spv "${spv}" --depfile "${depfile}"
       DEPENDS "${input}" ${shaderc_depends}

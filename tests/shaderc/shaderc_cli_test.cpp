@@ -4,6 +4,7 @@
 #include <sys/wait.h>
 
 #include <cctype>
+#include <chrono>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -151,7 +152,7 @@ TEST_F(ShadercCli, CompilesGoodShaderWithIncludes) {
 TEST_F(ShadercCli, DepfileListsShaderAndEveryInclude) {
   ASSERT_EQ(compile("good.frag").exit_code, 0);
   std::string d = read_file(depfile);
-  EXPECT_EQ(d.rfind(header.string() + ":", 0), 0u) << "target is the header (first output): " << d;
+  EXPECT_EQ(d.rfind(spv.string() + ":", 0), 0u) << "target is the .spv (first output): " << d;
   EXPECT_TRUE(contains(d, (kData / "good.frag").string()));
   EXPECT_TRUE(contains(d, (kData / "common" / "lighting.h").string()));
   EXPECT_TRUE(contains(d, (kData / "common" / "constants.h").string())) << "nested, relative to lighting.h";
@@ -229,13 +230,25 @@ TEST_F(ShadercCli, FailedRebuildKeepsPreviousOutputsIntact) {
   EXPECT_EQ(read_file(source), before);
 }
 
-TEST_F(ShadercCli, UnchangedOutputsAreNotRewritten) {
+TEST_F(ShadercCli, UnchangedCppOutputsAreNotRewritten) {
   ASSERT_EQ(compile("good.frag").exit_code, 0);
   fs::file_time_type header_time = fs::last_write_time(header);
   fs::file_time_type source_time = fs::last_write_time(source);
+  fs::file_time_type old = fs::file_time_type::clock::now() - std::chrono::hours(1);
+  fs::last_write_time(spv, old);
   ASSERT_EQ(compile("good.frag").exit_code, 0);
   EXPECT_EQ(fs::last_write_time(header), header_time);
   EXPECT_EQ(fs::last_write_time(source), source_time);
+  EXPECT_GT(fs::last_write_time(spv), old) << "the depfile target is always refreshed";
+}
+
+TEST_F(ShadercCli, DepfileTargetIsHeaderWithoutSpv) {
+  fs::path h = gen / "x.h", d = gen / "x.d";
+  std::vector<std::string> args = {"--input",      (kData / "sub/bar.vert").string(), "--name", "sub/bar.vert",
+                                   "--out-header", h.string(), "--out-source", (gen / "x.cpp").string(),
+                                   "--depfile",    d.string()};
+  ASSERT_EQ(run(kShaderc, args, work / "logs").exit_code, 0);
+  EXPECT_EQ(read_file(d).rfind(h.string() + ":", 0), 0u) << read_file(d);
 }
 
 TEST_F(ShadercCli, UsageErrorsExitWithTwo) {

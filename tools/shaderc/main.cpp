@@ -38,8 +38,9 @@ const char* kUsage =
     "  -DNAME[=VALUE]       #define NAME VALUE (VALUE defaults to 1); also -D NAME=VALUE\n"
     "  --out-header FILE    generated header (extern ShaderBlob + reflected constants)\n"
     "  --out-source FILE    generated source (SPIR-V words + reflection tables)\n"
-    "  --depfile FILE       Make-style depfile for --out-header: the input and every include\n"
-    "  --spv FILE           also write the SPIR-V binary\n"
+    "  --depfile FILE       Make-style depfile listing the input and every include; its target\n"
+    "                       is --spv when given, else --out-header\n"
+    "  --spv FILE           also write the SPIR-V binary (always rewritten, unlike the C++ files)\n"
     "  --source-label TEXT  path shown in the generated banner (default shaders/glsl/NAME)\n";
 
 struct Args {
@@ -302,11 +303,11 @@ bool file_has_contents(const fs::path& path, const std::string& contents) {
   return existing.str() == contents;
 }
 
-// Writes via a temp file + rename so a crash or full disk never leaves a truncated output, and
-// leaves an identical file untouched so unchanged reflection does not recompile its includers
-// (Ninja runs custom commands with restat).
-bool write_file(const fs::path& path, const std::string& contents) {
-  if (file_has_contents(path, contents))
+// Writes via a temp file + rename so a crash or full disk never leaves a truncated output.
+// With `keep_identical`, an identical file is left untouched so its includers do not recompile
+// (Ninja runs custom commands with restat and prunes what depends on unchanged outputs).
+bool write_file(const fs::path& path, const std::string& contents, bool keep_identical) {
+  if (keep_identical && file_has_contents(path, contents))
     return true;
   std::error_code ec;
   if (path.has_parent_path())
@@ -371,13 +372,17 @@ int main(int argc, char** argv) {
   std::string source = generate_source(args, id, header_include, stage, compiled.spirv, reflection);
 
   // Everything is generated in memory first: a failed compile writes nothing.
-  bool written = write_file(args.out_header, header) && write_file(args.out_source, source);
+  bool written = write_file(args.out_header, header, true) && write_file(args.out_source, source, true);
+  // The .spv is always rewritten and is the depfile's target, so the build tool sees the command
+  // as done even when the C++ outputs kept their old timestamps (Make has no restat).
   if (written && !args.spv.empty()) {
     std::string bytes(reinterpret_cast<const char*>(compiled.spirv.data()), compiled.spirv.size() * sizeof(uint32_t));
-    written = write_file(args.spv, bytes);
+    written = write_file(args.spv, bytes, false);
   }
   // Last, so a depfile only exists for outputs that were written.
-  if (written && !args.depfile.empty())
-    written = write_file(args.depfile, generate_depfile(args.out_header, compiled.dependencies));
+  if (written && !args.depfile.empty()) {
+    const fs::path& target = args.spv.empty() ? args.out_header : args.spv;
+    written = write_file(args.depfile, generate_depfile(target, compiled.dependencies), false);
+  }
   return written ? 0 : kExitCompileError;
 }

@@ -1,0 +1,18 @@
+#!/bin/sh
+# Installs everything Relume needs to build, test and run on Debian 12, from Debian's own packages.
+# The one list of dependencies: README.md's commands and CI (.ci/run) both call this script.
+set -eu
+packages="
+  cmake ninja-build g++ ccache pkg-config
+  glslang-dev spirv-tools
+  libvulkan-dev mesa-vulkan-drivers vulkan-validationlayers vulkan-tools
+  libglfw3-dev libglm-dev libtinygltf-dev libopenimageio-dev
+  libcli11-dev nlohmann-json3-dev
+  libgtest-dev libbenchmark-dev
+  xvfb xauth
+"
+run() { if [ "$(id -u)" -eq 0 ]; then "$@"; else sudo "$@"; fi; }
+export DEBIAN_FRONTEND=noninteractive
+run apt-get update -qq
+# shellcheck disable=SC2086
+run apt-get install -y -qq --no-install-recommends $packages >/dev/null
