@@ -52,6 +52,4 @@ add_test(NAME Cli.DemoWritesPng COMMAND ${CMAKE_COMMAND}
          -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_demo_test.cmake)
 set_tests_properties(Cli.DemoWritesPng PROPERTIES ENVIRONMENT "${RELUME_TEST_ENV}")
 
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/shaderc/CMakeLists.txt)
-  add_subdirectory(shaderc)
-endif()
+add_subdirectory(shaderc)
