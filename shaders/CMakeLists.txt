@@ -10,5 +10,7 @@ relume_add_shader_library(relume_shaders
     fullscreen.vert
     test_pattern.frag
     textured_quad.vert
-    textured_quad.frag)
+    textured_quad.frag
+    prerender_layers.vert
+    prerender_layers.frag)
 target_link_libraries(relume_shaders PUBLIC relume_gpu_interface)

@@ -127,8 +127,8 @@ Pipeline create_graphics_pipeline(const Device& device, const GraphicsPipelineDe
   viewport.scissorCount = 1;
   VkPipelineRasterizationStateCreateInfo raster{VK_STRUCTURE_TYPE_PIPELINE_RASTERIZATION_STATE_CREATE_INFO};
   raster.polygonMode = VK_POLYGON_MODE_FILL;
-  raster.cullMode = VK_CULL_MODE_NONE;
-  raster.frontFace = VK_FRONT_FACE_COUNTER_CLOCKWISE;
+  raster.cullMode = desc.cull;
+  raster.frontFace = desc.front_face;
   raster.lineWidth = 1.0f;
   VkPipelineMultisampleStateCreateInfo multisample{VK_STRUCTURE_TYPE_PIPELINE_MULTISAMPLE_STATE_CREATE_INFO};
   multisample.rasterizationSamples = VK_SAMPLE_COUNT_1_BIT;
@@ -136,18 +136,20 @@ Pipeline create_graphics_pipeline(const Device& device, const GraphicsPipelineDe
   depth.depthTestEnable = desc.depth_test;
   depth.depthWriteEnable = desc.depth_write;
   depth.depthCompareOp = desc.depth_compare;
-  VkPipelineColorBlendAttachmentState attachment = blend_state(desc.blend);
+  std::span<const VkFormat> color_formats =
+      desc.color_formats.empty() ? std::span<const VkFormat>(&desc.color_format, 1) : desc.color_formats;
+  std::vector<VkPipelineColorBlendAttachmentState> attachments(color_formats.size(), blend_state(desc.blend));
   VkPipelineColorBlendStateCreateInfo blend{VK_STRUCTURE_TYPE_PIPELINE_COLOR_BLEND_STATE_CREATE_INFO};
-  blend.attachmentCount = 1;
-  blend.pAttachments = &attachment;
+  blend.attachmentCount = uint32_t(attachments.size());
+  blend.pAttachments = attachments.data();
   VkDynamicState dynamic_states[] = {VK_DYNAMIC_STATE_VIEWPORT, VK_DYNAMIC_STATE_SCISSOR};
   VkPipelineDynamicStateCreateInfo dynamic{VK_STRUCTURE_TYPE_PIPELINE_DYNAMIC_STATE_CREATE_INFO};
   dynamic.dynamicStateCount = 2;
   dynamic.pDynamicStates = dynamic_states;
 
   VkPipelineRenderingCreateInfo rendering{VK_STRUCTURE_TYPE_PIPELINE_RENDERING_CREATE_INFO};
-  rendering.colorAttachmentCount = 1;
-  rendering.pColorAttachmentFormats = &desc.color_format;
+  rendering.colorAttachmentCount = uint32_t(color_formats.size());
+  rendering.pColorAttachmentFormats = color_formats.data();
   rendering.depthAttachmentFormat = desc.depth_format;
 
   VkGraphicsPipelineCreateInfo info{VK_STRUCTURE_TYPE_GRAPHICS_PIPELINE_CREATE_INFO, &rendering};
@@ -201,13 +203,25 @@ void write_combined_image_sampler(const Device& device, VkDescriptorSet set, uin
   vkUpdateDescriptorSets(device.get(), 1, &write, 0, nullptr);
 }
 
+void write_buffer_descriptor(const Device& device, VkDescriptorSet set, uint32_t binding, VkDescriptorType type,
+                             VkBuffer buffer, VkDeviceSize range) {
+  VkDescriptorBufferInfo info{buffer, 0, range};
+  VkWriteDescriptorSet write{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
+  write.dstSet = set;
+  write.dstBinding = binding;
+  write.descriptorCount = 1;
+  write.descriptorType = type;
+  write.pBufferInfo = &info;
+  vkUpdateDescriptorSets(device.get(), 1, &write, 0, nullptr);
+}
+
 UniqueSampler create_sampler(const Device& device, const SamplerDesc& desc) {
   VkSamplerCreateInfo info{VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO};
   info.magFilter = desc.filter;
-  info.minFilter = desc.filter;
+  info.minFilter = desc.min_filter == VK_FILTER_MAX_ENUM ? desc.filter : desc.min_filter;
   info.mipmapMode = VK_SAMPLER_MIPMAP_MODE_NEAREST;
   info.addressModeU = desc.address;
-  info.addressModeV = desc.address;
+  info.addressModeV = desc.address_v == VK_SAMPLER_ADDRESS_MODE_MAX_ENUM ? desc.address : desc.address_v;
   info.addressModeW = desc.address;
   info.maxLod = 0.0f;
   VkSampler sampler = VK_NULL_HANDLE;

@@ -26,12 +26,15 @@ struct GraphicsPipelineDesc {
   const shaders::ShaderBlob* vertex = nullptr;
   const shaders::ShaderBlob* fragment = nullptr;
   VkFormat color_format = VK_FORMAT_UNDEFINED;
+  std::span<const VkFormat> color_formats;  // several render targets (MRT); overrides color_format
   VkFormat depth_format = VK_FORMAT_UNDEFINED;  // UNDEFINED: no depth attachment
   bool depth_test = false;
   bool depth_write = false;
   VkCompareOp depth_compare = VK_COMPARE_OP_LESS_OR_EQUAL;
   Blend blend = Blend::none;
   VkPrimitiveTopology topology = VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST;
+  VkCullModeFlags cull = VK_CULL_MODE_NONE;
+  VkFrontFace front_face = VK_FRONT_FACE_COUNTER_CLOCKWISE;
   std::span<const SpecValue> specialization;  // applied to both stages
   const char* debug_name = "pipeline";
 };
@@ -62,9 +65,14 @@ VkDescriptorSet allocate_descriptor_set(const Device& device, VkDescriptorPool p
 void write_combined_image_sampler(const Device& device, VkDescriptorSet set, uint32_t binding, VkImageView view,
                                   VkSampler sampler);
 
+void write_buffer_descriptor(const Device& device, VkDescriptorSet set, uint32_t binding, VkDescriptorType type,
+                             VkBuffer buffer, VkDeviceSize range = VK_WHOLE_SIZE);
+
 struct SamplerDesc {
   VkFilter filter = VK_FILTER_NEAREST;
   VkSamplerAddressMode address = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE;
+  VkFilter min_filter = VK_FILTER_MAX_ENUM;  // MAX_ENUM: same as filter
+  VkSamplerAddressMode address_v = VK_SAMPLER_ADDRESS_MODE_MAX_ENUM;  // MAX_ENUM: same as address
 };
 UniqueSampler create_sampler(const Device& device, const SamplerDesc& desc);
 

@@ -1,0 +1,4 @@
+add_executable(relume_prerender_tests layer_renderer_test.cpp)
+target_include_directories(relume_prerender_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+target_link_libraries(relume_prerender_tests PRIVATE relume_prerender GTest::gtest_main relume_warnings)
+gtest_discover_tests(relume_prerender_tests PROPERTIES ENVIRONMENT "${RELUME_TEST_ENV}" DISCOVERY_TIMEOUT 60)
