@@ -9,9 +9,10 @@ add_library(relume_engine
   image/image_io.cpp
   platform/window.cpp
   platform/swapchain.cpp
-  demo/test_pattern.cpp)
+  demo/test_pattern.cpp
+  sprite/sprite_meta.cpp)
 # view/dimetric.h is header-only: the projection shared by prerender/ and the runtime.
 target_include_directories(relume_engine PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(relume_engine
   PUBLIC Vulkan::Vulkan relume_shaders relume_gpu_interface glm::glm
-  PRIVATE glfw PkgConfig::OpenImageIO relume_warnings)
+  PRIVATE glfw PkgConfig::OpenImageIO nlohmann_json::nlohmann_json relume_warnings)

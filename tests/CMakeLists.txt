@@ -15,7 +15,8 @@ add_executable(relume_tests
   unit_test.cpp
   render_test.cpp
   validation_test.cpp
-  spirv_val_test.cpp)
+  spirv_val_test.cpp
+  sprite_meta_test.cpp)
 target_link_libraries(relume_tests PRIVATE relume_engine relume_prerender GTest::gtest_main relume_warnings)
 target_compile_definitions(relume_tests PRIVATE RELUME_SPIRV_VAL="${SPIRV_VAL}")
 gtest_discover_tests(relume_tests PROPERTIES ENVIRONMENT "${RELUME_TEST_ENV}" DISCOVERY_TIMEOUT 60)

@@ -1,0 +1,83 @@
+// sprite.json: everything needed to use a pre-rendered sprite without guessing (docs/SPRITE_FORMAT.md).
+// Written by `relume prerender`, read by the runtime.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace relume::sprite {
+
+inline constexpr int kFormatVersion = 1;
+inline constexpr const char* kFormatName = "relume-sprite";
+
+struct SpriteFormatError : std::runtime_error {
+  SpriteFormatError(const std::filesystem::path& file, const std::string& field, const std::string& problem)
+      : std::runtime_error(file.string() + ": " + field + ": " + problem) {}
+};
+
+struct PixelRect {
+  uint32_t x = 0, y = 0, w = 0, h = 0;
+  bool operator==(const PixelRect&) const = default;
+};
+
+// How one layer is stored; the numbers a decoder needs and what the encoding can cost.
+struct LayerInfo {
+  std::string encoding;        // e.g. "srgb8", "octahedral16", "rgb16-box", "depth16" (docs/ENCODINGS.md)
+  uint32_t channels = 0;       // channels in the PNG
+  uint32_t bits = 8;           // bits per channel
+  double max_error = 0.0;      // bound of the encoding: degrees for normals, pixels for positions
+  std::string error_unit;      // "deg", "px", "1/255"
+};
+
+struct LayerImage {
+  std::string file;  // relative to the sprite folder
+  PixelRect rect;    // where this view's image sits in the file (the whole file without --atlas)
+};
+
+// One rendered view: a facing of the model at one animation frame.
+struct View {
+  double facing_deg = 0.0;
+  std::optional<std::string> animation;  // absent: the rest pose
+  uint32_t frame = 0;
+  double time_s = 0.0;
+  std::map<std::string, LayerImage> layers;  // layer name -> image
+};
+
+struct Animation {
+  std::string name;
+  double fps = 0.0;
+  uint32_t frames = 0;
+  double duration_s = 0.0;
+};
+
+struct SpriteMeta {
+  int version = kFormatVersion;
+  std::string generator;  // "relume 0.1.0"
+  std::string source;     // model file name
+  double view_angle_deg = 30.0;
+  double pixels_per_unit = 1.0;
+  std::string up_axis = "y";
+  uint32_t width = 0, height = 0;                // every view's image size
+  std::array<int32_t, 2> origin_pixel{0, 0};     // the pixel whose centre shows the object origin
+  std::array<double, 3> box_min{}, box_max{};    // tight box of all views, world pixels relative to the origin
+  uint32_t supersample = 1;
+  std::string normal_convention = "world space, X/Y ground plane, Z up, unit length";
+  std::map<std::string, LayerInfo> layers;
+  std::vector<Animation> animations;
+  std::vector<View> views;
+  std::optional<std::string> texturepacker;      // with --atlas: the TexturePacker JSON (hash) of the diffuse sheet
+};
+
+// Serialises with a fixed key order and number format, so identical input gives identical bytes.
+std::string to_json(const SpriteMeta& meta);
+// Parses and validates (version, required fields, rectangles inside their images' sizes where known).
+SpriteMeta parse_sprite_json(const std::string& text, const std::filesystem::path& file_for_errors);
+SpriteMeta read_sprite_json(const std::filesystem::path& file);
+
+}  // namespace relume::sprite

@@ -1,0 +1,73 @@
+// sprite.json: round trip, determinism, and errors that name the field.
+#include <gtest/gtest.h>
+
+#include "engine/sprite/sprite_meta.h"
+
+namespace relume::test {
+namespace {
+
+sprite::SpriteMeta example() {
+  sprite::SpriteMeta meta;
+  meta.generator = "relume test";
+  meta.source = "Box.glb";
+  meta.view_angle_deg = 30;
+  meta.pixels_per_unit = 45.44;
+  meta.width = 128;
+  meta.height = 96;
+  meta.origin_pixel = {64, 48};
+  meta.box_min = {-10, -10, -0.5};
+  meta.box_max = {10, 10, 30};
+  meta.layers["diffuse"] = {"srgb8", 4, 8, 0.5, "1/255"};
+  meta.layers["normal"] = {"octahedral16", 3, 16, 0.0037, "deg"};
+  meta.animations.push_back({"Walk", 12, 3, 0.25});
+  sprite::View view;
+  view.facing_deg = 45;
+  view.animation = "Walk";
+  view.frame = 2;
+  view.time_s = 2.0 / 12;
+  view.layers["diffuse"] = {"diffuse.png", {0, 96, 128, 96}};
+  view.layers["normal"] = {"normal.png", {0, 96, 128, 96}};
+  meta.views.push_back(view);
+  return meta;
+}
+
+TEST(SpriteMeta, RoundTripsAndIsDeterministic) {
+  std::string text = sprite::to_json(example());
+  EXPECT_EQ(text, sprite::to_json(example()));
+  sprite::SpriteMeta back = sprite::parse_sprite_json(text, "sprite.json");
+  EXPECT_EQ(sprite::to_json(back), text);
+  EXPECT_EQ(back.views[0].layers.at("normal").rect, (sprite::PixelRect{0, 96, 128, 96}));
+  EXPECT_EQ(*back.views[0].animation, "Walk");
+  EXPECT_DOUBLE_EQ(back.pixels_per_unit, 45.44);
+}
+
+void expect_error(const std::string& text, const std::string& field) {
+  try {
+    sprite::parse_sprite_json(text, "bad/sprite.json");
+    ADD_FAILURE() << "accepted: " << text;
+  } catch (const sprite::SpriteFormatError& e) {
+    std::string message = e.what();
+    EXPECT_NE(message.find("bad/sprite.json"), std::string::npos) << message;
+    EXPECT_NE(message.find(field), std::string::npos) << message;
+  }
+}
+
+TEST(SpriteMeta, ErrorsNameTheFileAndTheField) {
+  std::string good = sprite::to_json(example());
+  auto replaced = [&](const std::string& from, const std::string& to) {
+    std::string text = good;
+    size_t at = text.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    return text.replace(at, from.size(), to);
+  };
+  expect_error("{", "(document)");
+  expect_error(replaced("\"version\": 1", "\"version\": 99"), "version");
+  expect_error(replaced("\"angle_deg\": 30.0", "\"angle_deg\": 120.0"), "view.angle_deg");
+  expect_error(replaced("\"angle_deg\": 30.0", "\"angle_deg\": \"thirty\""), "view.angle_deg");
+  expect_error(replaced("\"file\": \"diffuse.png\"", "\"file\": \"../../etc/passwd\""), "views[0].layers.diffuse.file");
+  expect_error(replaced("\"file\": \"diffuse.png\"", "\"file\": \"/etc/passwd\""), "views[0].layers.diffuse.file");
+  expect_error(replaced("\"views\": [", "\"weeds\": ["), "views");
+}
+
+}  // namespace
+}  // namespace relume::test
