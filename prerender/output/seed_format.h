@@ -1,0 +1,48 @@
+// The paper's own sprite format (kiith-sa/awesome2D, see shared/seed-assets/README.md): a folder with
+// sprite.yaml and per-facing PNG layers <model>_<layer>_<zRotation>.png. Written so that sprites we
+// pre-render load in the original demo and in tools built for the seed assets.
+//
+// Output is byte-for-byte what the original pre-renderer wrote (checked against the seed files):
+// UTF-8 byte-order mark, `%YAML 1.1`, `---`, block sequences (not the flow `[128, 96]` that the
+// README's summary shows), layers in the order diffuse, normal, offset, and every real number
+// rounded to float (the original's type) and printed with printf's %f (six decimals), so 45.44
+// reads back as 45.439999.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <glm/vec3.hpp>
+
+namespace relume::prerender {
+
+struct SeedSprite {
+  std::string model_name;      // file-name prefix: [A-Za-z0-9] first, then [A-Za-z0-9._-]
+  double vertical_angle = 30;  // degrees, the dimetric view angle
+  uint32_t width = 0;          // pixels, every layer of every facing
+  uint32_t height = 0;
+  double offset_scale = 1;     // pixels per model unit
+  // Model-space box the offset layer is encoded in: offset rgb 0 -> pos_min, 1 -> pos_max. Written
+  // as given: the caller must pass the box its offset images were encoded with. (The paper's
+  // pre-renderer used a cube centred on the origin, half side = the largest vertex distance.)
+  glm::dvec3 pos_min{0.0};
+  glm::dvec3 pos_max{0.0};
+  std::vector<double> z_rotations;  // degrees about Z, one image entry (three PNGs) each, in order
+};
+
+enum class SeedLayer { diffuse, normal, offset };
+
+std::string_view seed_layer_key(SeedLayer layer);  // "diffuse", "normal", "offset"
+
+// "<model>_<layer>_<rotation>.png" with the rotation as the original wrote it (D's "%s" of a float,
+// i.e. printf "%g" of the float value): 0 -> "0", 10 -> "10", 22.5 -> "22.5", -0.0 -> "0".
+// Throws std::invalid_argument for a bad model name or a non-finite rotation.
+std::string seed_layer_file_name(std::string_view model_name, SeedLayer layer, double z_rotation);
+
+// The sprite.yaml text. Throws std::invalid_argument for a bad model name, zero size, a non-finite
+// number, pos_min > pos_max on an axis, no rotations, or two rotations that share a file name.
+std::string seed_sprite_yaml(const SeedSprite& sprite);
+
+}  // namespace relume::prerender

@@ -1,0 +1,274 @@
+// Sheet writers: TexturePacker JSON (Hash) and the paper's sprite.yaml, parsed back by real parsers.
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+#include <yaml-cpp/yaml.h>
+
+#include "prerender/output/seed_format.h"
+#include "prerender/output/texturepacker_json.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+using relume::prerender::AtlasFrame;
+using relume::prerender::SeedLayer;
+using relume::prerender::SeedSprite;
+using relume::prerender::SheetMeta;
+
+const fs::path kSeed = RELUME_SEED_ASSETS;
+
+std::string read_file(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// --- TexturePacker JSON (Hash) ---
+
+std::vector<AtlasFrame> two_frames() {
+  AtlasFrame a{"tiles/flat_0", {2, 2, 128, 96}, 128, 96};
+  a.pivot_x = relume::prerender::pivot_of_pixel_centre(64, 128);
+  a.pivot_y = relume::prerender::pivot_of_pixel_centre(48, 96);
+  AtlasFrame b{"player_10", {134, 2, 160, 128}, 200, 150, 20, 11, 0.25, 0.75};  // a trimmed frame
+  return {a, b};
+}
+
+TEST(TexturePackerJson, EveryFieldReadsBack) {
+  const std::vector<AtlasFrame> frames = two_frames();
+  const std::string text = relume::prerender::texturepacker_json(frames, SheetMeta{"sheet_0.png", 1024, 512, "0.1.0"});
+  const nlohmann::json j = nlohmann::json::parse(text);
+
+  ASSERT_TRUE(j.at("frames").is_object());
+  ASSERT_EQ(j["frames"].size(), 2u);
+  const auto& a = j["frames"]["tiles/flat_0"];
+  EXPECT_EQ(a["frame"], (nlohmann::json{{"x", 2}, {"y", 2}, {"w", 128}, {"h", 96}}));
+  EXPECT_EQ(a["rotated"], false);
+  EXPECT_EQ(a["trimmed"], false);
+  EXPECT_EQ(a["spriteSourceSize"], (nlohmann::json{{"x", 0}, {"y", 0}, {"w", 128}, {"h", 96}}));
+  EXPECT_EQ(a["sourceSize"], (nlohmann::json{{"w", 128}, {"h", 96}}));
+  // Origin pixel (64, 48)'s centre: 64.5 / 128 and 48.5 / 96, exactly representable -> exact text.
+  EXPECT_DOUBLE_EQ(a["pivot"]["x"].get<double>(), 64.5 / 128);
+  EXPECT_DOUBLE_EQ(a["pivot"]["y"].get<double>(), 48.5 / 96);
+
+  const auto& b = j["frames"]["player_10"];
+  EXPECT_EQ(b["frame"], (nlohmann::json{{"x", 134}, {"y", 2}, {"w", 160}, {"h", 128}}));
+  EXPECT_EQ(b["rotated"], false);
+  EXPECT_EQ(b["trimmed"], true);
+  EXPECT_EQ(b["spriteSourceSize"], (nlohmann::json{{"x", 20}, {"y", 11}, {"w", 160}, {"h", 128}}));
+  EXPECT_EQ(b["sourceSize"], (nlohmann::json{{"w", 200}, {"h", 150}}));
+  EXPECT_EQ(b["pivot"], (nlohmann::json{{"x", 0.25}, {"y", 0.75}}));
+
+  const auto& m = j.at("meta");
+  EXPECT_EQ(m["app"], "relume");
+  EXPECT_EQ(m["version"], "0.1.0");
+  EXPECT_EQ(m["image"], "sheet_0.png");
+  EXPECT_EQ(m["format"], "RGBA8888");
+  EXPECT_EQ(m["size"], (nlohmann::json{{"w", 1024}, {"h", 512}}));
+  EXPECT_EQ(m["scale"], "1");  // a string, as TexturePacker writes it
+
+  // Order is the caller's (and keys in TexturePacker's order): same input, same bytes.
+  const nlohmann::ordered_json o = nlohmann::ordered_json::parse(text);
+  EXPECT_EQ(o["frames"].begin().key(), "tiles/flat_0");
+  EXPECT_EQ(o["frames"]["tiles/flat_0"].begin().key(), "frame");
+  EXPECT_EQ(o.begin().key(), "frames");
+  EXPECT_EQ(text, relume::prerender::texturepacker_json(frames, SheetMeta{"sheet_0.png", 1024, 512, "0.1.0"}));
+}
+
+TEST(TexturePackerJson, EmptySheetHasAnEmptyFramesObject) {
+  const auto j = nlohmann::json::parse(relume::prerender::texturepacker_json({}, SheetMeta{"s.png", 16, 16}));
+  EXPECT_TRUE(j["frames"].is_object());  // {} not null: importers iterate it
+  EXPECT_TRUE(j["frames"].empty());
+}
+
+TEST(TexturePackerJson, RejectsBadInput) {
+  const SheetMeta meta{"s.png", 1024, 512};
+  auto with = [](auto edit) {
+    std::vector<AtlasFrame> f = two_frames();
+    edit(f);
+    return f;
+  };
+  using relume::prerender::texturepacker_json;
+  EXPECT_THROW(texturepacker_json(with([](auto& f) { f[1].name = f[0].name; }), meta), std::invalid_argument);
+  EXPECT_THROW(texturepacker_json(with([](auto& f) { f[0].name.clear(); }), meta), std::invalid_argument);
+  EXPECT_THROW(texturepacker_json(with([](auto& f) { f[0].rect.x = 1000; }), meta), std::invalid_argument);
+  EXPECT_THROW(texturepacker_json(with([](auto& f) { f[0].rect.y = 0xFFFFFFF0u; }), meta), std::invalid_argument);
+  EXPECT_THROW(texturepacker_json(with([](auto& f) { f[0].rect.w = 0; }), meta), std::invalid_argument);
+  EXPECT_THROW(texturepacker_json(with([](auto& f) { f[0].source_w = 100; }), meta), std::invalid_argument);
+  EXPECT_THROW(texturepacker_json(with([](auto& f) { f[1].source_x = 41; }), meta), std::invalid_argument);
+  EXPECT_THROW(texturepacker_json(with([](auto& f) { f[0].pivot_x = std::nan(""); }), meta), std::invalid_argument);
+  EXPECT_THROW(texturepacker_json(with([](auto& f) { f[0].name = "bad\xff"; }), meta), std::invalid_argument);
+  EXPECT_THROW(texturepacker_json(two_frames(), SheetMeta{"", 1024, 512}), std::invalid_argument);
+  EXPECT_THROW(texturepacker_json(two_frames(), SheetMeta{"s.png", 0, 512}), std::invalid_argument);
+}
+
+// --- the paper's sprite.yaml ---
+
+constexpr std::string_view kBom = "\xEF\xBB\xBF";
+
+YAML::Node parse_seed_yaml(const std::string& text) {
+  EXPECT_EQ(text.substr(0, 3), kBom);
+  return YAML::Load(text.substr(text.starts_with(kBom) ? 3 : 0));
+}
+
+// The SeedSprite a seed sprite.yaml describes; the model name is the prefix of its diffuse PNG.
+SeedSprite seed_sprite_from(const YAML::Node& y) {
+  SeedSprite s;
+  const YAML::Node sp = y["sprite"];
+  s.vertical_angle = sp["verticalAngle"].as<double>();
+  s.width = sp["size"][0].as<uint32_t>();
+  s.height = sp["size"][1].as<uint32_t>();
+  s.offset_scale = sp["offsetScale"].as<double>();
+  for (int i = 0; i < 3; ++i) {
+    s.pos_min[i] = sp["posExtents"]["min"][i].as<double>();
+    s.pos_max[i] = sp["posExtents"]["max"][i].as<double>();
+  }
+  for (const YAML::Node& image : y["images"]) s.z_rotations.push_back(image["zRotation"].as<double>());
+  const std::string diffuse = y["images"][0]["layers"]["diffuse"].as<std::string>();
+  s.model_name = diffuse.substr(0, diffuse.rfind("_diffuse_"));
+  return s;
+}
+
+// Same keys and values: scalars compared as text (both sides print %f), maps regardless of key order.
+void expect_same_yaml(const YAML::Node& a, const YAML::Node& b, const std::string& at) {
+  ASSERT_EQ(a.Type(), b.Type()) << at;
+  switch (a.Type()) {
+    case YAML::NodeType::Scalar: EXPECT_EQ(a.Scalar(), b.Scalar()) << at; break;
+    case YAML::NodeType::Sequence:
+      ASSERT_EQ(a.size(), b.size()) << at;
+      for (size_t i = 0; i < a.size(); ++i) expect_same_yaml(a[i], b[i], at + "[" + std::to_string(i) + "]");
+      break;
+    case YAML::NodeType::Map:
+      ASSERT_EQ(a.size(), b.size()) << at;
+      for (const auto& kv : a) {
+        const std::string key = kv.first.as<std::string>();
+        ASSERT_TRUE(b[key]) << at << "." << key << " missing";
+        expect_same_yaml(kv.second, b[key], at + "." + key);
+      }
+      break;
+    default: break;
+  }
+}
+
+TEST(SeedFormat, FlatTileIsByteIdenticalToTheSeed) {
+  const fs::path file = kSeed / "sprites/tiles/grass01/flat/sprite.yaml";
+  const std::string original = read_file(file);
+  ASSERT_FALSE(original.empty()) << file;
+  const YAML::Node parsed = parse_seed_yaml(original);
+  const SeedSprite s = seed_sprite_from(parsed);
+  // The values the file holds (README: view angle 30, 128x96, 45.44 px per unit, facing 0).
+  EXPECT_EQ(s.model_name, "flat");
+  EXPECT_EQ(s.vertical_angle, 30.0);
+  EXPECT_EQ(s.width, 128u);
+  EXPECT_EQ(s.height, 96u);
+  EXPECT_NEAR(s.offset_scale, 45.44, 1e-5);
+  EXPECT_NEAR(s.pos_max.x, 1.469694, 1e-9);
+  EXPECT_EQ(s.z_rotations, std::vector<double>{0.0});
+
+  const std::string ours = relume::prerender::seed_sprite_yaml(s);
+  EXPECT_EQ(ours, original);
+  expect_same_yaml(parse_seed_yaml(ours), parsed, "");
+
+  // Written from the design values rather than the file's rounded ones: the same text.
+  SeedSprite design{"flat", 30, 128, 96, 45.44, glm::dvec3(-1.469694), glm::dvec3(1.469694), {0}};
+  EXPECT_EQ(relume::prerender::seed_sprite_yaml(design), original);
+}
+
+TEST(SeedFormat, EverySeedSpriteRoundTrips) {
+  // 30 of the 31 files list layers diffuse, normal, offset (as we do); player/ lists normal first
+  // (the original wrote a hash map): equal after parsing, and byte-equal for the others.
+  int files = 0, identical = 0;
+  for (const auto& entry : fs::recursive_directory_iterator(kSeed / "sprites")) {
+    if (entry.path().filename() != "sprite.yaml") continue;
+    ++files;
+    const std::string original = read_file(entry.path());
+    const YAML::Node parsed = parse_seed_yaml(original);
+    const SeedSprite s = seed_sprite_from(parsed);
+    const std::string ours = relume::prerender::seed_sprite_yaml(s);
+    expect_same_yaml(parse_seed_yaml(ours), parsed, entry.path().string());
+    identical += ours == original;
+    // The PNGs it names exist under exactly those names.
+    for (const YAML::Node& image : parse_seed_yaml(ours)["images"]) {
+      for (const auto& kv : image["layers"]) {
+        EXPECT_TRUE(fs::exists(entry.path().parent_path() / kv.second.as<std::string>())) << kv.second.as<std::string>();
+      }
+    }
+  }
+  EXPECT_EQ(files, 31);
+  EXPECT_EQ(identical, 30);
+}
+
+TEST(SeedFormat, PlayerHas36Facings) {
+  const YAML::Node parsed = parse_seed_yaml(read_file(kSeed / "sprites/player/sprite.yaml"));
+  const SeedSprite s = seed_sprite_from(parsed);
+  EXPECT_EQ(s.model_name, "testModel");
+  ASSERT_EQ(s.z_rotations.size(), 36u);
+  const YAML::Node ours = parse_seed_yaml(relume::prerender::seed_sprite_yaml(s));
+  EXPECT_EQ(ours["images"][1]["zRotation"].as<std::string>(), "10.000000");
+  EXPECT_EQ(ours["images"][1]["layers"]["diffuse"].as<std::string>(), "testModel_diffuse_10.png");
+  EXPECT_EQ(ours["images"][35]["layers"]["offset"].as<std::string>(), "testModel_offset_350.png");
+}
+
+TEST(SeedFormat, LayerFileNames) {
+  using relume::prerender::seed_layer_file_name;
+  EXPECT_EQ(seed_layer_file_name("flat", SeedLayer::diffuse, 0), "flat_diffuse_0.png");
+  EXPECT_EQ(seed_layer_file_name("testModel", SeedLayer::diffuse, 10), "testModel_diffuse_10.png");
+  EXPECT_EQ(seed_layer_file_name("testModel", SeedLayer::normal, 350), "testModel_normal_350.png");
+  EXPECT_EQ(seed_layer_file_name("spacestation-03-sw", SeedLayer::offset, 0), "spacestation-03-sw_offset_0.png");
+  // Non-integer rotations as the original's D "%s" of a float (= %g): shortest of 6 significant digits.
+  EXPECT_EQ(seed_layer_file_name("m", SeedLayer::diffuse, 22.5), "m_diffuse_22.5.png");
+  EXPECT_EQ(seed_layer_file_name("m", SeedLayer::diffuse, 360.0 / 7), "m_diffuse_51.4286.png");
+  EXPECT_EQ(seed_layer_file_name("m", SeedLayer::diffuse, -0.0), "m_diffuse_0.png");
+  EXPECT_EQ(seed_layer_file_name("m", SeedLayer::diffuse, -45), "m_diffuse_-45.png");
+  EXPECT_THROW(seed_layer_file_name("", SeedLayer::diffuse, 0), std::invalid_argument);
+  EXPECT_THROW(seed_layer_file_name("a/b", SeedLayer::diffuse, 0), std::invalid_argument);
+  EXPECT_THROW(seed_layer_file_name("-a", SeedLayer::diffuse, 0), std::invalid_argument);
+  EXPECT_THROW(seed_layer_file_name("a b", SeedLayer::diffuse, 0), std::invalid_argument);
+  EXPECT_THROW(seed_layer_file_name("m", SeedLayer::diffuse, INFINITY), std::invalid_argument);
+  EXPECT_THROW(seed_layer_file_name("m", SeedLayer::diffuse, 1e39), std::invalid_argument);  // beyond float
+}
+
+TEST(SeedFormat, OutputParsesWithTheValuesGiven) {
+  SeedSprite s{"ship.v2", 35, 256, 192, 12.5, {-3, -2, -1}, {4, 5, 6.25}, {0, 22.5, 45, 67.5}};
+  const std::string text = relume::prerender::seed_sprite_yaml(s);
+  EXPECT_EQ(text.substr(0, 17), std::string(kBom) + "%YAML 1.1\n---\n");
+  const YAML::Node y = parse_seed_yaml(text);
+  EXPECT_EQ(y["sprite"]["verticalAngle"].as<double>(), 35.0);
+  EXPECT_EQ(y["sprite"]["size"][0].as<uint32_t>(), 256u);
+  EXPECT_EQ(y["sprite"]["size"][1].as<uint32_t>(), 192u);
+  EXPECT_EQ(y["sprite"]["offsetScale"].as<double>(), 12.5);
+  EXPECT_EQ(y["sprite"]["posExtents"]["min"][0].as<double>(), -3.0);
+  EXPECT_EQ(y["sprite"]["posExtents"]["max"][2].as<double>(), 6.25);
+  ASSERT_EQ(y["images"].size(), 4u);
+  EXPECT_EQ(y["images"][1]["zRotation"].as<double>(), 22.5);
+  EXPECT_EQ(y["images"][1]["layers"]["diffuse"].as<std::string>(), "ship.v2_diffuse_22.5.png");
+  EXPECT_EQ(y["images"][3]["layers"]["normal"].as<std::string>(), "ship.v2_normal_67.5.png");
+  EXPECT_EQ(y["images"][3]["layers"]["offset"].as<std::string>(), "ship.v2_offset_67.5.png");
+}
+
+TEST(SeedFormat, RejectsBadInput) {
+  using relume::prerender::seed_sprite_yaml;
+  const SeedSprite ok{"m", 30, 128, 96, 45.44, glm::dvec3(-1), glm::dvec3(1), {0}};
+  EXPECT_NO_THROW(seed_sprite_yaml(ok));
+  auto with = [&](auto edit) {
+    SeedSprite s = ok;
+    edit(s);
+    return s;
+  };
+  EXPECT_THROW(seed_sprite_yaml(with([](SeedSprite& s) { s.width = 0; })), std::invalid_argument);
+  EXPECT_THROW(seed_sprite_yaml(with([](SeedSprite& s) { s.z_rotations.clear(); })), std::invalid_argument);
+  EXPECT_THROW(seed_sprite_yaml(with([](SeedSprite& s) { s.z_rotations = {10, 10.0000001}; })), std::invalid_argument);
+  EXPECT_THROW(seed_sprite_yaml(with([](SeedSprite& s) { s.pos_min.y = 2; })), std::invalid_argument);
+  EXPECT_THROW(seed_sprite_yaml(with([](SeedSprite& s) { s.pos_max.z = std::nan(""); })), std::invalid_argument);
+  EXPECT_THROW(seed_sprite_yaml(with([](SeedSprite& s) { s.offset_scale = INFINITY; })), std::invalid_argument);
+  EXPECT_THROW(seed_sprite_yaml(with([](SeedSprite& s) { s.model_name = "a: b"; })), std::invalid_argument);
+}
+
+}  // namespace
