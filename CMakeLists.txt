@@ -32,6 +32,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(OpenImageIO REQUIRED IMPORTED_TARGET OpenImageIO>=2.4)
 find_package(CLI11 REQUIRED CONFIG)
 find_package(nlohmann_json 3.10 REQUIRED CONFIG)
+find_package(yaml-cpp 0.7 REQUIRED CONFIG)
 find_package(Threads REQUIRED)
 
 # Warnings apply to our own targets only (imported targets are unaffected). Vulkan structs are written

@@ -1,5 +1,6 @@
 # The one Vulkan backend: offline layer rendering (prerender/) and runtime lighting both use it.
 add_library(relume_engine
+  atlas/binary_tree_packer.cpp
   gpu/error.cpp
   gpu/device_selection.cpp
   gpu/context.cpp

@@ -54,4 +54,5 @@ add_test(NAME Cli.DemoWritesPng COMMAND ${CMAKE_COMMAND}
 set_tests_properties(Cli.DemoWritesPng PROPERTIES ENVIRONMENT "${RELUME_TEST_ENV}")
 
 add_subdirectory(shaderc)
+add_subdirectory(atlas)
 add_subdirectory(prerender)

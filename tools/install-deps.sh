@@ -7,7 +7,7 @@ packages="
   glslang-dev spirv-tools
   libvulkan-dev mesa-vulkan-drivers vulkan-validationlayers vulkan-tools
   libglfw3-dev libglm-dev libtinygltf-dev libopenimageio-dev
-  libcli11-dev nlohmann-json3-dev
+  libcli11-dev nlohmann-json3-dev libyaml-cpp-dev
   libgtest-dev libbenchmark-dev
   xvfb xauth
 "
