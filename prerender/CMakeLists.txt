@@ -2,7 +2,25 @@
 add_library(relume_prerender
   camera.cpp
   layers/layer_renderer.cpp
+  layers/resolve.cpp
+  layers/encoding.cpp
   output/texturepacker_json.cpp
   output/seed_format.cpp)
 target_include_directories(relume_prerender PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(relume_prerender PUBLIC relume_engine relume_shaders glm::glm PRIVATE nlohmann_json::nlohmann_json relume_warnings)
+
+# glTF loading (model/, interface in model/model.h): a library of its own so tools and tests can load
+# models without the layer renderer. tinygltf's implementation is compiled here (tinygltf_impl.cpp)
+# rather than taken from libtinygltf.so, so that these options hold: every file that includes
+# tiny_gltf.h must see the same ones.
+add_library(relume_model
+  model/tinygltf_impl.cpp
+  model/gltf_loader.cpp
+  model/gltf_validate.cpp
+  model/gltf_decode.cpp
+  model/pose.cpp)
+target_include_directories(relume_model PUBLIC ${PROJECT_SOURCE_DIR})
+target_compile_definitions(relume_model PRIVATE TINYGLTF_NO_STB_IMAGE TINYGLTF_NO_STB_IMAGE_WRITE
+                           TINYGLTF_NO_EXTERNAL_IMAGE TINYGLTF_USE_CPP14)
+target_link_libraries(relume_model PUBLIC relume_engine glm::glm PRIVATE nlohmann_json::nlohmann_json relume_warnings)
+target_link_libraries(relume_prerender PUBLIC relume_model)

@@ -55,4 +55,5 @@ set_tests_properties(Cli.DemoWritesPng PROPERTIES ENVIRONMENT "${RELUME_TEST_ENV
 
 add_subdirectory(shaderc)
 add_subdirectory(atlas)
+add_subdirectory(layers)
 add_subdirectory(prerender)

@@ -4,7 +4,12 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
+
+#include <unistd.h>
+
 #include "engine/gpu/device_selection.h"
+#include "engine/image/cpu_image.h"
 #include "engine/gpu/error.h"
 #include "engine/gpu/pipeline.h"
 #include "engine/gpu/resources.h"
@@ -174,6 +179,40 @@ TEST(SpriteCamera, OriginPixelAndClipMatrixAgree) {
   glm::vec4 near_point = clip * glm::vec4(0.5f, -0.5f, 0.5f, 1.0f);
   glm::vec4 far_point = clip * glm::vec4(-0.5f, 0.5f, -0.5f, 1.0f);
   EXPECT_LT(near_point.z, far_point.z);
+}
+
+}  // namespace
+}  // namespace relume::test
+
+namespace relume::test {
+namespace {
+
+// Straight alpha must survive a PNG write/read unchanged (OpenImageIO would otherwise divide by alpha),
+// and 16-bit images keep all their bits.
+TEST(ImageFiles, PngRoundTripKeepsStraightAlphaAnd16Bits) {
+  std::filesystem::path dir = std::filesystem::temp_directory_path() / ("relume-png-" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  CpuImage rgba = CpuImage::make(3, 2, 4, PixelType::u8);
+  for (size_t i = 0; i < rgba.pixels.size(); ++i) rgba.pixels[i] = std::byte(uint8_t(37 * i + 11));
+  rgba.pixel(1, 1)[3] = std::byte{0};  // colour under zero alpha is kept too
+  write_image_file(dir / "rgba.png", rgba);
+  CpuImage back = read_png_file(dir / "rgba.png");
+  EXPECT_EQ(back.channels, 4u);
+  EXPECT_EQ(back.pixels, rgba.pixels);
+
+  CpuImage deep = CpuImage::make(2, 2, 3, PixelType::u16);
+  for (size_t i = 0; i < deep.pixels.size(); ++i) deep.pixels[i] = std::byte(uint8_t(101 * i + 7));
+  write_image_file(dir / "deep.png", deep);
+  CpuImage deep_back = read_png_file(dir / "deep.png");
+  EXPECT_EQ(deep_back.type, PixelType::u16);
+  EXPECT_EQ(deep_back.pixels, deep.pixels);
+  // No temporary file is left behind.
+  size_t files = 0;
+  for ([[maybe_unused]] const auto& e : std::filesystem::directory_iterator(dir)) ++files;
+  EXPECT_EQ(files, 2u);
+  std::filesystem::remove_all(dir);
+
+  EXPECT_THROW(read_png_file(dir / "missing.png"), ImageFileError);
 }
 
 }  // namespace

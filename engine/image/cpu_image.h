@@ -4,6 +4,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
+#include <span>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -46,5 +47,11 @@ struct ReadLimits {
   uint32_t max_dimension = 16384;
 };
 CpuImage read_png_file(const std::filesystem::path& path, const ReadLimits& limits = {});
+
+// Decodes a PNG or JPEG held in memory (an image inside a glTF buffer or data URI) to RGBA8 (u8, 4
+// channels, straight alpha). The format is chosen by the magic bytes, only OpenImageIO's PNG or JPEG
+// reader is used, and the size is checked before any pixel is read. `label` names the image in errors.
+CpuImage decode_image_memory(std::span<const std::byte> bytes, const std::string& label,
+                             const ReadLimits& limits = {});
 
 }  // namespace relume

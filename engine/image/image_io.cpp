@@ -4,6 +4,7 @@
 #include <fstream>
 #include <system_error>
 
+#include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
 
 #include "engine/image/cpu_image.h"
@@ -57,6 +58,8 @@ void write_image_file(const std::filesystem::path& path, const CpuImage& image) 
   OIIO::ImageSpec spec(int(image.width), int(image.height), int(image.channels), oiio_type(image.type));
   // Deterministic output: no timestamps or software tags that change between runs.
   spec.attribute("oiio:ColorSpace", "");
+  // Our alpha is straight (unassociated): without this the PNG writer divides colour by alpha.
+  spec.attribute("oiio:UnassociatedAlpha", 1);
   if (!out->open(temp_name, spec)) throw ImageFileError(path, "cannot open for writing: " + out->geterror());
   bool ok = out->write_image(oiio_type(image.type), image.pixels.data());
   ok = out->close() && ok;
@@ -98,6 +101,54 @@ CpuImage read_png_file(const std::filesystem::path& path, const ReadLimits& limi
   CpuImage image = CpuImage::make(uint32_t(spec.width), uint32_t(spec.height), uint32_t(spec.nchannels), type);
   if (!in->read_image(0, 0, 0, spec.nchannels, oiio_type(type), image.pixels.data()))
     throw ImageFileError(path, "cannot decode pixels: " + in->geterror());
+  return image;
+}
+
+CpuImage decode_image_memory(std::span<const std::byte> bytes, const std::string& label, const ReadLimits& limits) {
+  // Readers are picked by us from the magic bytes, never by OpenImageIO's sniffing; no fallback to the
+  // other readers (several have open CVEs in 2.4, see NOTES.md).
+  static const bool no_fallback = OIIO::attribute("try_all_readers", 0);
+  (void)no_fallback;
+  static constexpr std::array<unsigned char, 8> kPng = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+  static constexpr std::array<unsigned char, 3> kJpeg = {0xff, 0xd8, 0xff};
+  auto starts_with = [&](const auto& magic) {
+    return bytes.size() >= magic.size() && std::memcmp(bytes.data(), magic.data(), magic.size()) == 0;
+  };
+  const char* format = starts_with(kPng) ? "png" : starts_with(kJpeg) ? "jpeg" : nullptr;
+  if (!format) throw ImageFileError(label, "not a PNG or JPEG image (bad signature)");
+
+  OIIO::Filesystem::IOMemReader proxy(bytes.data(), bytes.size());
+  void* proxy_pointer = &proxy;
+  OIIO::ImageSpec config;
+  config.attribute("oiio:UnassociatedAlpha", 1);  // keep straight alpha as stored
+  config.attribute("oiio:ioproxy", OIIO::TypeDesc::PTR, &proxy_pointer);  // read from memory, not a file
+  std::unique_ptr<OIIO::ImageInput> in = OIIO::ImageInput::create(format, false, &config);
+  OIIO::ImageSpec spec;
+  if (!in || !in->open(std::string("memory.") + format, spec, config))
+    throw ImageFileError(label, std::string("cannot decode ") + format + ": " + (in ? in->geterror() : OIIO::geterror()));
+  if (spec.width <= 0 || spec.height <= 0 || spec.depth > 1 || uint32_t(spec.width) > limits.max_dimension ||
+      uint32_t(spec.height) > limits.max_dimension)
+    throw ImageFileError(label, "image size " + std::to_string(spec.width) + "x" + std::to_string(spec.height) +
+                                    " is outside 1.." + std::to_string(limits.max_dimension));
+  if (spec.nchannels < 1 || spec.nchannels > 4)
+    throw ImageFileError(label, std::to_string(spec.nchannels) + " channels (1 to 4 are supported)");
+
+  uint32_t width = uint32_t(spec.width), height = uint32_t(spec.height), channels = uint32_t(spec.nchannels);
+  std::vector<unsigned char> stored(size_t(width) * height * channels);
+  if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::UINT8, stored.data()))
+    throw ImageFileError(label, "cannot decode pixels: " + in->geterror());
+
+  // Grey, grey + alpha, RGB and RGBA all become RGBA8.
+  CpuImage image = CpuImage::make(width, height, 4, PixelType::u8);
+  for (size_t i = 0, n = size_t(width) * height; i < n; ++i) {
+    const unsigned char* src = stored.data() + i * channels;
+    std::byte* dst = image.pixels.data() + i * 4;
+    unsigned char rgba[4] = {src[0], src[0], src[0], 255};
+    if (channels == 2) rgba[3] = src[1];
+    if (channels >= 3) rgba[1] = src[1], rgba[2] = src[2];
+    if (channels == 4) rgba[3] = src[3];
+    for (int c = 0; c < 4; ++c) dst[c] = std::byte(rgba[c]);
+  }
   return image;
 }
 
