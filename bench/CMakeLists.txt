@@ -2,3 +2,7 @@
 find_package(benchmark REQUIRED)
 add_executable(relume_bench_backend backend_bench.cpp)
 target_link_libraries(relume_bench_backend PRIVATE relume_engine benchmark::benchmark relume_warnings)
+
+add_executable(relume_bench_prerender prerender_bench.cpp)
+target_link_libraries(relume_bench_prerender PRIVATE relume_prerender benchmark::benchmark relume_warnings)
+target_compile_definitions(relume_bench_prerender PRIVATE RELUME_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")

@@ -4,6 +4,12 @@
 #include <filesystem>
 #include <string>
 
+#include "prerender/prerender.h"
+
+namespace CLI {
+class App;
+}
+
 namespace relume::cli {
 
 // Exit codes shared by every subcommand.
@@ -26,5 +32,23 @@ struct DemoOptions {
 };
 
 int run_demo(const GlobalOptions& global, const DemoOptions& options);
+
+// What the CLI parses for `relume prerender`, turned into PrerenderOptions by run_prerender().
+struct PrerenderCommand {
+  CLI::App* app = nullptr;
+  prerender::PrerenderOptions options;
+  std::string up_axis = "y";
+  uint32_t facings = 8;
+  std::string size = "128x96";
+  double pixels_per_unit = 0.0;
+  std::string animation;
+  std::filesystem::path texture;
+  std::string normal_encoding = "octahedral16";
+  std::string offset_encoding = "rgb16-box";
+  std::string compat;
+  bool quiet = false;
+};
+void add_prerender_command(CLI::App& app, PrerenderCommand& command);
+int run_prerender(const GlobalOptions& global, PrerenderCommand& command);
 
 }  // namespace relume::cli

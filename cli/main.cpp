@@ -30,6 +30,9 @@ int main(int argc, char** argv) {
   demo_cmd->add_option("--frames", demo.frames, "With --window: close after this many frames (0 = when closed)");
   demo_cmd->add_option("--screenshot", demo.screenshot, "With --window: save the last frame shown to this PNG");
 
+  PrerenderCommand prerender;
+  add_prerender_command(app, prerender);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -40,6 +43,16 @@ int main(int argc, char** argv) {
   try {
     if (app.got_subcommand("info")) return run_info(global);
     if (app.got_subcommand("demo")) return run_demo(global, demo);
+    if (app.got_subcommand("prerender")) return run_prerender(global, prerender);
+  } catch (const relume::prerender::UsageError& e) {
+    std::fprintf(stderr, "relume: %s\n", e.what());
+    return kUsage;
+  } catch (const relume::prerender::ModelError& e) {
+    std::fprintf(stderr, "relume: %s\n", e.what());
+    return kBadInput;
+  } catch (const std::filesystem::filesystem_error& e) {
+    std::fprintf(stderr, "relume: %s\n", e.what());
+    return kBadInput;
   } catch (const relume::gpu::VulkanError& e) {
     std::fprintf(stderr, "relume: GPU error: %s\n", e.what());
     return kGpuError;

@@ -5,8 +5,10 @@ add_library(relume_prerender
   layers/resolve.cpp
   layers/encoding.cpp
   output/texturepacker_json.cpp
-  output/seed_format.cpp)
+  output/seed_format.cpp
+  prerender.cpp)
 target_include_directories(relume_prerender PUBLIC ${PROJECT_SOURCE_DIR})
+target_compile_definitions(relume_prerender PRIVATE RELUME_VERSION="${PROJECT_VERSION}")
 target_link_libraries(relume_prerender PUBLIC relume_engine relume_shaders glm::glm PRIVATE nlohmann_json::nlohmann_json relume_warnings)
 
 # glTF loading (model/, interface in model/model.h): a library of its own so tools and tests can load

@@ -20,7 +20,7 @@ glm::dvec3 model_to_world(const SpriteCamera& camera, const glm::dvec3& model) {
 
 glm::dvec2 world_to_image(const SpriteCamera& camera, const glm::dvec3& world) {
   glm::dvec2 screen = view::project(camera.angle_deg, world);
-  return {camera.origin_x + 0.5 + screen.x, camera.origin_y + 0.5 - screen.y};
+  return {camera.origin_x + screen.x, camera.origin_y - screen.y};
 }
 
 glm::mat4 model_to_clip(const SpriteCamera& camera) {
@@ -28,7 +28,7 @@ glm::mat4 model_to_clip(const SpriteCamera& camera) {
   glm::dmat3 to_view = view::dimetric_rotation(camera.angle_deg) * facing_rotation(camera.facing_deg) *
                        camera.pixels_per_unit;
   double w = camera.width, h = camera.height;
-  double ox = camera.origin_x + 0.5, oy = camera.origin_y + 0.5;
+  double ox = camera.origin_x, oy = camera.origin_y;
   double range = camera.depth_near - camera.depth_far;
   glm::dmat4 clip(0.0);
   for (int col = 0; col < 3; ++col) {

@@ -16,9 +16,11 @@ struct SpriteCamera {
   double pixels_per_unit = 1.0;   // model units -> world pixels
   uint32_t width = 128;
   uint32_t height = 96;
-  // The pixel whose centre shows the model origin; the paper's sprites use (width/2, height/2).
-  int32_t origin_x = 64;
-  int32_t origin_y = 48;
+  // Where the model origin projects, in continuous image coordinates (x right, y down; pixel (c, r)
+  // covers [c, c+1) x [r, r+1)). The paper's sprites use the image centre (width/2, height/2): a
+  // pixel corner for even sizes, which the seed sprites' decoded offsets confirm to 0.05 px.
+  double origin_x = 64.0;
+  double origin_y = 48.0;
   // Range of "toward the camera" distances in world pixels mapped to depth 1 (far) .. 0 (near).
   double depth_far = -1024.0;
   double depth_near = 1024.0;

@@ -56,4 +56,40 @@ set_tests_properties(Cli.DemoWritesPng PROPERTIES ENVIRONMENT "${RELUME_TEST_ENV
 add_subdirectory(shaderc)
 add_subdirectory(atlas)
 add_subdirectory(layers)
+add_subdirectory(model)
 add_subdirectory(prerender)
+
+# `relume prerender` as a user runs it: exit codes 0 ok, 1 bad input, 2 usage.
+set(SHARED_DIR ${PROJECT_SOURCE_DIR}/../shared)
+function(relume_cli_test name)
+  cmake_parse_arguments(PARSE_ARGV 1 arg "" "RC;STDERR;STDOUT;FILE;REMOVE" "COMMAND")
+  set(defines -DEXPECT_RC=${arg_RC})
+  foreach(key STDERR STDOUT FILE REMOVE)
+    if(DEFINED arg_${key})
+      list(APPEND defines "-DEXPECT_${key}=${arg_${key}}")
+    endif()
+  endforeach()
+  if(DEFINED arg_REMOVE)
+    list(APPEND defines "-DREMOVE=${arg_REMOVE}")
+  endif()
+  string(REPLACE ";" "|" command "${arg_COMMAND}")  # ctest would split a list; the script splits "|"
+  add_test(NAME ${name} COMMAND ${CMAKE_COMMAND} "-DCOMMAND=${command}" ${defines}
+           -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_expect.cmake)
+  set_tests_properties(${name} PROPERTIES ENVIRONMENT "${RELUME_TEST_ENV}")
+endfunction()
+
+relume_cli_test(Cli.PrerenderHelpDocumentsEveryOption RC 0
+  COMMAND $<TARGET_FILE:relume> prerender --help
+  STDOUT "--up-axis.*--angle.*--facings.*--rotations.*--size.*--pixels-per-unit.*--fit.*--zoom.*--animation.*--fps.*--supersample.*--texture.*--layers.*--normal-encoding.*--offset-encoding.*--atlas.*--compat.*--quiet")
+relume_cli_test(Cli.PrerenderWritesASprite RC 0
+  COMMAND $<TARGET_FILE:relume> prerender ${SHARED_DIR}/models/Box/glTF-Binary/Box.glb --out ${CLI_OUT}/box --facings 4
+  STDOUT "cli-out/box" FILE ${CLI_OUT}/box/sprite.json REMOVE ${CLI_OUT}/box)
+relume_cli_test(Cli.PrerenderMalformedModelIsBadInput RC 1
+  COMMAND $<TARGET_FILE:relume> prerender ${SHARED_DIR}/models/malformed/tinygltf/invalid-buffer-view-index.gltf --out ${CLI_OUT}/bad
+  STDERR "invalid-buffer-view-index.gltf: accessors\\[0\\].bufferView: no such bufferView")
+relume_cli_test(Cli.PrerenderBadSizeIsAUsageError RC 2
+  COMMAND $<TARGET_FILE:relume> prerender ${SHARED_DIR}/models/Box/glTF-Binary/Box.glb --size 12 --out ${CLI_OUT}/bad
+  STDERR "--size")
+relume_cli_test(Cli.PrerenderUnknownAnimationIsAUsageError RC 2
+  COMMAND $<TARGET_FILE:relume> prerender ${SHARED_DIR}/models/Box/glTF-Binary/Box.glb --animation Walk --out ${CLI_OUT}/bad
+  STDERR "no animation 'Walk'")

@@ -14,7 +14,7 @@ sprite::SpriteMeta example() {
   meta.pixels_per_unit = 45.44;
   meta.width = 128;
   meta.height = 96;
-  meta.origin_pixel = {64, 48};
+  meta.origin = {64, 48};
   meta.box_min = {-10, -10, -0.5};
   meta.box_max = {10, 10, 30};
   meta.layers["diffuse"] = {"srgb8", 4, 8, 0.5, "1/255"};

@@ -156,8 +156,8 @@ TEST(Dimetric, MatchesTheDesignFormula) {
 
 TEST(SpriteCamera, OriginPixelAndClipMatrixAgree) {
   prerender::SpriteCamera camera{.angle_deg = 30, .facing_deg = 90, .pixels_per_unit = 45.44,
-                                 .width = 128, .height = 96, .origin_x = 64, .origin_y = 48};
-  // The origin lies at the centre of the origin pixel.
+                                 .width = 128, .height = 96, .origin_x = 64.5, .origin_y = 48.5};
+  // The origin projects where the camera says, here the centre of pixel (64, 48).
   glm::dvec2 origin = prerender::world_to_image(camera, {0, 0, 0});
   EXPECT_DOUBLE_EQ(origin.x, 64.5);
   EXPECT_DOUBLE_EQ(origin.y, 48.5);

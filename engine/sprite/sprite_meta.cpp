@@ -23,7 +23,7 @@ std::string to_json(const SpriteMeta& meta) {
   j["source"] = meta.source;
   j["view"] = {{"angle_deg", meta.view_angle_deg}, {"pixels_per_unit", meta.pixels_per_unit}, {"up_axis", meta.up_axis}};
   j["size"] = {meta.width, meta.height};
-  j["origin_pixel"] = meta.origin_pixel;
+  j["origin"] = meta.origin;
   j["box"] = {{"min", meta.box_min}, {"max", meta.box_max}, {"unit", "world px, relative to the origin"}};
   j["supersample"] = meta.supersample;
   j["normal_convention"] = meta.normal_convention;
@@ -104,7 +104,7 @@ SpriteMeta parse_sprite_json(const std::string& text, const std::filesystem::pat
   meta.width = size[0];
   meta.height = size[1];
   if (meta.width == 0 || meta.height == 0) throw SpriteFormatError(file, "size", "must be positive");
-  meta.origin_pixel = r.get<std::array<int32_t, 2>>(j, "origin_pixel", "");
+  meta.origin = r.get<std::array<double, 2>>(j, "origin", "");
   const Json& box = r.at(j, "box", "");
   meta.box_min = r.get<std::array<double, 3>>(box, "min", "box");
   meta.box_max = r.get<std::array<double, 3>>(box, "max", "box");

@@ -64,7 +64,7 @@ struct SpriteMeta {
   double pixels_per_unit = 1.0;
   std::string up_axis = "y";
   uint32_t width = 0, height = 0;                // every view's image size
-  std::array<int32_t, 2> origin_pixel{0, 0};     // the pixel whose centre shows the object origin
+  std::array<double, 2> origin{0.0, 0.0};  // where the object origin projects: continuous image x, y (y down)
   std::array<double, 3> box_min{}, box_max{};    // tight box of all views, world pixels relative to the origin
   uint32_t supersample = 1;
   std::string normal_convention = "world space, X/Y ground plane, Z up, unit length";

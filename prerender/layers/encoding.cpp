@@ -345,7 +345,7 @@ std::optional<glm::dvec3> decode_offset(OffsetEncoding encoding, const CpuImage&
   if (encoding == OffsetEncoding::depth16) {
     std::optional<double> t = decode_depth(image, space, x, y);
     if (!t) return std::nullopt;
-    glm::dvec3 screen(double(x) - space.origin_x, double(space.origin_y) - double(y), *t);
+    glm::dvec3 screen(double(x) + 0.5 - space.origin_x, space.origin_y - (double(y) + 0.5), *t);
     // R is orthonormal, so its inverse is its transpose.
     return glm::transpose(view::dimetric_rotation(space.view_angle_deg)) * screen;
   }

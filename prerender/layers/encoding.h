@@ -93,8 +93,8 @@ Box compute_tight_box(std::span<const ViewLayers> views);
 struct OffsetSpace {
   Box box;
   double view_angle_deg = 30.0;
-  int32_t origin_x = 0;  // the pixel whose centre shows the sprite origin (SpriteCamera::origin_x/_y)
-  int32_t origin_y = 0;
+  double origin_x = 0.0;  // where the sprite origin projects, continuous image coordinates (SpriteCamera)
+  double origin_y = 0.0;
 };
 
 // depth16's t-range: the extremes of t = (x - y) cos(a)/sqrt(2) + z sin(a) over the box's 8 corners
@@ -108,7 +108,7 @@ DepthRange depth_range(const Box& box, double view_angle_deg);
 // Positions outside the box are clamped to it (the tight box contains every covered position).
 CpuImage encode_offsets(const FloatImage& position, OffsetEncoding encoding, const OffsetSpace& space);
 // std::nullopt for a background texel. depth16 rebuilds x and y from the pixel centre:
-// (sx, sy, t) = (x - origin_x, origin_y - y, t), p = R^T (sx, sy, t) with R = view::dimetric_rotation.
+// (sx, sy, t) = (x + 0.5 - origin_x, origin_y - (y + 0.5), t), p = R^T (sx, sy, t) with R = view::dimetric_rotation.
 std::optional<glm::dvec3> decode_offset(OffsetEncoding encoding, const CpuImage& image, const OffsetSpace& space,
                                         uint32_t x, uint32_t y);
 

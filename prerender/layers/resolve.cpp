@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -87,16 +88,30 @@ ViewLayers resolve_supersampled(const ViewLayers& samples, uint32_t factor, doub
           if (!covered(position)) continue;
           normal_sum += glm::dvec3(samples.normal.at(sx, sy));
           double t = glm::dot(toward, glm::dvec3(position));
-          // Strictly greater: on a tie the earlier (lower index) sample stays chosen.
-          if (!any || t > best_t) {
-            best_t = t;
-            best_sx = sx;
-            best_sy = sy;
-          }
+          if (!any || t > best_t) best_t = t;
           any = true;
         }
       }
       if (!any) continue;  // uncovered: everything stays 0
+
+      // The chosen sample: of the front surface (within kFrontSurfaceDepth of the nearest sample), the
+      // one nearest the pixel centre. Taking the nearest sample outright would pick the pixel's
+      // lowest row on every surface tilted toward the camera: a systematic shift of up to half a
+      // pixel in every stored position. Ties go to the lowest index.
+      double best_distance = std::numeric_limits<double>::max();
+      double centre = 0.5 * double(factor);
+      for (uint32_t j = 0; j < factor; ++j)
+        for (uint32_t i = 0; i < factor; ++i) {
+          uint32_t sx = x * factor + i, sy = y * factor + j;
+          const glm::vec4& position = samples.position.at(sx, sy);
+          if (!covered(position) || glm::dot(toward, glm::dvec3(position)) < best_t - kFrontSurfaceDepth) continue;
+          double dx = i + 0.5 - centre, dy = j + 0.5 - centre, distance = dx * dx + dy * dy;
+          if (distance < best_distance) {
+            best_distance = distance;
+            best_sx = sx;
+            best_sy = sy;
+          }
+        }
 
       out.position.at(x, y) = glm::vec4(glm::vec3(samples.position.at(best_sx, best_sy)), 1.0f);
       out.material.at(x, y) = glm::vec4(glm::vec3(samples.material.at(best_sx, best_sy)), 1.0f);

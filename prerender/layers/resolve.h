@@ -15,14 +15,22 @@ namespace relume::prerender {
 // 8-bit quantisation; otherwise the runtime would drop a pixel that the offset layer says is there.
 inline constexpr float kMinCoveredAlpha = 1.0f / 255.0f;
 
+// World pixels along the view direction within which samples count as one front surface: a depth
+// edge separates surfaces by more, a plane sloped up to ~60 degrees against the view varies by less
+// across one pixel.
+inline constexpr double kFrontSurfaceDepth = 2.0;
+
 // `samples`: four images of the same size, width and height multiples of `factor` (throws
 // std::invalid_argument otherwise). Output pixel (x, y) gathers the samples (x*factor + i, y*factor + j),
 // i, j in [0, factor); sample index = j*factor + i (row by row, top left first). A sample is covered
 // when position.w > 0. For each output pixel:
 //  - covered iff at least one sample is covered; then position.w = normal.w = material.w = 1 and
 //    albedo alpha >= kMinCoveredAlpha. Uncovered pixels are 0 in every layer, exactly.
-//  - "chosen" sample: the covered sample nearest to the camera, largest
-//    t = (x - y) cos(a)/sqrt(2) + z sin(a) for the view angle a; ties go to the lowest index.
+//  - "chosen" sample: of the front surface, the sample nearest the pixel centre. The front surface is
+//    every covered sample within kFrontSurfaceDepth of the nearest one (largest
+//    t = (x - y) cos(a)/sqrt(2) + z sin(a) for the view angle a), so a surface behind a depth edge is
+//    never chosen, and a surface tilted toward the camera is not sampled at its lowest row (which
+//    would shift every stored point by up to half a pixel). Ties go to the lowest index.
 //  - position = the chosen sample's position, bit for bit (never a blend across a depth edge).
 //  - material = the chosen sample's material (gloss/metallic of one real surface; averaging across a
 //    metal/dielectric edge would invent a half-metal that exists nowhere in the model).

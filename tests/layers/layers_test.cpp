@@ -92,9 +92,10 @@ TEST(Resolve, DepthEdgeKeepsTheNearestRealSampleNeverTheMean) {
     set(s, 1, 1, {{1, 0, 0, 1}, {0, 0, 1}, glm::vec3(back * -99.0), {0.2f, 0.0f}});
     ViewLayers r = resolve_supersampled(s, 2, angle);
     ASSERT_EQ(r.position.width, 1u);
-    // Sample 2 (x 0, y 1) has the largest t: its position and material, bit for bit.
-    EXPECT_EQ(r.position.at(0, 0), glm::vec4(glm::vec3(s.position.at(0, 1)), 1.0f)) << "angle " << angle;
-    EXPECT_EQ(r.material.at(0, 0), s.material.at(0, 1)) << "angle " << angle;
+    // Samples 1 and 2 form the front surface (t within kFrontSurfaceDepth of the largest); in a 2x2
+    // pixel both are equally central, so the lower index wins: sample 1 (x 1, y 0), bit for bit.
+    EXPECT_EQ(r.position.at(0, 0), glm::vec4(glm::vec3(s.position.at(1, 0)), 1.0f)) << "angle " << angle;
+    EXPECT_EQ(r.material.at(0, 0), s.material.at(1, 0)) << "angle " << angle;
     EXPECT_FLOAT_EQ(r.albedo.at(0, 0).w, 1.0f);
   }
 }
@@ -110,8 +111,28 @@ TEST(Resolve, EqualDepthGoesToTheLowestSampleIndex) {
                     {float(i + 3 * j) / 10.0f, 0.0f}});
   s.position.at(1, 1) = glm::vec4(50.0f, -50.0f, 50.0f, 0.0f);
   ViewLayers r = resolve_supersampled(s, 3, angle);
-  EXPECT_EQ(r.position.at(0, 0), glm::vec4(0.0f, 0.0f, 0.0f, 1.0f));
-  EXPECT_EQ(r.material.at(0, 0).x, 0.0f);
+  // The four samples next to the centre are the most central covered ones; the lowest index wins.
+  EXPECT_EQ(r.position.at(0, 0), glm::vec4(1.0f, 1.0f, 0.0f, 1.0f));
+  EXPECT_FLOAT_EQ(r.material.at(0, 0).x, 0.1f);
+}
+
+// On a surface tilted toward the camera the nearest sample is always in the pixel's bottom row; the
+// resolve must take the front surface's central sample instead, or every position shifts.
+TEST(Resolve, TiltedSurfaceKeepsTheCentralSampleNotTheNearest) {
+  double angle = 30.0;
+  glm::dmat3 rotation = view::dimetric_rotation(angle);
+  glm::dmat3 back = glm::transpose(rotation);
+  ViewLayers s = make_layers(3, 3);
+  for (uint32_t j = 0; j < 3; ++j)
+    for (uint32_t i = 0; i < 3; ++i) {
+      // Ground plane z = 0 seen from above: lower rows (larger j) are nearer the camera.
+      glm::dvec3 screen(i - 1.0, 1.0 - j, 0.0);
+      glm::dvec3 p = back * screen;
+      p -= glm::dvec3(0, 0, 1) * (p.z / back[2][2]);  // slide along the view ray onto z = 0
+      set(s, i, j, {{1, 1, 1, 1}, {0, 0, 1}, glm::vec3(p), {0.5f, 0.0f}});
+    }
+  ViewLayers r = resolve_supersampled(s, 3, angle);
+  EXPECT_EQ(r.position.at(0, 0), glm::vec4(glm::vec3(s.position.at(1, 1)), 1.0f));
 }
 
 TEST(Resolve, NormalsAverageCoveredSamplesOnly) {
@@ -488,7 +509,7 @@ TEST(Offsets, TightBoxMakesTheGuardUnnecessaryBelow255Pixels) {
 
 TEST(Offsets, Depth16ReconstructsPositionsFromThePixelCentre) {
   constexpr uint32_t kW = 128, kH = 96;
-  constexpr int32_t kOx = 64, kOy = 48;
+  constexpr double kOx = 64.0, kOy = 48.0;  // continuous image coordinates of the origin
   for (double angle : {0.0, 30.0, 45.0, 90.0}) {
     Rng rng(uint64_t(angle) + 1);
     glm::dmat3 rt = glm::transpose(view::dimetric_rotation(angle));
@@ -497,7 +518,7 @@ TEST(Offsets, Depth16ReconstructsPositionsFromThePixelCentre) {
       for (uint32_t c = 0; c < kW; ++c)
         if (rng.uniform() < 0.6) {
           // The surface point seen at the pixel centre: (sx, sy) fixed by the pixel, t free.
-          glm::dvec3 screen(double(c) - kOx, double(kOy) - double(r), rng.uniform(-80.0, 80.0));
+          glm::dvec3 screen(c + 0.5 - kOx, kOy - (r + 0.5), rng.uniform(-80.0, 80.0));
           position.at(c, r) = glm::vec4(glm::vec3(rt * screen), 1.0f);
         }
     ViewLayers view{FloatImage::make(kW, kH), FloatImage::make(kW, kH), position, FloatImage::make(kW, kH)};
@@ -535,12 +556,12 @@ TEST(Offsets, Depth16AfterSupersamplingSeesTheChosenDepthThroughThePixelCentre) 
   ViewLayers s = make_layers(8 * k, 8 * k);
   for (uint32_t j = 0; j < 8 * k; ++j)
     for (uint32_t i = 0; i < 8 * k; ++i) {
-      // Sample centres in output pixels: ((i + 0.5)/k, (j + 0.5)/k); origin pixel (4, 4).
+      // Sample centres in output pixels: ((i + 0.5)/k, (j + 0.5)/k); origin at the centre of pixel (4, 4).
       glm::dvec3 screen((i + 0.5) / k - 4.5, 4.5 - (j + 0.5) / k, 3.0);  // a plane facing the camera
       set(s, i, j, {{1, 1, 1, 1}, {0, 0, 1}, glm::vec3(rt * screen), {}});
     }
   ViewLayers r = resolve_supersampled(s, k, angle);
-  OffsetSpace space{compute_tight_box(std::span<const ViewLayers>(&r, 1)), angle, 4, 4};
+  OffsetSpace space{compute_tight_box(std::span<const ViewLayers>(&r, 1)), angle, 4.5, 4.5};
   CpuImage image = encode_offsets(r.position, OffsetEncoding::depth16, space);
   double in_plane = (k - 1.0) / (2.0 * k);
   for (uint32_t y = 0; y < 8; ++y)
@@ -559,8 +580,8 @@ TEST(Offsets, Depth16AgreesWithTheSpriteCamera) {
     camera.angle_deg = angle;
     camera.width = 40;
     camera.height = 30;
-    camera.origin_x = 17;
-    camera.origin_y = 21;
+    camera.origin_x = 17.5;
+    camera.origin_y = 21.5;
     OffsetSpace space{{glm::dvec3(-50.0), glm::dvec3(50.0)}, angle, camera.origin_x, camera.origin_y};
     CpuImage depth = CpuImage::make(camera.width, camera.height, 1, PixelType::u16);
     Rng rng(17);
@@ -596,7 +617,7 @@ TEST(Offsets, DISABLED_ErrorTable128) {
           if (e == OffsetEncoding::depth16) {
             // depth16 stores the point seen at this pixel's centre: keep t, take (sx, sy) from the
             // pixel (the box only provides the t-range here).
-            p = back * glm::dvec3(double(x) - space.origin_x, double(space.origin_y) - double(y), (rotation * p).z);
+            p = back * glm::dvec3(double(x) + 0.5 - space.origin_x, space.origin_y - (double(y) + 0.5), (rotation * p).z);
           }
           position.at(x, y) = glm::vec4(glm::vec3(p), 1.0f);
         }

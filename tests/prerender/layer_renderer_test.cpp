@@ -70,7 +70,7 @@ TEST_F(LayerRendererTest, CubeLayersAgreeWithTheCamera) {
     for (double facing : {0.0, 30.0}) {
       SCOPED_TRACE("angle " + std::to_string(angle) + " facing " + std::to_string(facing));
       prerender::SpriteCamera camera{.angle_deg = angle, .facing_deg = facing, .pixels_per_unit = 40,
-                                     .width = 96, .height = 96, .origin_x = 48, .origin_y = 48};
+                                     .width = 96, .height = 96, .origin_x = 48.5, .origin_y = 48.5};
       prerender::LayerRenderer renderer(device(), cube, {.width = 96, .height = 96});
       prerender::ViewLayers layers = renderer.render(cube.pose({}, 0), camera);
       ASSERT_EQ(layers.position.width, 96u);

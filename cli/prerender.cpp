@@ -1,0 +1,120 @@
+#include <cstdio>
+#include <string>
+
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+
+#include "cli/commands.h"
+#include "engine/gpu/context.h"
+#include "prerender/prerender.h"
+
+namespace relume::cli {
+
+namespace {
+
+// A one-line bar on a terminal, redrawn in place; nothing when stderr is a file or pipe.
+struct ProgressBar {
+  bool enabled = false;
+  void operator()(size_t done, size_t total) const {
+    if (!enabled || total == 0) return;
+    constexpr int kWidth = 30;
+    int filled = int(kWidth * done / total);
+    std::fprintf(stderr, "\r[%.*s%*s] %zu/%zu views", filled, "##############################", kWidth - filled, "",
+                 done > total - 1 ? total - 1 : done, total - 1);
+    if (done == total) std::fprintf(stderr, "\n");
+    std::fflush(stderr);
+  }
+};
+
+}  // namespace
+
+void add_prerender_command(CLI::App& app, PrerenderCommand& command) {
+  CLI::App* sub = app.add_subcommand("prerender", "Pre-render a glTF model into a lighting-ready sprite");
+  command.app = sub;
+  prerender::PrerenderOptions& o = command.options;
+  o.rotations.clear();  // filled from --facings unless --rotations is given
+  sub->add_option("model", o.model, "glTF 2.0 model (.gltf or .glb)")->required()->check(CLI::ExistingFile);
+  sub->add_option("-o,--out", o.out, "Sprite folder to write (default: out/<model name>)");
+  sub->add_option("--up-axis", command.up_axis, "The model's up axis: y (glTF standard) or z")
+      ->check(CLI::IsMember({"y", "z"}))
+      ->capture_default_str();
+  sub->add_option("--angle", o.angle_deg, "Dimetric view angle in degrees: 0 side, 30 RTS, 90 top-down")
+      ->check(CLI::Range(0.0, 90.0))
+      ->capture_default_str();
+  CLI::Option* facings = sub->add_option("--facings", command.facings, "Number of evenly spaced facings")
+                             ->check(CLI::Range(1, 360))
+                             ->capture_default_str();
+  sub->add_option("--rotations", o.rotations, "Facings as explicit angles about Z in degrees, e.g. 0,90,180")
+      ->delimiter(',')
+      ->excludes(facings);
+  sub->add_option("--size", command.size, "Image size of every view, WxH")->capture_default_str();
+  CLI::Option* ppu = sub->add_option("--pixels-per-unit", command.pixels_per_unit,
+                                     "Scale in pixels per model unit; the origin sits at the image centre");
+  sub->add_flag("--fit", o.fit, "Choose one scale and origin so every facing and frame fits (the default)")
+      ->excludes(ppu);
+  sub->add_option("--zoom", o.zoom, "Multiply the scale (the paper's zoom)")->capture_default_str();
+  sub->add_option("--animation", command.animation, "Render this animation's frames (a name, or 'all')");
+  sub->add_option("--fps", o.fps, "Frames per second sampled from animations")->capture_default_str();
+  sub->add_option("--supersample", o.supersample, "Render N x N samples per pixel and resolve them")
+      ->check(CLI::Range(1, 16))
+      ->capture_default_str();
+  sub->add_option("--texture", command.texture, "Replace every base-colour texture with this PNG (the paper's override)")
+      ->check(CLI::ExistingFile);
+  sub->add_option("--layers", o.layers, "Layers to write: diffuse, normal, offset, gloss, depth")
+      ->delimiter(',')
+      ->capture_default_str();
+  sub->add_option("--normal-encoding", command.normal_encoding, "rgb8 (paper), rgb16, octahedral8, octahedral16")
+      ->check(CLI::IsMember({"rgb8", "rgb16", "octahedral8", "octahedral16"}))
+      ->capture_default_str();
+  sub->add_option("--offset-encoding", command.offset_encoding, "rgb8-box (paper), rgb16-box, depth16")
+      ->capture_default_str();
+  sub->add_flag("--atlas", o.atlas, "Pack every view into one sheet per layer (+ TexturePacker JSON for the colour sheet)");
+  sub->add_option("--atlas-max-size", o.atlas_max_size, "Largest sheet side in pixels")->capture_default_str();
+  sub->add_option("--compat", command.compat, "Also write the paper's own format: seed")
+      ->check(CLI::IsMember({"seed"}));
+  sub->add_flag("-q,--quiet", command.quiet, "No progress bar");
+}
+
+int run_prerender(const GlobalOptions& global, PrerenderCommand& command) {
+  prerender::PrerenderOptions& o = command.options;
+  o.up_axis = command.up_axis == "z" ? prerender::UpAxis::z : prerender::UpAxis::y;
+  if (o.rotations.empty()) o.rotations = prerender::evenly_spaced_facings(command.facings);
+  unsigned w = 0, h = 0;
+  char tail = 0;
+  if (std::sscanf(command.size.c_str(), "%ux%u%c", &w, &h, &tail) != 2) {
+    std::fprintf(stderr, "relume prerender: --size: expected WxH, e.g. 128x96, got '%s'\n", command.size.c_str());
+    return kUsage;
+  }
+  o.width = w;
+  o.height = h;
+  if (command.pixels_per_unit) o.pixels_per_unit = command.pixels_per_unit;
+  o.fit = !o.pixels_per_unit;
+  if (!command.animation.empty()) o.animation = command.animation;
+  if (!command.texture.empty()) o.texture_override = command.texture;
+  o.normal_encoding = *prerender::parse_normal_encoding(command.normal_encoding);
+  std::optional<prerender::OffsetEncoding> offset = prerender::parse_offset_encoding(command.offset_encoding);
+  if (!offset) {
+    std::fprintf(stderr, "relume prerender: --offset-encoding: unknown '%s'\n", command.offset_encoding.c_str());
+    return kUsage;
+  }
+  o.offset_encoding = *offset;
+  if (command.compat == "seed") o.compat = prerender::Compat::seed;
+  if (o.out.empty()) o.out = std::filesystem::path("out") / o.model.stem();
+
+  gpu::Instance instance({.validation = global.validation});
+  gpu::Device device(instance, {.request = global.device});
+  ProgressBar bar{!command.quiet && ::isatty(STDERR_FILENO)};
+  prerender::PrerenderReport report = prerender::prerender_sprite(device, o, bar);
+  if (!command.quiet)
+    for (const std::string& warning : report.warnings)
+      std::fprintf(stderr, "relume prerender: warning: %s\n", warning.c_str());
+  std::printf("%s\n", o.out.string().c_str());
+  if (!command.quiet)
+    std::fprintf(stderr, "%zu views, %zu images, %.4g px per unit, origin (%.1f, %.1f)\n", report.views,
+                 report.images_written, report.pixels_per_unit, report.origin_x, report.origin_y);
+  const gpu::ValidationCounts& counts = instance.validation_counts();
+  return counts.total() ? kGpuError : kOk;
+}
+
+}  // namespace relume::cli

@@ -1,0 +1,448 @@
+#include "prerender/prerender.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <limits>
+#include <map>
+#include <set>
+#include <system_error>
+
+#include <unistd.h>
+
+#include "engine/atlas/binary_tree_packer.h"
+#include "engine/sprite/sprite_meta.h"
+#include "engine/view/dimetric.h"
+#include "prerender/camera.h"
+#include "prerender/layers/layer_renderer.h"
+#include "prerender/layers/resolve.h"
+#include "prerender/output/seed_format.h"
+#include "prerender/output/texturepacker_json.h"
+
+namespace relume::prerender {
+
+std::vector<double> evenly_spaced_facings(uint32_t count) {
+  std::vector<double> facings;
+  for (uint32_t i = 0; i < count; ++i) facings.push_back(360.0 * i / count);
+  return facings;
+}
+
+namespace {
+
+const std::set<std::string> kKnownLayers = {"diffuse", "normal", "offset", "depth", "gloss"};
+
+struct ViewPlan {
+  double facing_deg = 0.0;
+  std::optional<size_t> animation;
+  uint32_t frame = 0;
+  double time_s = 0.0;
+  size_t pose = 0;  // index into Plan::poses
+};
+
+struct Plan {
+  std::vector<PosedModel> poses;
+  std::vector<ViewPlan> views;
+  std::vector<sprite::Animation> animations;
+};
+
+void check_options(const PrerenderOptions& o) {
+  if (o.width == 0 || o.height == 0 || o.width > 8192 || o.height > 8192)
+    throw UsageError("--size: width and height must be 1..8192");
+  if (o.pixels_per_unit.has_value() == o.fit)
+    throw UsageError("give exactly one of --pixels-per-unit S and --fit");
+  if (o.pixels_per_unit && !(*o.pixels_per_unit > 0.0 && std::isfinite(*o.pixels_per_unit)))
+    throw UsageError("--pixels-per-unit must be a positive number");
+  if (!(o.angle_deg >= 0.0 && o.angle_deg <= 90.0)) throw UsageError("--angle must lie in 0..90");
+  if (!(o.zoom > 0.0 && std::isfinite(o.zoom))) throw UsageError("--zoom must be a positive number");
+  if (o.rotations.empty()) throw UsageError("at least one facing is needed");
+  if (o.supersample < 1 || o.supersample > 16) throw UsageError("--supersample must be 1..16");
+  if (!(o.fps > 0.0 && o.fps <= 240.0)) throw UsageError("--fps must be in (0, 240]");
+  if (o.layers.empty()) throw UsageError("--layers: at least one layer is needed");
+  for (const std::string& layer : o.layers)
+    if (!kKnownLayers.count(layer))
+      throw UsageError("--layers: unknown layer '" + layer + "' (known: diffuse, normal, offset, depth, gloss)");
+  std::set<double> distinct(o.rotations.begin(), o.rotations.end());
+  if (distinct.size() != o.rotations.size()) throw UsageError("--rotations: a facing is listed twice");
+  if (o.compat == Compat::seed) {
+    if (o.animation) throw UsageError("--compat seed: the paper's format has no animations");
+    if (o.atlas) throw UsageError("--compat seed: the paper's format has no atlas (one file per image)");
+  }
+}
+
+Plan plan_views(const Model& model, const PrerenderOptions& options) {
+  Plan plan;
+  std::vector<size_t> animations;
+  if (options.animation) {
+    const std::vector<AnimationInfo>& available = model.animations();
+    if (*options.animation == "all") {
+      if (available.empty()) throw UsageError("--animation all: the model has no animations");
+      for (size_t i = 0; i < available.size(); ++i) animations.push_back(i);
+    } else {
+      auto it = std::find_if(available.begin(), available.end(),
+                             [&](const AnimationInfo& a) { return a.name == *options.animation; });
+      if (it == available.end()) {
+        std::string names;
+        for (const AnimationInfo& a : available) names += (names.empty() ? "" : ", ") + a.name;
+        throw UsageError("--animation: the model has no animation '" + *options.animation + "' (it has: " +
+                         (names.empty() ? "none" : names) + ")");
+      }
+      animations.push_back(size_t(it - available.begin()));
+    }
+  }
+
+  if (animations.empty()) {
+    plan.poses.push_back(model.pose(std::nullopt, 0.0));
+    for (double facing : options.rotations) plan.views.push_back({facing, std::nullopt, 0, 0.0, 0});
+    return plan;
+  }
+  for (size_t a : animations) {
+    const AnimationInfo& info = model.animations()[a];
+    // A looping clip's last instant equals its first, so frames cover [0, duration).
+    uint32_t frames = std::max(1u, uint32_t(std::ceil(info.duration_s * options.fps - 1e-9)));
+    plan.animations.push_back({info.name, options.fps, frames, info.duration_s});
+    for (uint32_t f = 0; f < frames; ++f) {
+      double t = f / options.fps;
+      plan.poses.push_back(model.pose(a, t));
+      for (double facing : options.rotations) plan.views.push_back({facing, a, f, t, plan.poses.size() - 1});
+    }
+  }
+  return plan;
+}
+
+struct Framing {
+  double pixels_per_unit = 1.0;
+  double origin_x = 0.0;  // continuous image coordinates of the object origin
+  double origin_y = 0.0;
+};
+
+// One scale and one origin for every facing and frame, so the sprite never jitters or changes size.
+Framing choose_framing(const Plan& plan, const PrerenderOptions& options) {
+  Framing framing;
+  if (options.pixels_per_unit) {
+    framing.pixels_per_unit = *options.pixels_per_unit * options.zoom;
+    framing.origin_x = options.width / 2.0;  // the image centre, as in the paper's sprites
+    framing.origin_y = options.height / 2.0;
+    return framing;
+  }
+  double x0 = std::numeric_limits<double>::max(), x1 = -x0, y0 = x0, y1 = -x0;
+  SpriteCamera unit{.angle_deg = options.angle_deg, .pixels_per_unit = 1.0};
+  for (const ViewPlan& view : plan.views) {
+    unit.facing_deg = view.facing_deg;
+    for (const DrawBatch& batch : plan.poses[view.pose].batches)
+      for (const MeshVertex& v : batch.vertices) {
+        glm::dvec2 s = view::project(options.angle_deg, model_to_world(unit, glm::dvec3(v.position)));
+        x0 = std::min(x0, s.x);
+        x1 = std::max(x1, s.x);
+        y0 = std::min(y0, s.y);
+        y1 = std::max(y1, s.y);
+      }
+  }
+  if (x0 > x1) throw UsageError("--fit: the model has no triangles to fit");
+  // One pixel of margin on each side, one more for rounding the origin to a whole pixel.
+  double room_x = std::max(1.0, double(options.width) - 3.0), room_y = std::max(1.0, double(options.height) - 3.0);
+  double scale = std::min(room_x / std::max(x1 - x0, 1e-9), room_y / std::max(y1 - y0, 1e-9));
+  framing.pixels_per_unit = scale * options.zoom;
+  // Rounded to whole pixels so that a sprite drawn at an integer position keeps its texels on the grid.
+  framing.origin_x = std::round(options.width / 2.0 - (x0 + x1) / 2.0 * framing.pixels_per_unit);
+  framing.origin_y = std::round(options.height / 2.0 + (y0 + y1) / 2.0 * framing.pixels_per_unit);
+  return framing;
+}
+
+// Replaces every base-colour texture with one image (the paper's texture override).
+class TextureOverride : public Model {
+ public:
+  TextureOverride(const Model& inner, CpuImage image) : inner_(inner), materials_(inner.materials()) {
+    Texture texture;
+    texture.image = std::move(image);
+    textures_ = inner.textures();
+    textures_.push_back(std::move(texture));
+    for (Material& m : materials_) m.base_color = {int32_t(textures_.size() - 1), 0};
+  }
+  const std::vector<Material>& materials() const override { return materials_; }
+  const std::vector<Texture>& textures() const override { return textures_; }
+  const std::vector<AnimationInfo>& animations() const override { return inner_.animations(); }
+  const std::vector<std::string>& warnings() const override { return inner_.warnings(); }
+  PosedModel pose(std::optional<size_t> animation, double time_s) const override {
+    return inner_.pose(animation, time_s);
+  }
+
+ private:
+  const Model& inner_;
+  std::vector<Material> materials_;
+  std::vector<Texture> textures_;
+};
+
+CpuImage to_rgba8(CpuImage image, const std::filesystem::path& file) {
+  if (image.type != PixelType::u8) throw ImageFileError(file, "--texture must be an 8-bit image");
+  if (image.channels == 4) return image;
+  CpuImage out = CpuImage::make(image.width, image.height, 4, PixelType::u8);
+  for (uint32_t y = 0; y < image.height; ++y)
+    for (uint32_t x = 0; x < image.width; ++x) {
+      const std::byte* in = image.pixel(x, y);
+      std::byte* o = out.pixel(x, y);
+      for (uint32_t c = 0; c < 3; ++c) o[c] = in[image.channels >= 3 ? c : 0];
+      o[3] = image.channels == 2 || image.channels == 4 ? in[image.channels - 1] : std::byte{255};
+    }
+  return out;
+}
+
+std::string format_number(double value) {
+  char text[32];
+  if (value == std::floor(value)) std::snprintf(text, sizeof text, "%03.0f", value);
+  else std::snprintf(text, sizeof text, "%07.3f", value);
+  return text;
+}
+
+std::string safe_name(const std::string& name) {
+  std::string out;
+  for (char c : name) out += (std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_') ? c : '_';
+  return out.empty() ? "_" : out;
+}
+
+std::string view_name(const ViewPlan& view, const Model& model) {
+  std::string name = "f" + format_number(view.facing_deg);
+  if (view.animation) {
+    char frame[16];
+    std::snprintf(frame, sizeof frame, "%03u", view.frame);
+    name += "_" + safe_name(model.animations()[*view.animation].name) + "_" + frame;
+  }
+  return name;
+}
+
+// Folder written next to the destination and renamed into place when complete.
+class StagingFolder {
+ public:
+  explicit StagingFolder(const std::filesystem::path& out) : out_(out) {
+    std::filesystem::path parent = out.parent_path().empty() ? "." : out.parent_path();
+    std::filesystem::create_directories(parent);
+    staging_ = parent / ("." + out.filename().string() + ".partial-" + std::to_string(::getpid()));
+    std::filesystem::remove_all(staging_);
+    std::filesystem::create_directory(staging_);
+  }
+  ~StagingFolder() {
+    std::error_code ignored;
+    if (!committed_) std::filesystem::remove_all(staging_, ignored);
+  }
+  const std::filesystem::path& path() const { return staging_; }
+  void write_text(const std::string& name, const std::string& text) {
+    std::ofstream file(staging_ / name, std::ios::binary);
+    file << text;
+    if (!file.flush()) throw ImageFileError(out_ / name, "cannot write");
+  }
+  // Swaps the finished folder in: the old sprite (if any) disappears only once the new one is whole.
+  void commit() {
+    std::filesystem::path old;
+    if (std::filesystem::exists(out_)) {
+      if (!std::filesystem::is_directory(out_)) throw ImageFileError(out_, "exists and is not a folder");
+      old = out_;
+      old += ".old-" + std::to_string(::getpid());
+      std::filesystem::rename(out_, old);
+    }
+    std::filesystem::rename(staging_, out_);
+    committed_ = true;
+    if (!old.empty()) std::filesystem::remove_all(old);
+  }
+
+ private:
+  std::filesystem::path out_;
+  std::filesystem::path staging_;
+  bool committed_ = false;
+};
+
+sprite::LayerInfo layer_info(const std::string& layer, const PrerenderOptions& options, const OffsetSpace& space) {
+  if (layer == "diffuse") return {"srgb8", 4, 8, 0.5, "1/255"};
+  if (layer == "gloss") return {"gloss-metallic8", 3, 8, 0.5, "1/255"};
+  if (layer == "normal") {
+    bool eight = options.normal_encoding == NormalEncoding::rgb8 || options.normal_encoding == NormalEncoding::octahedral8;
+    return {std::string(to_string(options.normal_encoding)), 3, eight ? 8u : 16u,
+            normal_max_angle_error_deg(options.normal_encoding), "deg"};
+  }
+  if (layer == "offset") {
+    OffsetErrorBound bound = offset_max_error(options.offset_encoding, space);
+    bool depth = options.offset_encoding == OffsetEncoding::depth16;
+    bool eight = options.offset_encoding == OffsetEncoding::rgb8_box;
+    return {std::string(to_string(options.offset_encoding)), depth ? 1u : 3u, eight ? 8u : 16u, bound.distance_px, "px"};
+  }
+  OffsetErrorBound bound = offset_max_error(OffsetEncoding::depth16, space);
+  return {"depth16", 1, 16, bound.distance_px, "px"};
+}
+
+CpuImage encode_layer(const std::string& layer, const ViewLayers& view, const PrerenderOptions& options,
+                      const OffsetSpace& space) {
+  if (layer == "diffuse") return encode_diffuse(view.albedo);
+  if (layer == "normal") return encode_normals(view.normal, options.normal_encoding);
+  if (layer == "offset") return encode_offsets(view.position, options.offset_encoding, space);
+  if (layer == "gloss") return encode_gloss(view.material);
+  return encode_depth(view.position, space);
+}
+
+void blit(CpuImage& sheet, const CpuImage& image, const atlas::Rect& rect) {
+  for (uint32_t y = 0; y < image.height; ++y)
+    std::copy_n(image.pixel(0, y), image.row_bytes(), sheet.pixel(rect.x, rect.y + y));
+}
+
+struct AtlasLayout {
+  uint32_t size = 0;
+  std::vector<atlas::PagePlacement> placements;
+  uint32_t pages = 0;
+};
+
+AtlasLayout layout_atlas(size_t views, const PrerenderOptions& options) {
+  constexpr uint32_t kPadding = 2;  // filtering a sprite never reads its neighbour
+  std::vector<atlas::Size> sizes(views, atlas::Size{options.width, options.height});
+  uint32_t max_size = options.atlas_max_size;
+  if (options.width + 2 * kPadding > max_size || options.height + 2 * kPadding > max_size)
+    throw UsageError("--atlas: a " + std::to_string(options.width) + "x" + std::to_string(options.height) +
+                     " image does not fit a " + std::to_string(max_size) + " sheet");
+  AtlasLayout layout;
+  for (uint32_t size = 64;; size *= 2) {
+    if (size < options.width + 2 * kPadding || size < options.height + 2 * kPadding) continue;
+    uint32_t page_size = std::min(size, max_size);
+    layout.placements = atlas::pack_all(sizes, {.width = page_size, .height = page_size, .padding = kPadding});
+    layout.pages = atlas::page_count(layout.placements);
+    layout.size = page_size;
+    if (layout.pages == 1 || page_size == max_size) return layout;
+  }
+}
+
+std::string sheet_name(const std::string& base, uint32_t page, const char* extension) {
+  return base + (page == 0 ? "" : "_" + std::to_string(page)) + extension;
+}
+
+}  // namespace
+
+PrerenderReport prerender_sprite(const gpu::Device& device, const PrerenderOptions& input, const Progress& progress) {
+  PrerenderOptions options = input;
+  if (options.compat == Compat::seed) {
+    // The paper's runtime reads exactly these: 8-bit rgb normals and box offsets, three layers.
+    options.normal_encoding = kCompatNormalEncoding;
+    options.offset_encoding = kCompatOffsetEncoding;
+    options.layers = {"diffuse", "normal", "offset"};
+  }
+  check_options(options);
+
+  std::unique_ptr<Model> loaded = load_gltf(options.model, {.up_axis = options.up_axis});
+  std::unique_ptr<Model> overridden;
+  const Model* model = loaded.get();
+  if (options.texture_override) {
+    overridden = std::make_unique<TextureOverride>(*loaded, to_rgba8(read_png_file(*options.texture_override),
+                                                                      *options.texture_override));
+    model = overridden.get();
+  }
+
+  Plan plan = plan_views(*model, options);
+  Framing framing = choose_framing(plan, options);
+
+  // Render and resolve every view; the box needs all of them before anything is encoded.
+  LayerRenderer renderer(device, *model, {.width = options.width, .height = options.height,
+                                          .supersample = options.supersample});
+  std::vector<ViewLayers> resolved;
+  size_t total_steps = plan.views.size() + 1;
+  for (const ViewPlan& view : plan.views) {
+    SpriteCamera camera{.angle_deg = options.angle_deg, .facing_deg = view.facing_deg,
+                        .pixels_per_unit = framing.pixels_per_unit, .width = options.width,
+                        .height = options.height, .origin_x = framing.origin_x, .origin_y = framing.origin_y};
+    ViewLayers samples = renderer.render(plan.poses[view.pose], camera);
+    resolved.push_back(resolve_supersampled(samples, options.supersample, options.angle_deg));
+    if (progress) progress(resolved.size(), total_steps);
+  }
+
+  OffsetSpace space{compute_tight_box(resolved), options.angle_deg, framing.origin_x, framing.origin_y};
+
+  sprite::SpriteMeta meta;
+  meta.generator = std::string("relume ") + RELUME_VERSION;
+  meta.source = options.model.filename().string();
+  meta.view_angle_deg = options.angle_deg;
+  meta.pixels_per_unit = framing.pixels_per_unit;
+  meta.up_axis = options.up_axis == UpAxis::z ? "z" : "y";
+  meta.width = options.width;
+  meta.height = options.height;
+  meta.origin = {framing.origin_x, framing.origin_y};
+  meta.box_min = {space.box.min.x, space.box.min.y, space.box.min.z};
+  meta.box_max = {space.box.max.x, space.box.max.y, space.box.max.z};
+  meta.supersample = options.supersample;
+  meta.animations = plan.animations;
+  for (const std::string& layer : options.layers) meta.layers[layer] = layer_info(layer, options, space);
+
+  StagingFolder staging(options.out);
+  PrerenderReport report;
+  report.views = plan.views.size();
+  report.pixels_per_unit = framing.pixels_per_unit;
+  report.origin_x = framing.origin_x;
+  report.origin_y = framing.origin_y;
+  report.warnings = model->warnings();
+
+  std::string seed_name = safe_name(options.model.stem().string());
+  AtlasLayout layout;
+  if (options.atlas) layout = layout_atlas(plan.views.size(), options);
+  std::map<std::string, std::vector<CpuImage>> sheets;  // layer -> pages
+
+  for (size_t i = 0; i < plan.views.size(); ++i) {
+    const ViewPlan& plan_view = plan.views[i];
+    sprite::View view;
+    view.facing_deg = plan_view.facing_deg;
+    if (plan_view.animation) view.animation = model->animations()[*plan_view.animation].name;
+    view.frame = plan_view.frame;
+    view.time_s = plan_view.time_s;
+    for (const std::string& layer : options.layers) {
+      CpuImage image = encode_layer(layer, resolved[i], options, space);
+      if (options.atlas) {
+        const atlas::PagePlacement& place = layout.placements[i];
+        std::vector<CpuImage>& pages = sheets[layer];
+        while (pages.size() <= place.page)
+          pages.push_back(CpuImage::make(layout.size, layout.size, image.channels, image.type));
+        blit(pages[place.page], image, place.rect);
+        view.layers[layer] = {sheet_name(layer, place.page, ".png"),
+                              {place.rect.x, place.rect.y, place.rect.w, place.rect.h}};
+        continue;
+      }
+      std::string file = options.compat == Compat::seed
+                             ? seed_layer_file_name(seed_name, layer == "diffuse" ? SeedLayer::diffuse
+                                                               : layer == "normal" ? SeedLayer::normal
+                                                                                   : SeedLayer::offset,
+                                                    plan_view.facing_deg)
+                             : layer + "_" + view_name(plan_view, *model) + ".png";
+      write_image_file(staging.path() / file, image);
+      ++report.images_written;
+      view.layers[layer] = {file, {0, 0, options.width, options.height}};
+    }
+    meta.views.push_back(std::move(view));
+  }
+
+  if (options.atlas) {
+    for (const auto& [layer, pages] : sheets)
+      for (uint32_t p = 0; p < pages.size(); ++p) {
+        write_image_file(staging.path() / sheet_name(layer, p, ".png"), pages[p]);
+        ++report.images_written;
+      }
+    if (sheets.count("diffuse")) {
+      // Engines that import TexturePacker's format read the colour sheet; other layers share its layout.
+      for (uint32_t p = 0; p < layout.pages; ++p) {
+        std::vector<AtlasFrame> frames;
+        for (size_t i = 0; i < plan.views.size(); ++i) {
+          if (layout.placements[i].page != p) continue;
+          frames.push_back({view_name(plan.views[i], *model), layout.placements[i].rect, options.width, options.height,
+                            0, 0, framing.origin_x / options.width, framing.origin_y / options.height});
+        }
+        staging.write_text(sheet_name("diffuse", p, ".json"),
+                           texturepacker_json(frames, {.image = sheet_name("diffuse", p, ".png"),
+                                                       .width = layout.size, .height = layout.size,
+                                                       .version = RELUME_VERSION}));
+      }
+      meta.texturepacker = "diffuse.json";
+    }
+  }
+
+  if (options.compat == Compat::seed) {
+    SeedSprite seed{seed_name, options.angle_deg, options.width, options.height, framing.pixels_per_unit,
+                    space.box.min / framing.pixels_per_unit, space.box.max / framing.pixels_per_unit, options.rotations};
+    staging.write_text("sprite.yaml", seed_sprite_yaml(seed));
+  }
+  staging.write_text("sprite.json", sprite::to_json(meta));
+  staging.commit();
+  if (progress) progress(total_steps, total_steps);
+  return report;
+}
+
+}  // namespace relume::prerender

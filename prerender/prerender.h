@@ -1,0 +1,70 @@
+// `relume prerender`: a glTF model in, a sprite folder out (sprite.json + layer images), written
+// atomically and deterministically. The steps: load -> plan views and one scale for all of them ->
+// render each view on the GPU -> resolve supersampling -> tight box over all views -> encode ->
+// write (separate images or one atlas sheet per layer) -> rename the finished folder into place.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "prerender/layers/encoding.h"
+#include "prerender/model/model.h"
+
+namespace relume::gpu {
+class Device;
+}
+
+namespace relume::prerender {
+
+// A bad combination of options (exit code 2), as opposed to a bad model (ModelError, exit code 1).
+struct UsageError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+enum class Compat : uint8_t { none, seed };
+
+struct PrerenderOptions {
+  std::filesystem::path model;
+  std::filesystem::path out;
+  UpAxis up_axis = UpAxis::y;
+  double angle_deg = 30.0;
+  std::vector<double> rotations = {0.0};  // facings in degrees about Z
+  uint32_t width = 128;
+  uint32_t height = 96;
+  std::optional<double> pixels_per_unit;  // exactly one of pixels_per_unit and fit
+  bool fit = false;
+  double zoom = 1.0;                      // multiplies the scale (the paper's --zoom)
+  std::optional<std::string> animation;   // a name, or "all"
+  double fps = 12.0;
+  uint32_t supersample = 1;
+  std::optional<std::filesystem::path> texture_override;  // replaces every base-colour texture
+  std::vector<std::string> layers = {"diffuse", "normal", "offset", "gloss"};  // and "depth"
+  NormalEncoding normal_encoding = NormalEncoding::octahedral16;
+  OffsetEncoding offset_encoding = OffsetEncoding::rgb16_box;
+  bool atlas = false;
+  uint32_t atlas_max_size = 4096;  // sheets are the smallest power of two up to this
+  Compat compat = Compat::none;
+};
+
+struct PrerenderReport {
+  size_t views = 0;
+  size_t images_written = 0;
+  double pixels_per_unit = 0.0;
+  double origin_x = 0.0, origin_y = 0.0;
+  std::vector<std::string> warnings;
+};
+
+using Progress = std::function<void(size_t done, size_t total)>;
+
+// Turns "--facings N" into N evenly spaced rotations starting at 0.
+std::vector<double> evenly_spaced_facings(uint32_t count);
+
+PrerenderReport prerender_sprite(const gpu::Device& device, const PrerenderOptions& options,
+                                 const Progress& progress = {});
+
+}  // namespace relume::prerender

@@ -1,0 +1,355 @@
+// `relume prerender` end to end, through the library: every shared model, 8 facings, angles 30 and
+// 90, with and without supersampling; the seed's tile models against the paper's own sprites.
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include <unistd.h>
+
+#include <gtest/gtest.h>
+
+#include "engine/view/dimetric.h"
+#include "gpu_fixture.h"
+#include "prerender/camera.h"
+#include "prerender/prerender.h"
+#include "sprite_reader.h"
+
+namespace relume::test {
+namespace {
+
+namespace fs = std::filesystem;
+
+const fs::path kModels = RELUME_SHARED_DIR "/models";
+const fs::path kSeed = RELUME_SHARED_DIR "/seed-assets";
+
+std::vector<std::string> shared_models() {
+  std::vector<std::string> models;
+  for (const fs::directory_entry& e : fs::recursive_directory_iterator(kModels)) {
+    std::string ext = e.path().extension().string();
+    if ((ext == ".gltf" || ext == ".glb") && e.path().string().find("/malformed/") == std::string::npos)
+      models.push_back(fs::relative(e.path(), kModels).string());
+  }
+  std::sort(models.begin(), models.end());
+  return models;
+}
+
+fs::path scratch(const std::string& name) {
+  fs::path dir = fs::temp_directory_path() / ("relume-test-" + std::to_string(::getpid())) / name;
+  fs::remove_all(dir);
+  fs::create_directories(dir.parent_path());
+  return dir;
+}
+
+double angle_between_deg(const glm::dvec3& a, const glm::dvec3& b) {
+  return std::acos(std::clamp(glm::dot(glm::normalize(a), glm::normalize(b)), -1.0, 1.0)) * 180.0 / M_PI;
+}
+
+struct Config {
+  double angle;
+  uint32_t supersample;
+};
+
+class EveryModel : public GpuTest, public ::testing::WithParamInterface<std::string> {};
+
+// The invariants every written sprite keeps, whatever the model. Returns the covered pixel count.
+size_t check_sprite(const sprite::SpriteMeta& meta, const DecodedSprite& sprite) {
+  double normal_bound = meta.layers.at("normal").max_error;
+  double offset_bound = meta.layers.at("offset").max_error;
+  size_t covered_total = 0;
+  for (const DecodedView& view : sprite.views) {
+    SCOPED_TRACE("facing " + std::to_string(view.facing_deg));
+    prerender::SpriteCamera camera{.angle_deg = sprite.view_angle_deg, .width = view.width, .height = view.height,
+                                   .origin_x = sprite.origin_x, .origin_y = sprite.origin_y};
+    int coverage_mismatch = 0, off_pixel = 0, outside_box = 0;
+    for (uint32_t y = 0; y < view.height; ++y)
+      for (uint32_t x = 0; x < view.width; ++x) {
+        const DecodedPixel& p = view.at(x, y);
+        if (p.covered != p.position.has_value()) ++coverage_mismatch;
+        if (!p.covered || !p.position) continue;
+        ++covered_total;
+        EXPECT_NEAR(glm::length(p.normal), 1.0, 1e-6);
+        if (meta.layers.at("normal").encoding.starts_with("rgb")) {
+          EXPECT_NEAR(glm::length(p.raw_normal), 1.0, 2.0 * std::sin(normal_bound * M_PI / 180.0) + 2e-3)
+              << "raw rgb normal length at " << x << "," << y;
+        }
+        const glm::dvec3& q = *p.position;
+        for (int a = 0; a < 3; ++a)
+          if (q[a] < sprite.box_min[a] - 1e-9 || q[a] > sprite.box_max[a] + 1e-9) ++outside_box;
+        // The stored point is a surface sample inside this pixel (supersampling picks one of its samples).
+        glm::dvec2 image = prerender::world_to_image(camera, q);
+        double slack = 0.5 + offset_bound + 1e-3;
+        if (std::abs(image.x - (x + 0.5)) > slack || std::abs(image.y - (y + 0.5)) > slack) ++off_pixel;
+      }
+    EXPECT_EQ(coverage_mismatch, 0) << "diffuse coverage must equal offset coverage";
+    EXPECT_EQ(outside_box, 0);
+    EXPECT_EQ(off_pixel, 0) << "decoded positions must project into their own pixel";
+  }
+  return covered_total;
+}
+
+TEST_P(EveryModel, EightFacingsAtAngles30And90WithAndWithoutSupersampling) {
+  size_t covered_total = 0;
+  for (Config config : {Config{30, 1}, Config{90, 1}, Config{30, 4}, Config{90, 4}}) {
+    SCOPED_TRACE("angle " + std::to_string(config.angle) + " supersample " + std::to_string(config.supersample));
+    prerender::PrerenderOptions options;
+    options.model = kModels / GetParam();
+    options.out = scratch("every-model");
+    options.angle_deg = config.angle;
+    options.rotations = prerender::evenly_spaced_facings(8);
+    options.fit = true;
+    options.supersample = config.supersample;
+    prerender::prerender_sprite(device(), options);
+    sprite::SpriteMeta meta;
+    DecodedSprite sprite = read_relume_sprite(options.out, &meta);
+    ASSERT_EQ(sprite.views.size(), 8u);
+    covered_total += check_sprite(meta, sprite);
+  }
+  // A flat model seen edge-on (top-down on a vertical triangle) may show nothing in some configs,
+  // never in all of them.
+  EXPECT_GT(covered_total, 0u);
+}
+
+INSTANTIATE_TEST_SUITE_P(SharedModels, EveryModel, ::testing::ValuesIn(shared_models()),
+                         [](const ::testing::TestParamInfo<std::string>& param) {
+                           std::string name = param.param;
+                           for (char& c : name)
+                             if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+                           return name;
+                         });
+
+using PrerenderTest = GpuTest;
+
+// A cube is symmetric under a quarter turn: facing 90 must show exactly what facing 0 shows.
+TEST_F(PrerenderTest, BoxFacing90IsFacing0Rotated) {
+  for (double angle : {30.0, 90.0}) {
+    prerender::PrerenderOptions options;
+    options.model = kModels / "Box/glTF-Binary/Box.glb";
+    options.out = scratch("box-facings");
+    options.angle_deg = angle;
+    options.rotations = {0, 90};
+    options.pixels_per_unit = 60;
+    options.supersample = 2;
+    prerender::prerender_sprite(device(), options);
+    DecodedSprite sprite = read_relume_sprite(options.out);
+    const DecodedView &f0 = sprite.views[0], &f90 = sprite.views[1];
+    int coverage_differs = 0, compared = 0;
+    for (uint32_t y = 0; y < f0.height; ++y)
+      for (uint32_t x = 0; x < f0.width; ++x) {
+        const DecodedPixel &a = f0.at(x, y), &b = f90.at(x, y);
+        if (a.covered != b.covered) ++coverage_differs;
+        if (!a.covered || !b.covered || a.alpha < 1 || b.alpha < 1) continue;
+        ++compared;
+        EXPECT_LT(angle_between_deg(a.normal, b.normal), 0.01) << x << "," << y;
+        EXPECT_LT(glm::length(*a.position - *b.position), 0.05) << x << "," << y;
+      }
+    EXPECT_GT(compared, 1000);
+    EXPECT_LE(coverage_differs, 2) << "only pixels exactly on an edge may differ";
+  }
+}
+
+// The paper's own tiles, pre-rendered again from its tile models, must match its sprites.
+class SeedTiles : public GpuTest, public ::testing::WithParamInterface<std::string> {};
+
+TEST_P(SeedTiles, ReproduceThePapersSprites) {
+  std::string name = GetParam();
+  DecodedSprite paper = read_seed_sprite(kSeed / "sprites/tiles/grass01" / name);
+  ASSERT_EQ(paper.views.size(), 1u);
+  for (uint32_t supersample : {1u, 4u}) {
+    SCOPED_TRACE("supersample " + std::to_string(supersample));
+    prerender::PrerenderOptions options;
+    options.model = kSeed / "tile-models-gltf" / (name + ".glb");
+    options.out = scratch("seed-" + name);
+    options.up_axis = prerender::UpAxis::z;
+    options.angle_deg = 30;
+    options.width = 128;
+    options.height = 96;
+    options.pixels_per_unit = 45.44;
+    options.rotations = {0};
+    options.supersample = supersample;
+    prerender::prerender_sprite(device(), options);
+    DecodedSprite ours = read_relume_sprite(options.out);
+    ASSERT_EQ(ours.views.size(), 1u);
+    const DecodedView &a = ours.views[0], &b = paper.views[0];
+    ASSERT_EQ(a.width, b.width);
+    ASSERT_EQ(a.height, b.height);
+
+    size_t both = 0, either = 0;
+    double angle_sum = 0.0, distance_sum = 0.0;
+    for (uint32_t y = 0; y < a.height; ++y)
+      for (uint32_t x = 0; x < a.width; ++x) {
+        const DecodedPixel &p = a.at(x, y), &q = b.at(x, y);
+        // Edge pixels of a supersampled sprite are partly covered; count a pixel when mostly covered.
+        bool in_a = p.alpha >= 0.5f, in_b = q.alpha >= 0.5f && q.position;
+        either += in_a || in_b;
+        if (!(in_a && in_b)) continue;
+        ++both;
+        angle_sum += angle_between_deg(p.normal, q.normal);
+        distance_sum += glm::length(*p.position - *q.position);
+      }
+    ASSERT_GT(both, 0u);
+    double iou = double(both) / double(either);
+    double mean_angle = angle_sum / double(both), mean_distance = distance_sum / double(both);
+    EXPECT_GE(iou, 0.98);
+    EXPECT_LE(mean_angle, 2.0);
+    EXPECT_LE(mean_distance, 1.0);
+    std::printf("%s, supersample %u: IoU %.4f, mean normal angle %.3f deg, mean position error %.3f px\n", name.c_str(),
+                supersample, iou, mean_angle, mean_distance);
+  }
+}
+
+std::vector<std::string> seed_tiles() {
+  std::vector<std::string> names;
+  for (const fs::directory_entry& e : fs::directory_iterator(kSeed / "tile-models-gltf"))
+    if (e.path().extension() == ".glb") names.push_back(e.path().stem().string());
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+INSTANTIATE_TEST_SUITE_P(Grass01, SeedTiles, ::testing::ValuesIn(seed_tiles()),
+                         [](const ::testing::TestParamInfo<std::string>& param) {
+                           std::string name = param.param;
+                           std::replace(name.begin(), name.end(), '-', '_');
+                           return name;
+                         });
+
+std::map<std::string, std::string> read_folder(const fs::path& folder) {
+  std::map<std::string, std::string> files;
+  for (const fs::directory_entry& e : fs::directory_iterator(folder)) {
+    std::ifstream in(e.path(), std::ios::binary);
+    std::stringstream bytes;
+    bytes << in.rdbuf();
+    files[e.path().filename().string()] = bytes.str();
+  }
+  return files;
+}
+
+TEST_F(PrerenderTest, OutputIsByteIdenticalAcrossRuns) {
+  prerender::PrerenderOptions options;
+  options.model = kModels / "BoxTextured/glTF/BoxTextured.gltf";
+  options.rotations = {0, 45};
+  options.fit = true;
+  options.supersample = 2;
+  options.layers = {"diffuse", "normal", "offset", "gloss", "depth"};
+  options.out = scratch("determinism-a");
+  prerender::prerender_sprite(device(), options);
+  auto first = read_folder(options.out);
+  options.out = scratch("determinism-b");
+  prerender::prerender_sprite(device(), options);
+  auto second = read_folder(options.out);
+  ASSERT_EQ(first.size(), 11u);  // sprite.json + 5 layers x 2 facings
+  EXPECT_TRUE(first == second);
+}
+
+TEST_F(PrerenderTest, AtlasSheetsShareOneLayoutAndMatchSeparateImages) {
+  prerender::PrerenderOptions options;
+  options.model = kModels / "Duck/glTF-Binary/Duck.glb";
+  options.rotations = prerender::evenly_spaced_facings(8);
+  options.fit = true;
+  options.out = scratch("separate");
+  prerender::prerender_sprite(device(), options);
+  DecodedSprite separate = read_relume_sprite(options.out);
+  options.atlas = true;
+  options.out = scratch("atlas");
+  prerender::prerender_sprite(device(), options);
+  sprite::SpriteMeta meta;
+  DecodedSprite atlas = read_relume_sprite(options.out, &meta);
+  ASSERT_EQ(atlas.views.size(), 8u);
+  for (const sprite::View& view : meta.views) {
+    EXPECT_EQ(view.layers.at("diffuse").file, "diffuse.png");
+    EXPECT_EQ(view.layers.at("normal").rect, view.layers.at("diffuse").rect);
+    EXPECT_EQ(view.layers.at("offset").rect, view.layers.at("diffuse").rect);
+  }
+  for (size_t v = 0; v < 8; ++v)
+    for (size_t i = 0; i < atlas.views[v].pixels.size(); ++i) {
+      const DecodedPixel &a = atlas.views[v].pixels[i], &b = separate.views[v].pixels[i];
+      ASSERT_EQ(a.covered, b.covered);
+      ASSERT_EQ(a.normal, b.normal);
+      ASSERT_EQ(a.position, b.position);
+    }
+  ASSERT_TRUE(meta.texturepacker.has_value());
+  EXPECT_TRUE(fs::exists(options.out / *meta.texturepacker));
+}
+
+TEST_F(PrerenderTest, SeedCompatWritesThePapersFormat) {
+  prerender::PrerenderOptions options;
+  options.model = kSeed / "tile-models-gltf/flat.glb";
+  options.up_axis = prerender::UpAxis::z;
+  options.width = 128;
+  options.height = 96;
+  options.pixels_per_unit = 45.44;
+  options.rotations = {0, 90};
+  options.compat = prerender::Compat::seed;
+  options.out = scratch("compat");
+  prerender::prerender_sprite(device(), options);
+  EXPECT_TRUE(fs::exists(options.out / "flat_diffuse_0.png"));
+  EXPECT_TRUE(fs::exists(options.out / "flat_offset_90.png"));
+  DecodedSprite paper_reading = read_seed_sprite(options.out);
+  DecodedSprite ours = read_relume_sprite(options.out);
+  ASSERT_EQ(paper_reading.views.size(), 2u);
+  // The paper's runtime decodes our compat files to the same points our own metadata gives.
+  for (size_t i = 0; i < ours.views[0].pixels.size(); ++i) {
+    const DecodedPixel &a = ours.views[0].pixels[i], &b = paper_reading.views[0].pixels[i];
+    ASSERT_EQ(a.position.has_value(), b.position.has_value());
+    if (a.position) {
+      EXPECT_LT(glm::length(*a.position - *b.position), 1e-3);
+    }
+  }
+}
+
+TEST_F(PrerenderTest, AnimationFramesShareOneScale) {
+  prerender::PrerenderOptions options;
+  options.model = kModels / "CesiumMan/glTF-Binary/CesiumMan.glb";
+  options.rotations = {0, 180};
+  options.fit = true;
+  options.animation = "all";
+  options.fps = 4;
+  options.out = scratch("animated");
+  prerender::PrerenderReport report = prerender::prerender_sprite(device(), options);
+  sprite::SpriteMeta meta;
+  DecodedSprite sprite = read_relume_sprite(options.out, &meta);
+  ASSERT_EQ(meta.animations.size(), 1u);
+  EXPECT_GE(meta.animations[0].frames, 2u);
+  EXPECT_EQ(report.views, size_t(meta.animations[0].frames) * 2);
+  // Two frames of a walk differ somewhere.
+  int differing = 0;
+  for (size_t i = 0; i < sprite.views[0].pixels.size(); ++i)
+    differing += sprite.views[0].pixels[i].covered != sprite.views[2].pixels[i].covered;
+  EXPECT_GT(differing, 10);
+  EXPECT_GT(check_sprite(meta, sprite), 0u);
+}
+
+TEST_F(PrerenderTest, FailureLeavesNoPartialSprite) {
+  fs::path out = scratch("occupied");
+  fs::create_directories(out.parent_path());
+  { std::ofstream(out) << "not a folder"; }  // the final rename must fail after everything was written
+  prerender::PrerenderOptions options;
+  options.model = kModels / "Box/glTF-Binary/Box.glb";
+  options.rotations = {0};
+  options.fit = true;
+  options.out = out;
+  EXPECT_ANY_THROW(prerender::prerender_sprite(device(), options));
+  EXPECT_TRUE(fs::is_regular_file(out));
+  for (const fs::directory_entry& e : fs::directory_iterator(out.parent_path()))
+    EXPECT_EQ(e.path().filename().string().find(".partial"), std::string::npos) << e.path();
+}
+
+TEST_F(PrerenderTest, BadOptionsAreUsageErrors) {
+  prerender::PrerenderOptions options;
+  options.model = kModels / "Box/glTF-Binary/Box.glb";
+  options.out = scratch("usage");
+  options.fit = true;
+  options.pixels_per_unit = 10;  // both
+  EXPECT_THROW(prerender::prerender_sprite(device(), options), prerender::UsageError);
+  options.pixels_per_unit.reset();
+  options.animation = "NoSuchClip";
+  EXPECT_THROW(prerender::prerender_sprite(device(), options), prerender::UsageError);
+  options.animation.reset();
+  options.layers = {"diffuse", "sparkle"};
+  EXPECT_THROW(prerender::prerender_sprite(device(), options), prerender::UsageError);
+  EXPECT_FALSE(fs::exists(options.out));
+}
+
+}  // namespace
+}  // namespace relume::test
