@@ -93,3 +93,9 @@ relume_cli_test(Cli.PrerenderBadSizeIsAUsageError RC 2
 relume_cli_test(Cli.PrerenderUnknownAnimationIsAUsageError RC 2
   COMMAND $<TARGET_FILE:relume> prerender ${SHARED_DIR}/models/Box/glTF-Binary/Box.glb --animation Walk --out ${CLI_OUT}/bad
   STDERR "no animation 'Walk'")
+
+# Every malformed model refused under AddressSanitizer + UBSan (a separate build tree; minutes).
+add_test(NAME Sanitizers.MalformedModelsRefusedUnderAsan
+         COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DBINARY_DIR=${CMAKE_BINARY_DIR}
+                 -DCXX=${CMAKE_CXX_COMPILER} -P ${CMAKE_CURRENT_SOURCE_DIR}/sanitize/malformed_under_asan.cmake)
+set_tests_properties(Sanitizers.MalformedModelsRefusedUnderAsan PROPERTIES TIMEOUT 1500)
