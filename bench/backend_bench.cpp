@@ -5,6 +5,8 @@
 
 #include <benchmark/benchmark.h>
 
+#include "bench_gpu.h"
+
 #include "engine/demo/test_pattern.h"
 #include "engine/gpu/context.h"
 #include "engine/gpu/resources.h"
@@ -12,15 +14,7 @@
 
 namespace {
 
-struct Gpu {
-  relume::gpu::Instance instance{{}};
-  relume::gpu::Device device{instance, {}};
-};
-
-Gpu& gpu() {
-  static Gpu g;
-  return g;
-}
+using relume::bench::gpu;
 
 void BM_TestPatternFrame(benchmark::State& state) {
   uint32_t width = uint32_t(state.range(0)), height = uint32_t(state.range(1));
@@ -58,12 +52,4 @@ BENCHMARK(BM_UploadImage)->Arg(1024)->Arg(2048)->Unit(benchmark::kMillisecond)->
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  benchmark::Initialize(&argc, argv);
-  const relume::gpu::DeviceInfo& info = gpu().device.info();
-  benchmark::AddCustomContext("device", info.name);
-  benchmark::AddCustomContext("driver", info.driver_name + " " + info.driver_info);
-  benchmark::RunSpecifiedBenchmarks();
-  benchmark::Shutdown();
-  return 0;
-}
+int main(int argc, char** argv) { return relume::bench::run_benchmarks(argc, argv); }

@@ -8,6 +8,8 @@
 
 #include <benchmark/benchmark.h>
 
+#include "bench_gpu.h"
+
 #include "engine/gpu/context.h"
 #include "prerender/prerender.h"
 
@@ -16,15 +18,7 @@ namespace {
 namespace fs = std::filesystem;
 const fs::path kModels = RELUME_SHARED_DIR "/models";
 
-struct Gpu {
-  relume::gpu::Instance instance{{}};
-  relume::gpu::Device device{instance, {}};
-};
-
-Gpu& gpu() {
-  static Gpu g;
-  return g;
-}
+using relume::bench::gpu;
 
 void BM_Prerender(benchmark::State& state, const char* model, bool animated) {
   relume::prerender::PrerenderOptions options;
@@ -58,12 +52,4 @@ BENCHMARK_CAPTURE(BM_Prerender, CesiumMan_animated, "CesiumMan/glTF-Binary/Cesiu
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  benchmark::Initialize(&argc, argv);
-  const relume::gpu::DeviceInfo& info = gpu().device.info();
-  benchmark::AddCustomContext("device", info.name);
-  benchmark::AddCustomContext("driver", info.driver_name + " " + info.driver_info);
-  benchmark::RunSpecifiedBenchmarks();
-  benchmark::Shutdown();
-  return 0;
-}
+int main(int argc, char** argv) { return relume::bench::run_benchmarks(argc, argv); }

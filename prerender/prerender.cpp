@@ -1,6 +1,7 @@
 #include "prerender/prerender.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -239,7 +240,13 @@ class StagingFolder {
       old += ".old-" + std::to_string(::getpid());
       std::filesystem::rename(out_, old);
     }
-    std::filesystem::rename(staging_, out_);
+    std::error_code failed;
+    std::filesystem::rename(staging_, out_, failed);
+    if (failed) {
+      std::error_code ignored;
+      if (!old.empty()) std::filesystem::rename(old, out_, ignored);  // put the previous sprite back
+      throw std::filesystem::filesystem_error("moving the finished sprite into place", staging_, out_, failed);
+    }
     committed_ = true;
     if (!old.empty()) std::filesystem::remove_all(old);
   }

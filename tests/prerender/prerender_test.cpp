@@ -49,6 +49,8 @@ double angle_between_deg(const glm::dvec3& a, const glm::dvec3& b) {
 struct Config {
   double angle;
   uint32_t supersample;
+  prerender::NormalEncoding normals;
+  prerender::OffsetEncoding offsets;
 };
 
 class EveryModel : public GpuTest, public ::testing::WithParamInterface<std::string> {};
@@ -91,8 +93,13 @@ size_t check_sprite(const sprite::SpriteMeta& meta, const DecodedSprite& sprite)
 
 TEST_P(EveryModel, EightFacingsAtAngles30And90WithAndWithoutSupersampling) {
   size_t covered_total = 0;
-  for (Config config : {Config{30, 1}, Config{90, 1}, Config{30, 4}, Config{90, 4}}) {
-    SCOPED_TRACE("angle " + std::to_string(config.angle) + " supersample " + std::to_string(config.supersample));
+  using N = prerender::NormalEncoding;
+  using O = prerender::OffsetEncoding;
+  // Every encoding is exercised on every model: the defaults, the paper's, and the others.
+  for (Config config : {Config{30, 1, N::octahedral16, O::rgb16_box}, Config{90, 1, N::rgb8, O::rgb8_box},
+                        Config{30, 4, N::rgb16, O::depth16}, Config{90, 4, N::octahedral8, O::rgb16_box}}) {
+    SCOPED_TRACE("angle " + std::to_string(config.angle) + " supersample " + std::to_string(config.supersample) +
+                 " " + std::string(to_string(config.normals)) + " " + std::string(to_string(config.offsets)));
     prerender::PrerenderOptions options;
     options.model = kModels / GetParam();
     options.out = scratch("every-model");
@@ -100,6 +107,8 @@ TEST_P(EveryModel, EightFacingsAtAngles30And90WithAndWithoutSupersampling) {
     options.rotations = prerender::evenly_spaced_facings(8);
     options.fit = true;
     options.supersample = config.supersample;
+    options.normal_encoding = config.normals;
+    options.offset_encoding = config.offsets;
     prerender::prerender_sprite(device(), options);
     sprite::SpriteMeta meta;
     DecodedSprite sprite = read_relume_sprite(options.out, &meta);
@@ -333,6 +342,22 @@ TEST_F(PrerenderTest, FailureLeavesNoPartialSprite) {
   EXPECT_TRUE(fs::is_regular_file(out));
   for (const fs::directory_entry& e : fs::directory_iterator(out.parent_path()))
     EXPECT_EQ(e.path().filename().string().find(".partial"), std::string::npos) << e.path();
+}
+
+TEST_F(PrerenderTest, RewritingReplacesTheOldSpriteWhole) {
+  prerender::PrerenderOptions options;
+  options.model = kModels / "Box/glTF-Binary/Box.glb";
+  options.rotations = {0, 90};
+  options.fit = true;
+  options.out = scratch("rewrite");
+  prerender::prerender_sprite(device(), options);
+  EXPECT_TRUE(fs::exists(options.out / "diffuse_f090.png"));
+  options.rotations = {45};
+  prerender::prerender_sprite(device(), options);
+  EXPECT_TRUE(fs::exists(options.out / "diffuse_f045.png"));
+  EXPECT_FALSE(fs::exists(options.out / "diffuse_f090.png")) << "files of the old sprite must not linger";
+  for (const fs::directory_entry& e : fs::directory_iterator(options.out.parent_path()))
+    EXPECT_EQ(e.path().filename().string().find(".old-"), std::string::npos) << e.path();
 }
 
 TEST_F(PrerenderTest, BadOptionsAreUsageErrors) {
