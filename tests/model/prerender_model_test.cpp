@@ -763,7 +763,8 @@ const char* kActuallyValid = "zero-sized-bin-chunk-issue-440.glb";
 
 std::vector<fs::path> malformed_files() {
   std::vector<fs::path> files;
-  for (const fs::directory_entry& e : fs::recursive_directory_iterator(kModels / "malformed"))
+  std::error_code ec;  // a missing folder gives no files (and failing count tests), not a crash at start-up
+  for (const fs::directory_entry& e : fs::recursive_directory_iterator(kModels / "malformed", ec))
     if ((e.path().extension() == ".gltf" || e.path().extension() == ".glb") && e.path().filename() != kActuallyValid)
       files.push_back(e.path());
   std::sort(files.begin(), files.end());

@@ -24,8 +24,21 @@ namespace fs = std::filesystem;
 const fs::path kModels = RELUME_SHARED_DIR "/models";
 const fs::path kSeed = RELUME_SHARED_DIR "/seed-assets";
 
+// Test lists are built while the binary starts (test discovery runs it too): a missing asset folder
+// must give an empty list and a failing SharedAssets test, not an exception at start-up.
+bool folder_exists(const fs::path& folder) {
+  std::error_code ignored;
+  return fs::is_directory(folder, ignored);
+}
+
+TEST(SharedAssets, ArePresentBesideTheProject) {
+  EXPECT_TRUE(folder_exists(kModels)) << kModels << " is missing: the tests read ../shared in place";
+  EXPECT_TRUE(folder_exists(kSeed)) << kSeed << " is missing: the tests read ../shared in place";
+}
+
 std::vector<std::string> shared_models() {
   std::vector<std::string> models;
+  if (!folder_exists(kModels)) return models;
   for (const fs::directory_entry& e : fs::recursive_directory_iterator(kModels)) {
     std::string ext = e.path().extension().string();
     if ((ext == ".gltf" || ext == ".glb") && e.path().string().find("/malformed/") == std::string::npos)
@@ -210,6 +223,7 @@ TEST_P(SeedTiles, ReproduceThePapersSprites) {
 
 std::vector<std::string> seed_tiles() {
   std::vector<std::string> names;
+  if (!folder_exists(kSeed / "tile-models-gltf")) return names;
   for (const fs::directory_entry& e : fs::directory_iterator(kSeed / "tile-models-gltf"))
     if (e.path().extension() == ".glb") names.push_back(e.path().stem().string());
   std::sort(names.begin(), names.end());
