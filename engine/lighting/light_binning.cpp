@@ -1,0 +1,123 @@
+#include "engine/lighting/light_binning.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "engine/view/dimetric.h"
+
+namespace relume::lighting {
+
+namespace {
+
+struct Disc {
+  glm::dvec2 centre;
+  double radius;  // screen px; may be +infinity
+};
+
+// Two passes over each disc's bounding rectangle of tiles: count, then fill. Filling in light order
+// makes every list ascending and the result independent of anything but the input.
+void bin_discs(const std::vector<Disc>& discs, const View& view, int tile_size, TileLists& out) {
+  out.tile_size = std::max(1, tile_size);
+  const int ts = out.tile_size;
+  out.tiles_x = std::max(0, (view.width + ts - 1) / ts);
+  out.tiles_y = std::max(0, (view.height + ts - 1) / ts);
+  const size_t tiles = size_t(out.tiles_x) * size_t(out.tiles_y);
+  out.offsets.assign(tiles + 1, 0);  // assign/resize keep the capacity of a reused TileLists
+  out.indices.clear();
+  if (tiles == 0) return;
+
+  // Visit every tile whose closed rectangle [tx*ts, (tx+1)*ts] x [...] the disc touches. Huge or
+  // infinite radii are clamped in double before converting, so they cannot overflow an int.
+  auto visit = [&](const Disc& d, auto&& f) {
+    if (!(d.radius >= 0.0)) return;  // NaN or negative: reaches nothing
+    if (!std::isfinite(d.centre.x) || !std::isfinite(d.centre.y)) return;
+    double r = d.radius, cx = d.centre.x, cy = d.centre.y;
+    auto clamp_tile = [](double t, int count) { return int(std::clamp(t, -1.0, double(count))); };
+    int y0 = std::max(0, clamp_tile(std::floor((cy - r) / ts), out.tiles_y));
+    int y1 = std::min(out.tiles_y - 1, clamp_tile(std::floor((cy + r) / ts), out.tiles_y));
+    double r2 = r * r;
+    for (int ty = y0; ty <= y1; ++ty) {
+      // The disc's chord at the row's nearest y gives the row's tile span directly: no per-tile test.
+      double ny = std::clamp(cy, double(ty * ts), double((ty + 1) * ts)) - cy;
+      double rest = r2 - ny * ny;
+      if (rest < 0.0) continue;
+      double w = std::sqrt(rest);
+      // Closed rectangles: tile tx touches [cx - w, cx + w] iff tx*ts <= cx + w and (tx+1)*ts >= cx - w.
+      int x0 = std::max(0, clamp_tile(std::ceil((cx - w) / ts) - 1.0, out.tiles_x));
+      int x1 = std::min(out.tiles_x - 1, clamp_tile(std::floor((cx + w) / ts), out.tiles_x));
+      size_t row = size_t(ty) * size_t(out.tiles_x);
+      for (int tx = x0; tx <= x1; ++tx) f(row + size_t(tx));
+    }
+  };
+
+  for (const Disc& d : discs) visit(d, [&](size_t t) { ++out.offsets[t + 1]; });
+  for (size_t t = 0; t < tiles; ++t) out.offsets[t + 1] += out.offsets[t];
+  out.indices.resize(out.offsets[tiles]);
+  // offsets[t] serves as tile t's write cursor; afterwards it has advanced to the next tile's start,
+  // so shifting the array down by one restores it.
+  for (size_t i = 0; i < discs.size(); ++i)
+    visit(discs[i], [&](size_t t) { out.indices[out.offsets[t]++] = uint32_t(i); });
+  for (size_t t = tiles; t > 0; --t) out.offsets[t] = out.offsets[t - 1];
+  out.offsets[0] = 0;
+}
+
+Disc disc_of(const PointLight& light, const View& view, double threshold) {
+  // An orthographic projection maps a sphere of radius r to a disc of radius r (times zoom): the
+  // rotation keeps lengths, and dropping the depth axis takes the sphere's silhouette.
+  return {to_screen(view, light.position), binning_radius(light, threshold) * view.zoom};
+}
+
+}  // namespace
+
+glm::dvec2 to_screen(const View& view, const glm::dvec3& world) {
+  glm::dvec2 s = view::project(view.angle_deg, world - view.centre) * view.zoom;
+  return {0.5 * view.width + s.x, 0.5 * view.height - s.y};
+}
+
+double binning_radius(const PointLight& light, double threshold) {
+  // A windowed light is listed wherever it adds anything at all, however little: exact lists.
+  if (light.falloff == Falloff::inverse_square && light.range > 0.0f) return double(light.range);
+  return influence_radius(light, threshold);
+}
+
+void bin_point_lights(std::span<const PointLight> lights, const View& view, TileLists& out, int tile_size,
+                      double threshold) {
+  std::vector<Disc> discs;
+  discs.reserve(lights.size());
+  for (const PointLight& l : lights) discs.push_back(disc_of(l, view, threshold));
+  bin_discs(discs, view, tile_size, out);
+}
+
+void bin_spot_lights(std::span<const SpotLight> lights, const View& view, TileLists& out, int tile_size,
+                     double threshold) {
+  std::vector<Disc> discs;
+  discs.reserve(lights.size());
+  for (const SpotLight& l : lights) discs.push_back(disc_of(l.light, view, threshold));
+  bin_discs(discs, view, tile_size, out);
+}
+
+TileLists bin_point_lights(std::span<const PointLight> lights, const View& view, int tile_size,
+                           double threshold) {
+  TileLists out;
+  bin_point_lights(lights, view, out, tile_size, threshold);
+  return out;
+}
+
+TileLists bin_spot_lights(std::span<const SpotLight> lights, const View& view, int tile_size,
+                          double threshold) {
+  TileLists out;
+  bin_spot_lights(lights, view, out, tile_size, threshold);
+  return out;
+}
+
+BinStats stats(const TileLists& lists) {
+  BinStats s;
+  size_t tiles = lists.offsets.empty() ? 0 : lists.offsets.size() - 1;
+  for (size_t t = 0; t < tiles; ++t)
+    s.max_per_tile = std::max(s.max_per_tile, lists.offsets[t + 1] - lists.offsets[t]);
+  s.total = lists.indices.size();
+  s.mean_per_tile = tiles ? double(s.total) / double(tiles) : 0.0;
+  return s;
+}
+
+}  // namespace relume::lighting
