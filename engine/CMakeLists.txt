@@ -17,3 +17,4 @@ target_include_directories(relume_engine PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(relume_engine
   PUBLIC Vulkan::Vulkan relume_shaders relume_gpu_interface glm::glm
   PRIVATE glfw PkgConfig::OpenImageIO nlohmann_json::nlohmann_json relume_warnings)
+add_subdirectory(lighting)

@@ -57,6 +57,7 @@ add_subdirectory(shaderc)
 add_subdirectory(atlas)
 add_subdirectory(layers)
 add_subdirectory(model)
+add_subdirectory(lighting)
 add_subdirectory(prerender)
 
 # `relume prerender` as a user runs it: exit codes 0 ok, 1 bad input, 2 usage.
