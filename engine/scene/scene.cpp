@@ -1,0 +1,405 @@
+#include "engine/scene/scene.h"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <initializer_list>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include <glm/common.hpp>
+#include <glm/vec2.hpp>
+#include <nlohmann/json.hpp>
+
+#include "engine/view/dimetric.h"
+
+namespace relume::scene {
+
+using Json = nlohmann::ordered_json;
+
+const char* to_string(Falloff falloff) {
+  switch (falloff) {
+    case Falloff::paper_linear: return "paper-linear";
+    case Falloff::paper_squared: return "paper-squared";
+    case Falloff::inverse_square: return "inverse-square";
+  }
+  return "?";
+}
+const char* to_string(LightingModel model) { return model == LightingModel::paper ? "paper" : "extended"; }
+const char* to_string(Tonemap tonemap) {
+  switch (tonemap) {
+    case Tonemap::none: return "none";
+    case Tonemap::reinhard: return "reinhard";
+    case Tonemap::aces: return "aces";
+  }
+  return "?";
+}
+
+// ---- writing -------------------------------------------------------------------------------------
+
+namespace {
+
+Json vec(const glm::dvec3& v) { return Json::array({v.x, v.y, v.z}); }
+
+void put_attenuation(Json& j, Falloff falloff, double k, const std::optional<double>& range) {
+  j["falloff"] = to_string(falloff);
+  j["k"] = k;
+  if (range) j["range"] = *range;
+}
+
+}  // namespace
+
+std::string to_json(const Scene& s) {
+  Json j;
+  j["format"] = kSceneFormatName;
+  j["version"] = kSceneFormatVersion;
+  j["view"] = {{"angle_deg", s.view.angle_deg}, {"center", {s.view.center_x, s.view.center_y}}, {"zoom", s.view.zoom}};
+  j["output"] = {{"width", s.output.width}, {"height", s.output.height}};
+  Json sprites = Json::array();
+  for (const SceneSprite& sp : s.sprites) sprites.push_back({{"name", sp.name}, {"path", sp.path}});
+  j["sprites"] = sprites;
+  Json objects = Json::array();
+  for (const SceneObject& o : s.objects) {
+    Json obj = {{"sprite", o.sprite}, {"position", vec(o.position)}, {"rotation_deg", o.rotation_deg}};
+    if (o.clip_box) obj["clip_box"] = {{"min", vec(o.clip_box->min)}, {"max", vec(o.clip_box->max)}};
+    objects.push_back(obj);
+  }
+  j["objects"] = objects;
+  Json lights;
+  lights["ambient"] = vec(s.lights.ambient);
+  Json directional = Json::array();
+  for (const SceneDirectionalLight& l : s.lights.directional)
+    directional.push_back({{"direction", vec(l.direction)}, {"color", vec(l.color)}});
+  lights["directional"] = directional;
+  Json point = Json::array();
+  for (const ScenePointLight& l : s.lights.point) {
+    Json p = {{"position", vec(l.position)}, {"color", vec(l.color)}};
+    put_attenuation(p, l.falloff, l.k, l.range);
+    point.push_back(p);
+  }
+  lights["point"] = point;
+  Json spot = Json::array();
+  for (const SceneSpotLight& l : s.lights.spot) {
+    Json p = {{"position", vec(l.position)}, {"direction", vec(l.direction)}, {"color", vec(l.color)}};
+    put_attenuation(p, l.falloff, l.k, l.range);
+    p["inner_deg"] = l.inner_deg;
+    p["outer_deg"] = l.outer_deg;
+    spot.push_back(p);
+  }
+  lights["spot"] = spot;
+  j["lights"] = lights;
+  j["lighting"] = {{"model", to_string(s.lighting.model)},
+                   {"exposure", s.lighting.exposure},
+                   {"tonemap", to_string(s.lighting.tonemap)}};
+  // nlohmann writes doubles in the shortest form that reads back to the same bits.
+  return j.dump(2) + "\n";
+}
+
+void write_scene_json(const Scene& scene, const std::filesystem::path& file) {
+  std::ofstream out(file, std::ios::binary | std::ios::trunc);
+  out << to_json(scene);
+  if (!out) throw std::runtime_error(file.string() + ": cannot be written");
+}
+
+// ---- reading -------------------------------------------------------------------------------------
+
+namespace {
+
+// Every access names the JSON path of what is missing or malformed.
+struct Reader {
+  const std::filesystem::path& file;
+
+  [[noreturn]] void fail(const std::string& path, const std::string& problem) const {
+    throw SceneFormatError(file, path, problem);
+  }
+  void object(const Json& j, const std::string& path, std::initializer_list<const char*> allowed) const {
+    if (!j.is_object()) fail(path, "expected an object");
+    for (const auto& item : j.items())
+      if (std::find_if(allowed.begin(), allowed.end(), [&](const char* a) { return item.key() == a; }) == allowed.end())
+        fail(join(path, item.key()), "unknown key");
+  }
+  static std::string join(const std::string& path, const std::string& key) { return path.empty() ? key : path + "." + key; }
+  const Json& at(const Json& j, const char* key, const std::string& path) const {
+    auto it = j.find(key);
+    if (it == j.end()) fail(join(path, key), "missing");
+    return *it;
+  }
+  const Json* optional(const Json& j, const char* key) const {
+    auto it = j.find(key);
+    return it == j.end() ? nullptr : &*it;
+  }
+  double number(const Json& j, const std::string& path) const {
+    if (!j.is_number()) fail(path, "expected a number");
+    double v = j.get<double>();
+    if (!std::isfinite(v)) fail(path, "not a finite number");
+    return v;
+  }
+  double positive(const Json& j, const std::string& path) const {
+    double v = number(j, path);
+    if (!(v > 0.0)) fail(path, "expected a number > 0");
+    return v;
+  }
+  uint32_t size(const Json& j, const std::string& path) const {
+    if (!j.is_number_unsigned() || j.get<uint64_t>() < 1 || j.get<uint64_t>() > 65536)
+      fail(path, "expected a whole number in [1, 65536]");
+    return uint32_t(j.get<uint64_t>());
+  }
+  std::string text(const Json& j, const std::string& path) const {
+    if (!j.is_string() || j.get<std::string>().empty()) fail(path, "expected a non-empty string");
+    return j.get<std::string>();
+  }
+  glm::dvec3 vec3(const Json& j, const std::string& path) const {
+    if (!j.is_array() || j.size() != 3) fail(path, "expected [x, y, z]");
+    return {number(j[0], path + "[0]"), number(j[1], path + "[1]"), number(j[2], path + "[2]")};
+  }
+  glm::dvec3 color(const Json& j, const std::string& path) const {
+    if (!j.is_array() || j.size() != 3) fail(path, "expected [r, g, b]");
+    glm::dvec3 c{number(j[0], path + "[0]"), number(j[1], path + "[1]"), number(j[2], path + "[2]")};
+    if (c.r < 0.0 || c.g < 0.0 || c.b < 0.0) fail(path, "colours are not negative");
+    return c;
+  }
+  glm::dvec3 direction(const Json& j, const std::string& path) const {
+    glm::dvec3 d = vec3(j, path);
+    if (d.x == 0.0 && d.y == 0.0 && d.z == 0.0) fail(path, "a direction cannot be zero");
+    return d;
+  }
+  const Json& array(const Json& j, const char* key, const std::string& path) const {
+    const Json& a = at(j, key, path);
+    if (!a.is_array()) fail(join(path, key), "expected an array");
+    return a;
+  }
+  template <typename E>
+  E choice(const Json& j, const std::string& path, std::initializer_list<E> values) const {
+    std::string name = j.is_string() ? j.get<std::string>() : std::string();
+    std::string names;
+    for (E v : values) {
+      if (name == to_string(v)) return v;
+      names += std::string(names.empty() ? "" : ", ") + "\"" + to_string(v) + "\"";
+    }
+    fail(path, "expected one of " + names);
+  }
+
+  void attenuation(const Json& j, const std::string& path, Falloff& falloff, double& k, std::optional<double>& range) const {
+    if (const Json* f = optional(j, "falloff"))
+      falloff = choice(*f, path + ".falloff", {Falloff::paper_linear, Falloff::paper_squared, Falloff::inverse_square});
+    if (const Json* v = optional(j, "k")) {
+      k = number(*v, path + ".k");
+      if (k < 0.0) fail(path + ".k", "expected a number >= 0");
+    }
+    if (const Json* v = optional(j, "range")) range = positive(*v, path + ".range");
+    // An unbounded inverse-square light reaches every pixel; the per-tile light lists need a bound.
+    if (falloff == Falloff::inverse_square && !range) fail(path + ".range", "required for \"inverse-square\"");
+  }
+};
+
+}  // namespace
+
+Scene parse_scene_json(const std::string& text, const std::filesystem::path& file) {
+  Json j;
+  try {
+    j = Json::parse(text);
+  } catch (const nlohmann::json::parse_error& e) {
+    throw SceneFormatError(file, "(document)", std::string("not JSON: ") + e.what());
+  }
+  Reader r{file};
+  r.object(j, "(document)", {"format", "version", "view", "output", "sprites", "objects", "lights", "lighting"});
+  if (r.at(j, "format", "") != kSceneFormatName) r.fail("format", std::string("expected \"") + kSceneFormatName + "\"");
+  const Json& version = r.at(j, "version", "");
+  if (!version.is_number_integer() || version.get<int64_t>() != kSceneFormatVersion)
+    r.fail("version", "only version " + std::to_string(kSceneFormatVersion) + " is known");
+
+  Scene s;
+  if (const Json* v = r.optional(j, "view")) {
+    r.object(*v, "view", {"angle_deg", "center", "zoom"});
+    if (const Json* a = r.optional(*v, "angle_deg")) {
+      s.view.angle_deg = r.number(*a, "view.angle_deg");
+      if (s.view.angle_deg < 0.0 || s.view.angle_deg > 90.0) r.fail("view.angle_deg", "expected degrees in [0, 90]");
+    }
+    if (const Json* c = r.optional(*v, "center")) {
+      if (!c->is_array() || c->size() != 2) r.fail("view.center", "expected [x, y]");
+      s.view.center_x = r.number((*c)[0], "view.center[0]");
+      s.view.center_y = r.number((*c)[1], "view.center[1]");
+    }
+    if (const Json* z = r.optional(*v, "zoom")) s.view.zoom = r.positive(*z, "view.zoom");
+  }
+  if (const Json* o = r.optional(j, "output")) {
+    r.object(*o, "output", {"width", "height"});
+    s.output.width = r.size(r.at(*o, "width", "output"), "output.width");
+    s.output.height = r.size(r.at(*o, "height", "output"), "output.height");
+  }
+
+  const Json& sprites = r.array(j, "sprites", "");
+  std::set<std::string> names;
+  for (std::size_t i = 0; i < sprites.size(); ++i) {
+    std::string path = "sprites[" + std::to_string(i) + "]";
+    r.object(sprites[i], path, {"name", "path"});
+    SceneSprite sp{r.text(r.at(sprites[i], "name", path), path + ".name"), r.text(r.at(sprites[i], "path", path), path + ".path")};
+    if (!names.insert(sp.name).second) r.fail(path + ".name", "\"" + sp.name + "\" is named twice");
+    s.sprites.push_back(std::move(sp));
+  }
+
+  const Json& objects = r.array(j, "objects", "");
+  for (std::size_t i = 0; i < objects.size(); ++i) {
+    std::string path = "objects[" + std::to_string(i) + "]";
+    const Json& oj = objects[i];
+    r.object(oj, path, {"sprite", "position", "rotation_deg", "clip_box"});
+    SceneObject o;
+    o.sprite = r.text(r.at(oj, "sprite", path), path + ".sprite");
+    if (!names.count(o.sprite)) r.fail(path + ".sprite", "no sprite named \"" + o.sprite + "\"");
+    o.position = r.vec3(r.at(oj, "position", path), path + ".position");
+    if (const Json* rot = r.optional(oj, "rotation_deg")) o.rotation_deg = r.number(*rot, path + ".rotation_deg");
+    if (const Json* cb = r.optional(oj, "clip_box")) {
+      r.object(*cb, path + ".clip_box", {"min", "max"});
+      ClipBox box{r.vec3(r.at(*cb, "min", path + ".clip_box"), path + ".clip_box.min"),
+                  r.vec3(r.at(*cb, "max", path + ".clip_box"), path + ".clip_box.max")};
+      for (int a = 0; a < 3; ++a)
+        if (!(box.max[a] >= box.min[a])) r.fail(path + ".clip_box", "expected max >= min on every axis");
+      o.clip_box = box;
+    }
+    s.objects.push_back(std::move(o));
+  }
+
+  if (const Json* lj = r.optional(j, "lights")) {
+    r.object(*lj, "lights", {"ambient", "directional", "point", "spot"});
+    if (const Json* a = r.optional(*lj, "ambient")) s.lights.ambient = r.color(*a, "lights.ambient");
+    if (r.optional(*lj, "directional")) {
+      const Json& list = r.array(*lj, "directional", "lights");
+      for (std::size_t i = 0; i < list.size(); ++i) {
+        std::string path = "lights.directional[" + std::to_string(i) + "]";
+        r.object(list[i], path, {"direction", "color"});
+        s.lights.directional.push_back({r.direction(r.at(list[i], "direction", path), path + ".direction"),
+                                        r.color(r.at(list[i], "color", path), path + ".color")});
+      }
+    }
+    if (r.optional(*lj, "point")) {
+      const Json& list = r.array(*lj, "point", "lights");
+      for (std::size_t i = 0; i < list.size(); ++i) {
+        std::string path = "lights.point[" + std::to_string(i) + "]";
+        r.object(list[i], path, {"position", "color", "falloff", "k", "range"});
+        ScenePointLight l;
+        l.position = r.vec3(r.at(list[i], "position", path), path + ".position");
+        l.color = r.color(r.at(list[i], "color", path), path + ".color");
+        r.attenuation(list[i], path, l.falloff, l.k, l.range);
+        s.lights.point.push_back(l);
+      }
+    }
+    if (r.optional(*lj, "spot")) {
+      const Json& list = r.array(*lj, "spot", "lights");
+      for (std::size_t i = 0; i < list.size(); ++i) {
+        std::string path = "lights.spot[" + std::to_string(i) + "]";
+        r.object(list[i], path, {"position", "direction", "color", "falloff", "k", "range", "inner_deg", "outer_deg"});
+        SceneSpotLight l;
+        l.position = r.vec3(r.at(list[i], "position", path), path + ".position");
+        l.direction = r.direction(r.at(list[i], "direction", path), path + ".direction");
+        l.color = r.color(r.at(list[i], "color", path), path + ".color");
+        r.attenuation(list[i], path, l.falloff, l.k, l.range);
+        if (const Json* v = r.optional(list[i], "inner_deg")) l.inner_deg = r.number(*v, path + ".inner_deg");
+        if (const Json* v = r.optional(list[i], "outer_deg")) l.outer_deg = r.number(*v, path + ".outer_deg");
+        if (!(l.inner_deg >= 0.0 && l.inner_deg <= l.outer_deg && l.outer_deg < 90.0))
+          r.fail(path, "expected 0 <= inner_deg <= outer_deg < 90");
+        s.lights.spot.push_back(l);
+      }
+    }
+  }
+  if (const Json* lj = r.optional(j, "lighting")) {
+    r.object(*lj, "lighting", {"model", "exposure", "tonemap"});
+    if (const Json* m = r.optional(*lj, "model"))
+      s.lighting.model = r.choice(*m, "lighting.model", {LightingModel::paper, LightingModel::extended});
+    if (const Json* e = r.optional(*lj, "exposure")) s.lighting.exposure = r.positive(*e, "lighting.exposure");
+    if (const Json* t = r.optional(*lj, "tonemap"))
+      s.lighting.tonemap = r.choice(*t, "lighting.tonemap", {Tonemap::none, Tonemap::reinhard, Tonemap::aces});
+  }
+  return s;
+}
+
+Scene read_scene_json(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw SceneFormatError(file, "(file)", "cannot be opened");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return parse_scene_json(text.str(), file);
+}
+
+std::filesystem::path sprite_folder(const std::filesystem::path& scene_file, const SceneSprite& sprite) {
+  return scene_file.parent_path() / sprite.path;
+}
+
+// ---- the paper's map as a scene -----------------------------------------------------------------
+
+namespace {
+
+glm::dvec3 rgb(uint32_t hex) {
+  return {double((hex >> 16) & 0xff) / 255.0, double((hex >> 8) & 0xff) / 255.0, double(hex & 0xff) / 255.0};
+}
+
+}  // namespace
+
+Scene scene_from_seed_map(const SeedMap& map, const SeedSceneOptions& options) {
+  Scene s;
+  s.output = options.output;
+  s.view.angle_deg = 30.0;  // the paper's tiles are rendered at 30 degrees only
+  for (const std::string& tile : map.tiles)
+    s.sprites.push_back({tile, (std::filesystem::path(options.seed_assets) / tile).generic_string()});
+
+  const SeedMapGeometry& g = options.geometry;
+  for (const PlacedTile& t : map.placed) {
+    SceneObject o{map.tiles.at(t.sprite), t.position, 0.0, std::nullopt};
+    if (options.cell_clip_boxes) {
+      // The cell-level box (the paper's renderer grew it by 4 px so tile edges are not cut).
+      double h = g.cell_world / 2.0 + 4.0, v = g.level_world / 2.0 + 4.0;
+      o.clip_box = ClipBox{{-h, -h, -v}, {h, h, v}};
+    }
+    s.objects.push_back(std::move(o));
+  }
+
+  // View: the ground point (z = 0) under the centre of the screen rectangle spanned by the cells'
+  // origins at level 0 (for the default geometry, cell (c, r) projects to (128 c + 64 (r mod 2), 32 r)).
+  if (map.width > 0 && map.height > 0) {
+    glm::dvec2 lo{1e300}, hi{-1e300};
+    for (uint32_t r = 0; r < map.height; ++r)
+      for (uint32_t c = 0; c < map.width; ++c) {
+        glm::dvec2 p = view::project(s.view.angle_deg, seed_cell_position(c, r, 0, g));
+        lo = glm::min(lo, p);
+        hi = glm::max(hi, p);
+      }
+    glm::dvec2 mid = (lo + hi) * 0.5;
+    // Invert sx = (x + y)/sqrt(2), sy = (y - x)/sqrt(2) sin(a) at z = 0.
+    double sum = mid.x * std::sqrt(2.0), diff = mid.y * std::sqrt(2.0) / std::sin(s.view.angle_deg * M_PI / 180.0);
+    s.view.center_x = (sum - diff) / 2.0;
+    s.view.center_y = (sum + diff) / 2.0;
+  }
+
+  // Lights: the paper's demo program (awesome2D demo/demo.d, the program the paper measured) set an
+  // ambient of 0.1, directional lights toward (1, 0, 0.8) colour #C0C0F0 and toward (1, 1, 0) #F02020,
+  // and point lights at (40, 200, 70) #FF0000 and (100, 400, 70) #FFFF00 with attenuation 1.1 in its
+  // squared form. The paper's text gives no positions. Lights beyond these are made up deterministically:
+  // directional ones around the compass at 45 degrees elevation, point ones on a ring over the map.
+  s.lights.ambient = glm::dvec3(0.1);
+  const SceneDirectionalLight demo_directional[2] = {{{1.0, 0.0, 0.8}, rgb(0xC0C0F0)}, {{1.0, 1.0, 0.0}, rgb(0xF02020)}};
+  for (uint32_t i = 0; i < options.directional_lights; ++i) {
+    if (i < 2) {
+      s.lights.directional.push_back(demo_directional[i]);
+    } else {
+      double a = double(i) * 2.399963229728653;  // golden angle: no two made-up lights coincide
+      s.lights.directional.push_back({{std::cos(a), std::sin(a), 1.0}, glm::dvec3(0.25)});
+    }
+  }
+  const ScenePointLight demo_point[2] = {{{40.0, 200.0, 70.0}, rgb(0xFF0000), Falloff::paper_squared, 1.1, std::nullopt},
+                                         {{100.0, 400.0, 70.0}, rgb(0xFFFF00), Falloff::paper_squared, 1.1, std::nullopt}};
+  const uint32_t palette[6] = {0x00FF00, 0x0080FF, 0xFF00FF, 0x00FFFF, 0xFFFFFF, 0xFF8000};
+  glm::dvec3 centre{s.view.center_x, s.view.center_y, 0.0};
+  double ring = 0.35 * std::max(1.0, double(std::max(map.width, map.height))) * g.cell_world;
+  for (uint32_t i = 0; i < options.point_lights; ++i) {
+    if (i < 2) {
+      s.lights.point.push_back(demo_point[i]);
+    } else {
+      double a = double(i - 2) * 2.399963229728653;
+      s.lights.point.push_back({centre + glm::dvec3(ring * std::cos(a), ring * std::sin(a), 70.0),
+                                rgb(palette[(i - 2) % 6]), Falloff::paper_squared, 1.1, std::nullopt});
+    }
+  }
+  return s;
+}
+
+}  // namespace relume::scene

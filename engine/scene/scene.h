@@ -1,0 +1,158 @@
+// The JSON scene format (docs/SCENE_FORMAT.md): what `relume render` / `relume view` draw. Sprites,
+// objects, lights, view and output size, all in world pixels (DESIGN.md conventions), positions in
+// double precision so scenes far from the origin (10^6 px) keep every bit.
+//
+// The light structs here are deliberately plain; engine/lighting/ will own the runtime's light types
+// and convert from these.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <glm/vec3.hpp>
+
+#include "engine/scene/seed_map.h"
+
+namespace relume::scene {
+
+inline constexpr int kSceneFormatVersion = 1;
+inline constexpr const char* kSceneFormatName = "relume-scene";
+
+// "<file>: <json path>: <problem>", e.g. `scene.json: objects[3].sprite: no sprite named "tree"`.
+struct SceneFormatError : std::runtime_error {
+  SceneFormatError(const std::filesystem::path& file, const std::string& path, const std::string& problem)
+      : std::runtime_error(file.string() + ": " + path + ": " + problem) {}
+};
+
+struct SceneView {
+  double angle_deg = 30.0;                  // dimetric view angle; sprites rendered at another angle are refused
+  double center_x = 0.0, center_y = 0.0;    // the ground point (x, y, 0), world px, at the output's centre
+  double zoom = 1.0;                        // screen px per world px
+  bool operator==(const SceneView&) const = default;
+};
+
+struct SceneOutput {
+  uint32_t width = 1024, height = 768;
+  bool operator==(const SceneOutput&) const = default;
+};
+
+struct SceneSprite {
+  std::string name;  // what objects refer to
+  std::string path;  // sprite folder (sprite.json or sprite.yaml), relative to the scene file
+  bool operator==(const SceneSprite&) const = default;
+};
+
+struct ClipBox {
+  glm::dvec3 min{0.0}, max{0.0};  // world px relative to the object's position; pixels outside are discarded
+  bool operator==(const ClipBox&) const = default;
+};
+
+struct SceneObject {
+  std::string sprite;         // a SceneSprite name
+  glm::dvec3 position{0.0};   // world px of the sprite's origin
+  double rotation_deg = 0.0;  // about Z; the runtime draws the nearest facing
+  std::optional<ClipBox> clip_box;
+  bool operator==(const SceneObject&) const = default;
+};
+
+// Point and spot light attenuation, d = distance in world px (DESIGN.md, "The paper's lighting model"):
+//   paper_linear   1 / (1 + k d)                 (the paper's text)
+//   paper_squared  (1 / (1 + k d / 128))^2       (the paper's published code)
+//   inverse_square 1 / (1 + k d^2), and 0 beyond `range` (smoothly, see SCENE_FORMAT.md)
+enum class Falloff { paper_linear, paper_squared, inverse_square };
+
+struct SceneDirectionalLight {
+  glm::dvec3 direction{0.0, 0.0, 1.0};  // toward the light (need not be unit length; not zero)
+  glm::dvec3 color{1.0};
+  bool operator==(const SceneDirectionalLight&) const = default;
+};
+
+struct ScenePointLight {
+  glm::dvec3 position{0.0};
+  glm::dvec3 color{1.0};
+  Falloff falloff = Falloff::paper_squared;
+  double k = 1.0;
+  std::optional<double> range;  // world px; absent = unbounded (required for inverse_square)
+  bool operator==(const ScenePointLight&) const = default;
+};
+
+struct SceneSpotLight {
+  glm::dvec3 position{0.0};
+  glm::dvec3 direction{0.0, 0.0, -1.0};  // the way the light shines
+  glm::dvec3 color{1.0};
+  Falloff falloff = Falloff::inverse_square;
+  double k = 1.0;
+  std::optional<double> range;
+  double inner_deg = 20.0, outer_deg = 30.0;  // full intensity inside inner, none outside outer (half-angles)
+  bool operator==(const SceneSpotLight&) const = default;
+};
+
+struct SceneLights {
+  glm::dvec3 ambient{0.0};
+  std::vector<SceneDirectionalLight> directional;
+  std::vector<ScenePointLight> point;
+  std::vector<SceneSpotLight> spot;
+  bool operator==(const SceneLights&) const = default;
+};
+
+enum class LightingModel { paper, extended };  // paper: the paper's model exactly; extended: linear, HDR, ...
+enum class Tonemap { none, reinhard, aces };
+
+struct SceneLighting {
+  LightingModel model = LightingModel::paper;
+  double exposure = 1.0;
+  Tonemap tonemap = Tonemap::none;
+  bool operator==(const SceneLighting&) const = default;
+};
+
+struct Scene {
+  SceneView view;
+  SceneOutput output;
+  std::vector<SceneSprite> sprites;
+  std::vector<SceneObject> objects;
+  SceneLights lights;
+  SceneLighting lighting;
+  bool operator==(const Scene&) const = default;
+};
+
+// Fixed key order, shortest round-trip numbers: the same scene always gives the same bytes, and
+// parse_scene_json(to_json(s)) == s exactly (doubles included).
+std::string to_json(const Scene& scene);
+// Validates everything a renderer relies on (format, version, types, references, finite numbers,
+// unknown keys refused so a typo is an error, not a silently ignored field).
+Scene parse_scene_json(const std::string& text, const std::filesystem::path& file_for_errors);
+Scene read_scene_json(const std::filesystem::path& file);
+// Writes to_json(scene) (replacing the file).
+void write_scene_json(const Scene& scene, const std::filesystem::path& file);
+
+// The sprite folder of `sprite`, resolved against the scene file's folder.
+std::filesystem::path sprite_folder(const std::filesystem::path& scene_file, const SceneSprite& sprite);
+
+const char* to_string(Falloff falloff);
+const char* to_string(LightingModel model);
+const char* to_string(Tonemap tonemap);
+
+// How the paper's map becomes a scene.
+struct SeedSceneOptions {
+  // Path from the folder the scene file will live in to the seed-assets folder (the map's tile paths
+  // are relative to seed-assets, scene sprite paths to the scene file).
+  std::string seed_assets = "../shared/seed-assets";
+  SceneOutput output{1024, 768};  // the paper's first benchmark resolution
+  // Lights: the first two of each kind are the paper demo's (see SCENE_FORMAT.md); more are made up
+  // deterministically, e.g. {4, 8} and {2, 6} for the paper's two benchmark light sets.
+  uint32_t directional_lights = 2;
+  uint32_t point_lights = 2;
+  // Clip each tile to its cell-level box grown by 4 px, as the paper's renderer did for every tile.
+  bool cell_clip_boxes = false;
+  SeedMapGeometry geometry;  // must be what the map was read with
+};
+
+// One sprite per map tile type (named by its folder, e.g. "sprites/tiles/grass01/flat"), one object per
+// placed tile (in the paper's draw order), the view centred on the map at 30 degrees, zoom 1.
+Scene scene_from_seed_map(const SeedMap& map, const SeedSceneOptions& options = {});
+
+}  // namespace relume::scene

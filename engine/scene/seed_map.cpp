@@ -1,0 +1,104 @@
+#include "engine/scene/seed_map.h"
+
+#include <fstream>
+#include <sstream>
+
+#include <yaml-cpp/yaml.h>
+
+#include "engine/sprite/sprite_meta.h"
+
+namespace relume::scene {
+
+using sprite::SpriteFormatError;
+
+glm::dvec3 seed_cell_position(uint32_t column, uint32_t row, uint32_t level, const SeedMapGeometry& g) {
+  // Strips in signed arithmetic: x goes negative on upper rows.
+  double c = double(column);
+  double x_strip = c - double(row / 2);
+  double y_strip = c + double((row + 1) / 2);
+  return {x_strip * g.cell_world, y_strip * g.cell_world, double(level) * g.level_world};
+}
+
+namespace {
+
+uint32_t whole(const YAML::Node& node, const std::filesystem::path& file, const std::string& path, uint32_t max) {
+  if (!node || !node.IsScalar()) throw SpriteFormatError(file, path, "expected a whole number");
+  try {
+    long long v = node.as<long long>();
+    if (v < 0 || v > (long long)max) throw SpriteFormatError(file, path, "out of range [0, " + std::to_string(max) + "]");
+    return uint32_t(v);
+  } catch (const YAML::Exception&) {
+    throw SpriteFormatError(file, path, "expected a whole number, got '" + node.Scalar() + "'");
+  }
+}
+
+}  // namespace
+
+SeedMap parse_seed_map_yaml(const std::string& text, const std::filesystem::path& file, const SeedMapGeometry& geometry) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw SpriteFormatError(file, "line " + std::to_string(e.mark.line + 1), "not YAML: " + e.msg);
+  }
+  if (!root.IsMap()) throw SpriteFormatError(file, "(document)", "expected a mapping with 'meta', 'tiles' and 'rows'");
+  YAML::Node meta = root["meta"];
+  if (!meta || !meta.IsMap()) throw SpriteFormatError(file, "meta", "missing");
+  if (meta["formatVersion"] && whole(meta["formatVersion"], file, "meta.formatVersion", 1u << 30) != 0)
+    throw SpriteFormatError(file, "meta.formatVersion", "only version 0 (the paper's) is known");
+  SeedMap map;
+  map.width = whole(meta["width"], file, "meta.width", 1u << 16);
+  map.height = whole(meta["height"], file, "meta.height", 1u << 16);
+
+  YAML::Node tiles = root["tiles"];
+  if (!tiles || !tiles.IsSequence()) throw SpriteFormatError(file, "tiles", "expected a list of sprite folders");
+  for (std::size_t i = 0; i < tiles.size(); ++i) {
+    if (!tiles[i].IsScalar() || tiles[i].Scalar().empty())
+      throw SpriteFormatError(file, "tiles[" + std::to_string(i) + "]", "expected a sprite folder");
+    map.tiles.push_back(tiles[i].Scalar());
+  }
+
+  YAML::Node rows = root["rows"];
+  if (!rows || !rows.IsSequence()) throw SpriteFormatError(file, "rows", "expected a list of rows");
+  if (rows.size() != map.height)
+    throw SpriteFormatError(file, "rows", "has " + std::to_string(rows.size()) + " rows, meta.height says " +
+                                              std::to_string(map.height));
+  uint32_t max_tile = map.tiles.empty() ? 0 : uint32_t(map.tiles.size() - 1);
+  for (uint32_t r = 0; r < map.height; ++r) {
+    std::string rpath = "rows[" + std::to_string(r) + "]";
+    YAML::Node row = rows[r];
+    if (!row.IsSequence() || row.size() != map.width)
+      throw SpriteFormatError(file, rpath, "expected " + std::to_string(map.width) + " cells (meta.width)");
+    std::vector<std::vector<uint32_t>> cells_of_row;
+    for (uint32_t c = 0; c < map.width; ++c) {
+      std::string cpath = rpath + "[" + std::to_string(c) + "]";
+      YAML::Node cell = row[c];
+      if (!cell.IsSequence()) throw SpriteFormatError(file, cpath, "expected a list of tile indices");
+      std::vector<uint32_t> stack;
+      for (std::size_t l = 0; l < cell.size(); ++l) {
+        std::string lpath = cpath + "[" + std::to_string(l) + "]";
+        if (map.tiles.empty()) throw SpriteFormatError(file, lpath, "no tiles are listed");
+        stack.push_back(whole(cell[l], file, lpath, max_tile));
+      }
+      cells_of_row.push_back(std::move(stack));
+    }
+    map.cells.push_back(std::move(cells_of_row));
+  }
+
+  // The paper's draw order: far rows (top of the screen) first, so nearer tiles overdraw them.
+  for (uint32_t r = map.height; r-- > 0;)
+    for (uint32_t c = 0; c < map.width; ++c)
+      for (uint32_t l = 0; l < map.cells[r][c].size(); ++l)
+        map.placed.push_back({map.cells[r][c][l], c, r, l, seed_cell_position(c, r, l, geometry)});
+  return map;
+}
+
+SeedMap read_seed_map_yaml(const std::filesystem::path& file, const SeedMapGeometry& geometry) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw SpriteFormatError(file, "(file)", "cannot be opened");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return parse_seed_map_yaml(text.str(), file, geometry);
+}
+
+}  // namespace relume::scene
