@@ -18,3 +18,4 @@ target_link_libraries(relume_engine
   PUBLIC Vulkan::Vulkan relume_shaders relume_gpu_interface glm::glm
   PRIVATE glfw PkgConfig::OpenImageIO nlohmann_json::nlohmann_json relume_warnings)
 add_subdirectory(lighting)
+add_subdirectory(scene)

@@ -58,6 +58,7 @@ add_subdirectory(atlas)
 add_subdirectory(layers)
 add_subdirectory(model)
 add_subdirectory(lighting)
+add_subdirectory(scene)
 add_subdirectory(prerender)
 
 # `relume prerender` as a user runs it: exit codes 0 ok, 1 bad input, 2 usage.
