@@ -43,7 +43,7 @@ void BM_Prerender(benchmark::State& state, const char* model, bool animated) {
 void sizes(benchmark::internal::Benchmark* b) {
   for (int64_t size : {128, 512})
     for (int64_t supersample : {1, 4}) b->Args({size, supersample});
-  b->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1)->Repetitions(3)->ReportAggregatesOnly(true);
+  b->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
 }
 
 BENCHMARK_CAPTURE(BM_Prerender, Box, "Box/glTF-Binary/Box.glb", false)->Apply(sizes);
