@@ -162,6 +162,9 @@ struct GoodModel {
   UpAxis up = UpAxis::y;
 };
 
+// How gtest prints the parameter (in ctest's listing): the file, not the struct's raw bytes.
+void PrintTo(const GoodModel& model, std::ostream* os) { *os << model.path.filename().string(); }
+
 std::vector<GoodModel> good_models() {
   std::vector<GoodModel> models = {
       {"BoxGltf", kModels / "Box/glTF/Box.gltf"},
