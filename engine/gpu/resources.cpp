@@ -231,12 +231,19 @@ void upload_image(const Device& device, const Image& image, std::span<const std:
 }
 
 void read_image(const Device& device, const Image& image, VkImageLayout layout, std::span<std::byte> out) {
+  Buffer readback = create_buffer(device, {.size = image_bytes(image), .usage = VK_BUFFER_USAGE_TRANSFER_DST_BIT,
+                                           .memory = MemoryUse::readback, .debug_name = "readback buffer"});
+  read_image(device, image, layout, out, readback);
+}
+
+void read_image(const Device& device, const Image& image, VkImageLayout layout, std::span<std::byte> out,
+                const Buffer& readback) {
   VkDeviceSize size = image_bytes(image);
   if (out.size() != size)
     throw VulkanError(VK_ERROR_UNKNOWN, "reading an image back: the destination holds " +
                                             std::to_string(out.size()) + " bytes, the image " + std::to_string(size));
-  Buffer readback = create_buffer(
-      device, {.size = size, .usage = VK_BUFFER_USAGE_TRANSFER_DST_BIT, .memory = MemoryUse::readback, .debug_name = "readback buffer"});
+  if (readback.size < size || !readback.mapped)
+    throw VulkanError(VK_ERROR_UNKNOWN, "reading an image back: the readback buffer is too small or not mapped");
   device.submit_once(
       [&](VkCommandBuffer cmd) {
         // Whatever wrote the image (rendering, a copy), its writes are made visible to the copy.

@@ -85,5 +85,9 @@ void upload_image(const Device& device, const Image& image, std::span<const std:
 
 // Copies an image in `layout` into tightly packed rows on the CPU (the image is left in `layout`).
 void read_image(const Device& device, const Image& image, VkImageLayout layout, std::span<std::byte> out);
+// The same through a caller-owned readback buffer (MemoryUse::readback, TRANSFER_DST, at least the
+// image's size), so a loop that reads many images does not allocate one buffer per read.
+void read_image(const Device& device, const Image& image, VkImageLayout layout, std::span<std::byte> out,
+                const Buffer& readback);
 
 }  // namespace relume::gpu

@@ -129,6 +129,10 @@ LayerRenderer::LayerRenderer(const gpu::Device& device, const Model& model, cons
     targets_[i] = gpu::create_image(device, {.width = target_width_, .height = target_height_, .format = kLayerFormat,
                                              .usage = VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT,
                                              .debug_name = "layer target"});
+  readback_ = gpu::create_buffer(device, {.size = VkDeviceSize(target_width_) * target_height_ * sizeof(glm::vec4),
+                                          .usage = VK_BUFFER_USAGE_TRANSFER_DST_BIT,
+                                          .memory = gpu::MemoryUse::readback,
+                                          .debug_name = "layer readback"});
   depth_ = gpu::create_image(device, {.width = target_width_, .height = target_height_, .format = kDepthFormat,
                                       .usage = VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT,
                                       .debug_name = "layer depth"});
@@ -278,7 +282,7 @@ ViewLayers LayerRenderer::render(const PosedModel& posed, const SpriteCamera& sp
   for (uint32_t i = 0; i < gpu::kLayerOutCount; ++i) {
     *outputs[i] = FloatImage::make(target_width_, target_height_);
     gpu::read_image(device_, targets_[i], VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
-                    std::as_writable_bytes(std::span(outputs[i]->texels)));
+                    std::as_writable_bytes(std::span(outputs[i]->texels)), readback_);
   }
   return layers;
 }

@@ -59,6 +59,7 @@ class LayerRenderer {
   gpu::Buffer view_buffer_;
   gpu::Buffer vertex_buffer_;
   gpu::Buffer index_buffer_;
+  gpu::Buffer readback_;  // one target's worth, reused by every read-back of every view
   gpu::Image targets_[4];
   gpu::Image depth_;
 };
