@@ -26,6 +26,47 @@ const char* to_string(Falloff falloff) {
   }
   return "?";
 }
+
+// ---- light motion --------------------------------------------------------------------------------
+
+namespace {
+
+// sin and cos of an angle in degrees, reduced in degrees first: exact at multiples of 90 (cos 90 is 0,
+// not 6e-17) and no precision lost to a large angle before the radian conversion.
+void sincos_deg(double deg, double& s, double& c) {
+  double r = std::fmod(deg, 360.0);  // exact
+  if (r < 0.0) r += 360.0;
+  double q = std::floor(r / 90.0 + 0.5);           // nearest quarter turn, 0..4
+  double x = (r - 90.0 * q) * (M_PI / 180.0);       // r - 90 q is exact (Sterbenz), |x| <= pi/4
+  double sx = std::sin(x), cx = std::cos(x);
+  switch (int(q) & 3) {
+    case 0: s = sx, c = cx; break;
+    case 1: s = cx, c = -sx; break;
+    case 2: s = -sx, c = -cx; break;
+    default: s = -cx, c = sx; break;
+  }
+}
+
+// 360 * (fraction of a turn after t): the whole turns are dropped exactly, so late frames keep precision.
+double turn_deg(double time_s, double period_s) {
+  double turns = time_s / period_s;
+  return 360.0 * (turns - std::floor(turns));
+}
+
+}  // namespace
+
+glm::dvec3 orbit_position(const LightOrbit& o, double time_s) {
+  double s = 0.0, c = 1.0;
+  sincos_deg(o.phase_deg + turn_deg(time_s, o.period_s), s, c);
+  return {o.center.x + o.radius * c, o.center.y + o.radius * s, o.center.z};
+}
+
+glm::dvec3 spin_direction(const glm::dvec3& d, const LightSpin& spin, double time_s) {
+  double s = 0.0, c = 1.0;
+  sincos_deg(turn_deg(time_s, spin.period_s), s, c);
+  return {d.x * c - d.y * s, d.x * s + d.y * c, d.z};
+}
+
 const char* to_string(LightingModel model) { return model == LightingModel::paper ? "paper" : "extended"; }
 const char* to_string(Tonemap tonemap) {
   switch (tonemap) {
@@ -48,6 +89,10 @@ void put_attenuation(Json& j, Falloff falloff, double k, const std::optional<dou
   if (range) j["range"] = *range;
 }
 
+Json orbit_json(const LightOrbit& o) {
+  return {{"orbit", {{"center", vec(o.center)}, {"radius", o.radius}, {"period_s", o.period_s}, {"phase_deg", o.phase_deg}}}};
+}
+
 }  // namespace
 
 std::string to_json(const Scene& s) {
@@ -55,7 +100,10 @@ std::string to_json(const Scene& s) {
   j["format"] = kSceneFormatName;
   j["version"] = kSceneFormatVersion;
   j["view"] = {{"angle_deg", s.view.angle_deg}, {"center", {s.view.center_x, s.view.center_y}}, {"zoom", s.view.zoom}};
-  j["output"] = {{"width", s.output.width}, {"height", s.output.height}};
+  j["output"] = {{"width", s.output.width},
+                 {"height", s.output.height},
+                 {"background", vec(s.output.background)},
+                 {"fps", s.output.fps}};
   Json sprites = Json::array();
   for (const SceneSprite& sp : s.sprites) sprites.push_back({{"name", sp.name}, {"path", sp.path}});
   j["sprites"] = sprites;
@@ -69,29 +117,43 @@ std::string to_json(const Scene& s) {
   Json lights;
   lights["ambient"] = vec(s.lights.ambient);
   Json directional = Json::array();
-  for (const SceneDirectionalLight& l : s.lights.directional)
-    directional.push_back({{"direction", vec(l.direction)}, {"color", vec(l.color)}});
+  for (const SceneDirectionalLight& l : s.lights.directional) {
+    Json d = {{"direction", vec(l.direction)}, {"color", vec(l.color)}, {"intensity", l.intensity}};
+    if (l.spin) d["motion"] = {{"spin", {{"period_s", l.spin->period_s}}}};
+    directional.push_back(d);
+  }
   lights["directional"] = directional;
   Json point = Json::array();
   for (const ScenePointLight& l : s.lights.point) {
-    Json p = {{"position", vec(l.position)}, {"color", vec(l.color)}};
+    // An orbiting light's position is the orbit's (not written: one source of truth in the file).
+    Json p;
+    if (!l.orbit) p["position"] = vec(l.position);
+    p["color"] = vec(l.color);
+    p["intensity"] = l.intensity;
     put_attenuation(p, l.falloff, l.k, l.range);
+    if (l.orbit) p["motion"] = orbit_json(*l.orbit);
     point.push_back(p);
   }
   lights["point"] = point;
   Json spot = Json::array();
   for (const SceneSpotLight& l : s.lights.spot) {
-    Json p = {{"position", vec(l.position)}, {"direction", vec(l.direction)}, {"color", vec(l.color)}};
+    Json p;
+    if (!l.orbit) p["position"] = vec(l.position);
+    p["direction"] = vec(l.direction);
+    p["color"] = vec(l.color);
+    p["intensity"] = l.intensity;
     put_attenuation(p, l.falloff, l.k, l.range);
     p["inner_deg"] = l.inner_deg;
     p["outer_deg"] = l.outer_deg;
+    if (l.orbit) p["motion"] = orbit_json(*l.orbit);
     spot.push_back(p);
   }
   lights["spot"] = spot;
   j["lights"] = lights;
   j["lighting"] = {{"model", to_string(s.lighting.model)},
                    {"exposure", s.lighting.exposure},
-                   {"tonemap", to_string(s.lighting.tonemap)}};
+                   {"tonemap", to_string(s.lighting.tonemap)},
+                   {"specular", s.lighting.specular}};
   // nlohmann writes doubles in the shortest form that reads back to the same bits.
   return j.dump(2) + "\n";
 }
@@ -140,6 +202,15 @@ struct Reader {
     if (!(v > 0.0)) fail(path, "expected a number > 0");
     return v;
   }
+  double non_negative(const Json& j, const std::string& path) const {
+    double v = number(j, path);
+    if (v < 0.0) fail(path, "expected a number >= 0");
+    return v;
+  }
+  bool boolean(const Json& j, const std::string& path) const {
+    if (!j.is_boolean()) fail(path, "expected true or false");
+    return j.get<bool>();
+  }
   uint32_t size(const Json& j, const std::string& path) const {
     if (!j.is_number_unsigned() || j.get<uint64_t>() < 1 || j.get<uint64_t>() > 65536)
       fail(path, "expected a whole number in [1, 65536]");
@@ -183,13 +254,37 @@ struct Reader {
   void attenuation(const Json& j, const std::string& path, Falloff& falloff, double& k, std::optional<double>& range) const {
     if (const Json* f = optional(j, "falloff"))
       falloff = choice(*f, path + ".falloff", {Falloff::paper_linear, Falloff::paper_squared, Falloff::inverse_square});
-    if (const Json* v = optional(j, "k")) {
-      k = number(*v, path + ".k");
-      if (k < 0.0) fail(path + ".k", "expected a number >= 0");
-    }
+    if (const Json* v = optional(j, "k")) k = non_negative(*v, path + ".k");
     if (const Json* v = optional(j, "range")) range = positive(*v, path + ".range");
     // An unbounded inverse-square light reaches every pixel; the per-tile light lists need a bound.
     if (falloff == Falloff::inverse_square && !range) fail(path + ".range", "required for \"inverse-square\"");
+  }
+
+  void intensity(const Json& j, const std::string& path, double& value) const {
+    if (const Json* v = optional(j, "intensity")) value = non_negative(*v, path + ".intensity");
+  }
+
+  // "motion": {"orbit": {...}} of a point or spot light, and its position: either a fixed "position"
+  // or an orbit, never both (a position next to an orbit would be a second, ignored answer).
+  void placement(const Json& j, const std::string& path, glm::dvec3& position, std::optional<LightOrbit>& orbit) const {
+    const Json* m = optional(j, "motion");
+    if (!m) {
+      position = vec3(at(j, "position", path), path + ".position");
+      return;
+    }
+    if (optional(j, "position")) fail(path + ".position", "not allowed with \"motion\" (the orbit places the light)");
+    std::string mp = path + ".motion";
+    object(*m, mp, {"orbit"});
+    const Json& oj = at(*m, "orbit", mp);
+    std::string op = mp + ".orbit";
+    object(oj, op, {"center", "radius", "period_s", "phase_deg"});
+    LightOrbit o;
+    o.center = vec3(at(oj, "center", op), op + ".center");
+    o.radius = non_negative(at(oj, "radius", op), op + ".radius");
+    o.period_s = positive(at(oj, "period_s", op), op + ".period_s");
+    if (const Json* p = optional(oj, "phase_deg")) o.phase_deg = number(*p, op + ".phase_deg");
+    orbit = o;
+    position = orbit_position(o, 0.0);
   }
 };
 
@@ -199,7 +294,7 @@ Scene parse_scene_json(const std::string& text, const std::filesystem::path& fil
   Json j;
   try {
     j = Json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {  // parse_error, and out_of_range for a number like 1e999
     throw SceneFormatError(file, "(document)", std::string("not JSON: ") + e.what());
   }
   Reader r{file};
@@ -224,9 +319,11 @@ Scene parse_scene_json(const std::string& text, const std::filesystem::path& fil
     if (const Json* z = r.optional(*v, "zoom")) s.view.zoom = r.positive(*z, "view.zoom");
   }
   if (const Json* o = r.optional(j, "output")) {
-    r.object(*o, "output", {"width", "height"});
+    r.object(*o, "output", {"width", "height", "background", "fps"});
     s.output.width = r.size(r.at(*o, "width", "output"), "output.width");
     s.output.height = r.size(r.at(*o, "height", "output"), "output.height");
+    if (const Json* b = r.optional(*o, "background")) s.output.background = r.color(*b, "output.background");
+    if (const Json* f = r.optional(*o, "fps")) s.output.fps = r.positive(*f, "output.fps");
   }
 
   const Json& sprites = r.array(j, "sprites", "");
@@ -267,19 +364,29 @@ Scene parse_scene_json(const std::string& text, const std::filesystem::path& fil
       const Json& list = r.array(*lj, "directional", "lights");
       for (std::size_t i = 0; i < list.size(); ++i) {
         std::string path = "lights.directional[" + std::to_string(i) + "]";
-        r.object(list[i], path, {"direction", "color"});
-        s.lights.directional.push_back({r.direction(r.at(list[i], "direction", path), path + ".direction"),
-                                        r.color(r.at(list[i], "color", path), path + ".color")});
+        r.object(list[i], path, {"direction", "color", "intensity", "motion"});
+        SceneDirectionalLight l;
+        l.direction = r.direction(r.at(list[i], "direction", path), path + ".direction");
+        l.color = r.color(r.at(list[i], "color", path), path + ".color");
+        r.intensity(list[i], path, l.intensity);
+        if (const Json* m = r.optional(list[i], "motion")) {
+          r.object(*m, path + ".motion", {"spin"});
+          const Json& sj = r.at(*m, "spin", path + ".motion");
+          r.object(sj, path + ".motion.spin", {"period_s"});
+          l.spin = LightSpin{r.positive(r.at(sj, "period_s", path + ".motion.spin"), path + ".motion.spin.period_s")};
+        }
+        s.lights.directional.push_back(l);
       }
     }
     if (r.optional(*lj, "point")) {
       const Json& list = r.array(*lj, "point", "lights");
       for (std::size_t i = 0; i < list.size(); ++i) {
         std::string path = "lights.point[" + std::to_string(i) + "]";
-        r.object(list[i], path, {"position", "color", "falloff", "k", "range"});
+        r.object(list[i], path, {"position", "color", "intensity", "falloff", "k", "range", "motion"});
         ScenePointLight l;
-        l.position = r.vec3(r.at(list[i], "position", path), path + ".position");
+        r.placement(list[i], path, l.position, l.orbit);
         l.color = r.color(r.at(list[i], "color", path), path + ".color");
+        r.intensity(list[i], path, l.intensity);
         r.attenuation(list[i], path, l.falloff, l.k, l.range);
         s.lights.point.push_back(l);
       }
@@ -288,11 +395,13 @@ Scene parse_scene_json(const std::string& text, const std::filesystem::path& fil
       const Json& list = r.array(*lj, "spot", "lights");
       for (std::size_t i = 0; i < list.size(); ++i) {
         std::string path = "lights.spot[" + std::to_string(i) + "]";
-        r.object(list[i], path, {"position", "direction", "color", "falloff", "k", "range", "inner_deg", "outer_deg"});
+        r.object(list[i], path,
+                 {"position", "direction", "color", "intensity", "falloff", "k", "range", "inner_deg", "outer_deg", "motion"});
         SceneSpotLight l;
-        l.position = r.vec3(r.at(list[i], "position", path), path + ".position");
+        r.placement(list[i], path, l.position, l.orbit);
         l.direction = r.direction(r.at(list[i], "direction", path), path + ".direction");
         l.color = r.color(r.at(list[i], "color", path), path + ".color");
+        r.intensity(list[i], path, l.intensity);
         r.attenuation(list[i], path, l.falloff, l.k, l.range);
         if (const Json* v = r.optional(list[i], "inner_deg")) l.inner_deg = r.number(*v, path + ".inner_deg");
         if (const Json* v = r.optional(list[i], "outer_deg")) l.outer_deg = r.number(*v, path + ".outer_deg");
@@ -303,12 +412,13 @@ Scene parse_scene_json(const std::string& text, const std::filesystem::path& fil
     }
   }
   if (const Json* lj = r.optional(j, "lighting")) {
-    r.object(*lj, "lighting", {"model", "exposure", "tonemap"});
+    r.object(*lj, "lighting", {"model", "exposure", "tonemap", "specular"});
     if (const Json* m = r.optional(*lj, "model"))
       s.lighting.model = r.choice(*m, "lighting.model", {LightingModel::paper, LightingModel::extended});
     if (const Json* e = r.optional(*lj, "exposure")) s.lighting.exposure = r.positive(*e, "lighting.exposure");
     if (const Json* t = r.optional(*lj, "tonemap"))
       s.lighting.tonemap = r.choice(*t, "lighting.tonemap", {Tonemap::none, Tonemap::reinhard, Tonemap::aces});
+    if (const Json* sp = r.optional(*lj, "specular")) s.lighting.specular = r.boolean(*sp, "lighting.specular");
   }
   return s;
 }
@@ -373,8 +483,11 @@ Scene scene_from_seed_map(const SeedMap& map, const SeedSceneOptions& options) {
   // Lights: the paper's demo program (awesome2D demo/demo.d, the program the paper measured) set an
   // ambient of 0.1, directional lights toward (1, 0, 0.8) colour #C0C0F0 and toward (1, 1, 0) #F02020,
   // and point lights at (40, 200, 70) #FF0000 and (100, 400, 70) #FFFF00 with attenuation 1.1 in its
-  // squared form. The paper's text gives no positions. Lights beyond these are made up deterministically:
-  // directional ones around the compass at 45 degrees elevation, point ones on a ring over the map.
+  // squared form. Neither the paper's text nor the demo moves a light (the demo's stay where they are
+  // put), so the motion is ours: every point light orbits the map centre at z = 70, each on its own
+  // radius and period so the set never repeats in step; the demo's two start (t = 0) at the demo's
+  // positions. Lights beyond the demo's are made up deterministically: directional ones around the
+  // compass at 45 degrees elevation (fixed), point ones at golden-angle phases on radii 0.4..1 of a ring.
   s.lights.ambient = glm::dvec3(0.1);
   const SceneDirectionalLight demo_directional[2] = {{{1.0, 0.0, 0.8}, rgb(0xC0C0F0)}, {{1.0, 1.0, 0.0}, rgb(0xF02020)}};
   for (uint32_t i = 0; i < options.directional_lights; ++i) {
@@ -385,19 +498,30 @@ Scene scene_from_seed_map(const SeedMap& map, const SeedSceneOptions& options) {
       s.lights.directional.push_back({{std::cos(a), std::sin(a), 1.0}, glm::dvec3(0.25)});
     }
   }
-  const ScenePointLight demo_point[2] = {{{40.0, 200.0, 70.0}, rgb(0xFF0000), Falloff::paper_squared, 1.1, std::nullopt},
-                                         {{100.0, 400.0, 70.0}, rgb(0xFFFF00), Falloff::paper_squared, 1.1, std::nullopt}};
+  const glm::dvec2 demo_point[2] = {{40.0, 200.0}, {100.0, 400.0}};
+  const uint32_t demo_colour[2] = {0xFF0000, 0xFFFF00};
   const uint32_t palette[6] = {0x00FF00, 0x0080FF, 0xFF00FF, 0x00FFFF, 0xFFFFFF, 0xFF8000};
-  glm::dvec3 centre{s.view.center_x, s.view.center_y, 0.0};
+  glm::dvec3 centre{s.view.center_x, s.view.center_y, 70.0};
   double ring = 0.35 * std::max(1.0, double(std::max(map.width, map.height))) * g.cell_world;
   for (uint32_t i = 0; i < options.point_lights; ++i) {
+    LightOrbit o;
+    o.center = centre;
+    o.period_s = 8.0 + 4.0 * double(i);  // 8, 12, 16, ... s
     if (i < 2) {
-      s.lights.point.push_back(demo_point[i]);
+      glm::dvec2 d = demo_point[i] - glm::dvec2(centre);
+      o.radius = std::hypot(d.x, d.y);
+      o.phase_deg = std::atan2(d.y, d.x) * (180.0 / M_PI);
     } else {
-      double a = double(i - 2) * 2.399963229728653;
-      s.lights.point.push_back({centre + glm::dvec3(ring * std::cos(a), ring * std::sin(a), 70.0),
-                                rgb(palette[(i - 2) % 6]), Falloff::paper_squared, 1.1, std::nullopt});
+      o.radius = ring * (0.4 + 0.15 * double((i - 2) % 5));
+      o.phase_deg = double(i - 2) * 137.50776405003785;  // the golden angle in degrees
     }
+    ScenePointLight l;
+    l.position = orbit_position(o, 0.0);  // what parse_scene_json derives, so the scene round-trips
+    l.color = rgb(i < 2 ? demo_colour[i] : palette[(i - 2) % 6]);
+    l.falloff = Falloff::paper_squared;
+    l.k = 1.1;
+    l.orbit = o;
+    s.lights.point.push_back(l);
   }
   return s;
 }

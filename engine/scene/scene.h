@@ -2,8 +2,8 @@
 // objects, lights, view and output size, all in world pixels (DESIGN.md conventions), positions in
 // double precision so scenes far from the origin (10^6 px) keep every bit.
 //
-// The light structs here are deliberately plain; engine/lighting/ will own the runtime's light types
-// and convert from these.
+// The light structs here are deliberately plain; engine/lighting/ owns the runtime's light types and
+// scene_lights.h converts these to them (motion evaluated at a time).
 #pragma once
 
 #include <cstdint>
@@ -15,6 +15,7 @@
 
 #include <glm/vec3.hpp>
 
+#include "engine/lighting/lights.h"
 #include "engine/scene/seed_map.h"
 
 namespace relume::scene {
@@ -37,6 +38,8 @@ struct SceneView {
 
 struct SceneOutput {
   uint32_t width = 1024, height = 768;
+  glm::dvec3 background{0.0};  // linear rgb (>= 0) where no sprite covers the output
+  double fps = 30.0;           // > 0: frame n is at time n / fps (light motion), see frame_time_s
   bool operator==(const SceneOutput&) const = default;
 };
 
@@ -59,24 +62,45 @@ struct SceneObject {
   bool operator==(const SceneObject&) const = default;
 };
 
-// Point and spot light attenuation, d = distance in world px (DESIGN.md, "The paper's lighting model"):
-//   paper_linear   1 / (1 + k d)                 (the paper's text)
-//   paper_squared  (1 / (1 + k d / 128))^2       (the paper's published code)
-//   inverse_square 1 / (1 + k d^2), and 0 beyond `range` (smoothly, see SCENE_FORMAT.md)
-enum class Falloff { paper_linear, paper_squared, inverse_square };
+// Point and spot light attenuation: the runtime's own type (engine/lighting/lights.h), so there is one
+// list of falloffs. JSON spellings "paper-linear", "paper-squared", "inverse-square" (to_string below).
+using Falloff = lighting::Falloff;
 
+// Light motion: fixed paths of time only, so every run renders the same frames.
+// A point or spot light on a circle parallel to the ground:
+//   position(t) = center + radius (cos a, sin a, 0),  a = phase_deg + 360 deg * t / period_s.
+struct LightOrbit {
+  glm::dvec3 center{0.0};
+  double radius = 0.0;    // >= 0 world px
+  double period_s = 1.0;  // > 0: one counter-clockwise turn (seen from +Z)
+  double phase_deg = 0.0;
+  bool operator==(const LightOrbit&) const = default;
+};
+// A directional light whose direction turns about Z by 360 deg * t / period_s (counter-clockwise).
+struct LightSpin {
+  double period_s = 1.0;  // > 0
+  bool operator==(const LightSpin&) const = default;
+};
+
+// New members go last so existing aggregate initialisers keep their meaning.
 struct SceneDirectionalLight {
-  glm::dvec3 direction{0.0, 0.0, 1.0};  // toward the light (need not be unit length; not zero)
+  glm::dvec3 direction{0.0, 0.0, 1.0};  // toward the light at t = 0 (need not be unit length; not zero)
   glm::dvec3 color{1.0};
+  double intensity = 1.0;               // >= 0, multiplies color
+  std::optional<LightSpin> spin;        // JSON "motion": {"spin": ...}
   bool operator==(const SceneDirectionalLight&) const = default;
 };
 
+// With an orbit, `position` is not in the file: parse_scene_json sets it to orbit_position(orbit, 0)
+// (where the light is at t = 0) and to_json does not write it. lights_at() gives the moving position.
 struct ScenePointLight {
   glm::dvec3 position{0.0};
   glm::dvec3 color{1.0};
   Falloff falloff = Falloff::paper_squared;
   double k = 1.0;
   std::optional<double> range;  // world px; absent = unbounded (required for inverse_square)
+  double intensity = 1.0;       // >= 0, multiplies color
+  std::optional<LightOrbit> orbit;  // JSON "motion": {"orbit": ...}
   bool operator==(const ScenePointLight&) const = default;
 };
 
@@ -88,6 +112,8 @@ struct SceneSpotLight {
   double k = 1.0;
   std::optional<double> range;
   double inner_deg = 20.0, outer_deg = 30.0;  // full intensity inside inner, none outside outer (half-angles)
+  double intensity = 1.0;
+  std::optional<LightOrbit> orbit;  // as ScenePointLight; the direction does not turn with it
   bool operator==(const SceneSpotLight&) const = default;
 };
 
@@ -106,6 +132,7 @@ struct SceneLighting {
   LightingModel model = LightingModel::paper;
   double exposure = 1.0;
   Tonemap tonemap = Tonemap::none;
+  bool specular = true;  // extended model only: Blinn-Phong for sprites with a gloss layer (no effect in paper)
   bool operator==(const SceneLighting&) const = default;
 };
 
@@ -120,7 +147,8 @@ struct Scene {
 };
 
 // Fixed key order, shortest round-trip numbers: the same scene always gives the same bytes, and
-// parse_scene_json(to_json(s)) == s exactly (doubles included).
+// parse_scene_json(to_json(s)) == s exactly (doubles included) provided every orbiting light's position
+// is orbit_position(orbit, 0), the one value the file implies for it.
 std::string to_json(const Scene& scene);
 // Validates everything a renderer relies on (format, version, types, references, finite numbers,
 // unknown keys refused so a typo is an error, not a silently ignored field).
@@ -131,6 +159,11 @@ void write_scene_json(const Scene& scene, const std::filesystem::path& file);
 
 // The sprite folder of `sprite`, resolved against the scene file's folder.
 std::filesystem::path sprite_folder(const std::filesystem::path& scene_file, const SceneSprite& sprite);
+
+// Where an orbit puts its light at time t (seconds), and a spun direction at t. Exact at quarter
+// turns (angles are reduced in degrees first), so t = period/4 lands exactly on an axis.
+glm::dvec3 orbit_position(const LightOrbit& orbit, double time_s);
+glm::dvec3 spin_direction(const glm::dvec3& direction, const LightSpin& spin, double time_s);
 
 const char* to_string(Falloff falloff);
 const char* to_string(LightingModel model);
@@ -143,7 +176,9 @@ struct SeedSceneOptions {
   std::string seed_assets = "../shared/seed-assets";
   SceneOutput output{1024, 768};  // the paper's first benchmark resolution
   // Lights: the first two of each kind are the paper demo's (see SCENE_FORMAT.md); more are made up
-  // deterministically, e.g. {4, 8} and {2, 6} for the paper's two benchmark light sets.
+  // deterministically, e.g. {4, 8} and {2, 6} for the paper's two benchmark light sets. Point lights
+  // orbit the map centre (the demo's two start, at t = 0, where the demo put them); directional ones
+  // stay fixed.
   uint32_t directional_lights = 2;
   uint32_t point_lights = 2;
   // Clip each tile to its cell-level box grown by 4 px, as the paper's renderer did for every tile.

@@ -10,8 +10,11 @@
 
 #include <unistd.h>
 
+#include <glm/geometric.hpp>
+
 #include "engine/image/cpu_image.h"
 #include "engine/scene/scene.h"
+#include "engine/scene/scene_lights.h"
 #include "engine/scene/seed_map.h"
 #include "engine/scene/seed_sprite.h"
 #include "engine/view/dimetric.h"
@@ -302,16 +305,24 @@ namespace {
 Scene sample_scene() {
   Scene s;
   s.view = {45.0, 1e6 + 0.1, -2e6 / 3.0, 1.25};
-  s.output = {1920, 1080};
+  s.output = {1920, 1080, {0.02, 0.03, 0.05}, 60.0};
   s.sprites = {{"tile", "../shared/seed-assets/sprites/tiles/grass01/flat"}, {"player", "sprites/player"}};
   s.objects.push_back({"tile", {1e6 + 1.0 / 3.0, -1e6 - 0.1, 1234567.890123456}, 0.0, std::nullopt});
   s.objects.push_back({"player", {0.1, 0.2, 0.3}, 95.5, ClipBox{{-45.5, -45.5, -22.2}, {45.5, 45.5, 22.2}}});
   s.lights.ambient = {0.1, 0.1, 0.1};
-  s.lights.directional.push_back({{1.0, 0.0, 0.8}, {0.75, 0.75, 0.94}});
-  s.lights.point.push_back({{40.0, 200.0, 70.0}, {1.0, 0.0, 0.0}, Falloff::paper_linear, 0.01, std::nullopt});
-  s.lights.point.push_back({{1e6, 1e6, 70.0}, {1.0, 1.0, 0.0}, Falloff::inverse_square, 1e-4, 512.0});
-  s.lights.spot.push_back({{0.0, 0.0, 300.0}, {0.0, 0.0, -1.0}, {2.0, 2.0, 2.0}, Falloff::paper_squared, 1.1, 800.0, 15.0, 25.0});
-  s.lighting = {LightingModel::extended, 1.5, Tonemap::aces};
+  s.lights.directional.push_back({{1.0, 0.0, 0.8}, {0.75, 0.75, 0.94}, 1.0, std::nullopt});
+  s.lights.directional.push_back({{0.3, -0.4, 1.0}, {0.5, 0.25, 0.125}, 0.7, LightSpin{12.5}});
+  s.lights.point.push_back({{40.0, 200.0, 70.0}, {1.0, 0.0, 0.0}, Falloff::paper_linear, 0.01, std::nullopt, 1.0, std::nullopt});
+  s.lights.point.push_back({{1e6, 1e6, 70.0}, {1.0, 1.0, 0.0}, Falloff::inverse_square, 1e-4, 512.0, 2.5, std::nullopt});
+  // Orbiting lights: the position is the orbit's at t = 0 (what parsing derives; the file has none).
+  LightOrbit orbit{{1e6 + 0.1, -2e6 / 3.0, 70.0}, 333.25, 7.5, 12.345};
+  s.lights.point.push_back({orbit_position(orbit, 0.0), {0.0, 1.0, 0.5}, Falloff::paper_squared, 1.1, std::nullopt, 3.0, orbit});
+  s.lights.spot.push_back({{0.0, 0.0, 300.0}, {0.0, 0.0, -1.0}, {2.0, 2.0, 2.0}, Falloff::paper_squared, 1.1, 800.0, 15.0, 25.0,
+                           0.25, std::nullopt});
+  LightOrbit spot_orbit{{0.0, 0.0, 250.0}, 0.0, 1e-3, -90.0};
+  s.lights.spot.push_back({orbit_position(spot_orbit, 0.0), {1.0, -1.0, -1.0}, {0.5, 0.5, 0.5}, Falloff::inverse_square, 2e-4,
+                           600.0, 0.0, 10.0, 0.0, spot_orbit});
+  s.lighting = {LightingModel::extended, 1.5, Tonemap::aces, false};
   return s;
 }
 
@@ -329,6 +340,25 @@ TEST(SceneJson, RoundTripIsExactAndDeterministic) {
   EXPECT_EQ(back.objects[0].position.z, 1234567.890123456);
   EXPECT_EQ(back.view.center_y, -2e6 / 3.0);
   EXPECT_EQ(text.rfind("{\n  \"format\": \"relume-scene\",\n  \"version\": 1,\n  \"view\"", 0), 0u) << text.substr(0, 80);
+  // Every new field survives bit for bit.
+  EXPECT_EQ(back.output.background, glm::dvec3(0.02, 0.03, 0.05));
+  EXPECT_EQ(back.output.fps, 60.0);
+  EXPECT_FALSE(back.lighting.specular);
+  EXPECT_EQ(back.lights.directional[1].spin, LightSpin{12.5});
+  EXPECT_EQ(back.lights.directional[1].intensity, 0.7);
+  ASSERT_TRUE(back.lights.point[2].orbit);
+  EXPECT_EQ(back.lights.point[2].orbit->center.x, 1e6 + 0.1);
+  EXPECT_EQ(back.lights.point[2].orbit->phase_deg, 12.345);
+  EXPECT_EQ(back.lights.point[2].intensity, 3.0);
+  EXPECT_EQ(back.lights.spot[1].orbit->period_s, 1e-3);
+  EXPECT_EQ(back.lights.spot[0].intensity, 0.25);
+  // An orbiting light's position is not written (the orbit is the one answer) but derived on reading.
+  std::size_t motion = text.find("\"orbit\"");
+  ASSERT_NE(motion, std::string::npos) << text;
+  std::size_t light_start = text.rfind("{", text.rfind("\"color\"", motion));
+  EXPECT_EQ(text.substr(light_start, motion - light_start).find("\"position\""), std::string::npos)
+      << text.substr(light_start, motion - light_start);
+  EXPECT_EQ(back.lights.point[2].position, orbit_position(*back.lights.point[2].orbit, 0.0));
 
   TempDir tmp;
   write_scene_json(s, tmp.path / "scene.json");
@@ -341,6 +371,25 @@ TEST(SceneJson, OptionalSectionsTakeDefaults) {
   EXPECT_EQ(s, Scene{});
   EXPECT_EQ(s.lighting.model, LightingModel::paper);
   EXPECT_EQ(s.view.angle_deg, 30.0);
+  EXPECT_EQ(s.output.fps, 30.0);
+  EXPECT_EQ(s.output.background, glm::dvec3(0.0));
+  EXPECT_TRUE(s.lighting.specular);
+  // A light written before intensity and motion existed: intensity 1, no motion; phase_deg defaults to 0.
+  Scene l = parse_scene_json(R"({"format": "relume-scene", "version": 1, "sprites": [], "objects": [],
+      "output": {"width": 64, "height": 32},
+      "lights": {"directional": [{"direction": [0, 0, 1], "color": [1, 1, 1]}],
+                 "point": [{"position": [1, 2, 3], "color": [1, 1, 1]},
+                           {"color": [1, 1, 1], "motion": {"orbit": {"center": [0, 0, 9], "radius": 5, "period_s": 2}}}],
+                 "spot": [{"position": [0, 0, 100], "direction": [0, 0, -1], "color": [1, 1, 1], "range": 300}]}})",
+                             "s.json");
+  EXPECT_EQ(l.output.fps, 30.0);
+  EXPECT_EQ(l.lights.directional[0].intensity, 1.0);
+  EXPECT_FALSE(l.lights.directional[0].spin);
+  EXPECT_EQ(l.lights.point[0].intensity, 1.0);
+  EXPECT_FALSE(l.lights.point[0].orbit);
+  EXPECT_EQ(l.lights.point[1].orbit->phase_deg, 0.0);
+  EXPECT_EQ(l.lights.point[1].position, glm::dvec3(5.0, 0.0, 9.0));
+  EXPECT_EQ(l.lights.spot[0].intensity, 1.0);
 }
 
 TEST(SceneJson, ErrorsNameTheFileAndTheJsonPath) {
@@ -374,6 +423,80 @@ TEST(SceneJson, ErrorsNameTheFileAndTheJsonPath) {
             "scene.json: lights.point[1].range: required for \"inverse-square\"");
 }
 
+TEST(SceneJson, MotionIntensityOutputAndSpecularErrorsNameTheFileAndTheJsonPath) {
+  // Bad values: written through to_json (which does not validate) and refused by the reader.
+  auto refused = [](auto change) {
+    Scene s = sample_scene();
+    change(s);
+    return error_of([&] { parse_scene_json(to_json(s), "dir/scene.json"); });
+  };
+  const std::string f = "dir/scene.json: ";
+  EXPECT_EQ(refused([](Scene& s) { s.lights.point[2].orbit->period_s = 0.0; }),
+            f + "lights.point[2].motion.orbit.period_s: expected a number > 0");
+  EXPECT_EQ(refused([](Scene& s) { s.lights.spot[1].orbit->period_s = -3.0; }),
+            f + "lights.spot[1].motion.orbit.period_s: expected a number > 0");
+  EXPECT_EQ(refused([](Scene& s) { s.lights.point[2].orbit->radius = -1.0; }),
+            f + "lights.point[2].motion.orbit.radius: expected a number >= 0");
+  EXPECT_EQ(refused([](Scene& s) { s.lights.directional[1].spin->period_s = 0.0; }),
+            f + "lights.directional[1].motion.spin.period_s: expected a number > 0");
+  EXPECT_EQ(refused([](Scene& s) { s.lights.directional[0].intensity = -0.5; }),
+            f + "lights.directional[0].intensity: expected a number >= 0");
+  EXPECT_EQ(refused([](Scene& s) { s.lights.point[1].intensity = -1.0; }), f + "lights.point[1].intensity: expected a number >= 0");
+  EXPECT_EQ(refused([](Scene& s) { s.lights.spot[0].intensity = -1e-9; }), f + "lights.spot[0].intensity: expected a number >= 0");
+  EXPECT_EQ(refused([](Scene& s) { s.output.fps = 0.0; }), f + "output.fps: expected a number > 0");
+  EXPECT_EQ(refused([](Scene& s) { s.output.background.g = -0.1; }), f + "output.background: colours are not negative");
+
+  // Bad shapes and keys: edits of the written text.
+  std::string base = to_json(sample_scene());
+  auto broken = [&](const std::string& from, const std::string& to) {
+    std::string text = base;
+    std::size_t at = text.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    text.replace(at, from.size(), to);
+    return error_of([&] { parse_scene_json(text, "dir/scene.json"); });
+  };
+  // JSON has no infinity; a number too large for a double is refused as the document's, naming the file.
+  EXPECT_EQ(broken("\"period_s\": 7.5", "\"period_s\": 1e999").rfind(f + "(document): not JSON", 0), 0u);
+  EXPECT_EQ(broken("\"phase_deg\": 12.345", "\"phase_deg\": \"12\""), f + "lights.point[2].motion.orbit.phase_deg: expected a number");
+  EXPECT_EQ(broken("\"phase_deg\": 12.345", "\"phase\": 12.345"), f + "lights.point[2].motion.orbit.phase: unknown key");
+  EXPECT_EQ(broken("\"radius\": 333.25", "\"radius\": null"), f + "lights.point[2].motion.orbit.radius: expected a number");
+  EXPECT_EQ(broken("\"radius\": 333.25,", ""), f + "lights.point[2].motion.orbit.radius: missing");
+  EXPECT_EQ(broken("\"center\": [\n              1000000.1", "\"centre\": [\n              1000000.1"),
+            f + "lights.point[2].motion.orbit.centre: unknown key");
+  EXPECT_EQ(broken("\"center\": [\n              1000000.1,", "\"center\": [\n"),
+            f + "lights.point[2].motion.orbit.center: expected [x, y, z]");
+  EXPECT_EQ(broken("\"orbit\": {", "\"spin\": {"), f + "lights.point[2].motion.spin: unknown key");
+  EXPECT_EQ(broken("\"spin\": {", "\"orbit\": {"), f + "lights.directional[1].motion.orbit: unknown key");
+  EXPECT_EQ(broken("\"spin\": {\n            \"period_s\": 12.5\n          }", "\"spin\": {}"),
+            f + "lights.directional[1].motion.spin.period_s: missing");
+  EXPECT_EQ(broken("\"motion\": {\n          \"spin\": {\n            \"period_s\": 12.5\n          }\n        }", "\"motion\": 5"),
+            f + "lights.directional[1].motion: expected an object");
+  // Either a position or an orbit: both is refused rather than one silently ignored.
+  EXPECT_EQ(broken("\"intensity\": 3.0", "\"intensity\": 3.0, \"position\": [0, 0, 0]"),
+            f + "lights.point[2].position: not allowed with \"motion\" (the orbit places the light)");
+  EXPECT_EQ(broken("\"intensity\": 0.0", "\"intensity\": 0.0, \"position\": [0, 0, 0]"),
+            f + "lights.spot[1].position: not allowed with \"motion\" (the orbit places the light)");
+  EXPECT_EQ(broken("\"intensity\": 2.5", "\"intensity\": \"2.5\""), f + "lights.point[1].intensity: expected a number");
+  auto with_lights = [](const std::string& lights) {
+    return error_of([&] {
+      parse_scene_json(R"({"format": "relume-scene", "version": 1, "sprites": [], "objects": [], "lights": )" + lights + "}",
+                       "dir/scene.json");
+    });
+  };
+  EXPECT_EQ(with_lights(R"({"point": [{"color": [1, 1, 1], "motion": {}}]})"), f + "lights.point[0].motion.orbit: missing");
+  EXPECT_EQ(with_lights(R"({"point": [{"color": [1, 1, 1]}]})"), f + "lights.point[0].position: missing");
+  EXPECT_EQ(with_lights(R"({"spot": [{"direction": [0, 0, -1], "color": [1, 1, 1], "range": 9,
+                                      "motion": {"orbit": {"center": [0, 0, 0], "radius": 1}}}]})"),
+            f + "lights.spot[0].motion.orbit.period_s: missing");
+  EXPECT_EQ(with_lights(R"({"directional": [{"direction": [1, 0, 0], "color": [1, 1, 1], "motion": {}}]})"),
+            f + "lights.directional[0].motion.spin: missing");
+  EXPECT_EQ(broken("\"specular\": false", "\"specular\": \"no\""), f + "lighting.specular: expected true or false");
+  EXPECT_EQ(broken("\"fps\": 60.0", "\"fps\": \"60\""), f + "output.fps: expected a number");
+  EXPECT_EQ(broken("\"fps\": 60.0", "\"frame_rate\": 60.0"), f + "output.frame_rate: unknown key");
+  EXPECT_EQ(broken("\"background\": [", "\"background\": [1, "), f + "output.background: expected [r, g, b]");
+}
+
+
 TEST(SceneJson, PositionPrecisionHoldsAtAMillionPixels) {
   Scene s;
   s.sprites = {{"a", "a"}};
@@ -398,7 +521,29 @@ TEST(SceneJson, ThePapersMapBecomesAScene) {
   ASSERT_EQ(s.objects.size(), map.placed.size());
   EXPECT_EQ(s.lights.directional.size(), 4u);
   EXPECT_EQ(s.lights.point.size(), 8u);
-  EXPECT_EQ(s.lights.point[0].position, glm::dvec3(40.0, 200.0, 70.0));
+  // The demo's point lights start (t = 0) where the demo put them and orbit the map centre, each light on
+  // its own radius and period.
+  for (int a = 0; a < 3; ++a) {
+    EXPECT_NEAR(s.lights.point[0].position[a], glm::dvec3(40.0, 200.0, 70.0)[a], 1e-9) << a;
+    EXPECT_NEAR(s.lights.point[1].position[a], glm::dvec3(100.0, 400.0, 70.0)[a], 1e-9) << a;
+  }
+  std::set<double> radii, periods;
+  for (const ScenePointLight& l : s.lights.point) {
+    ASSERT_TRUE(l.orbit);
+    EXPECT_EQ(l.orbit->center, glm::dvec3(s.view.center_x, s.view.center_y, 70.0));
+    EXPECT_EQ(l.position, orbit_position(*l.orbit, 0.0));
+    EXPECT_GT(l.orbit->radius, 0.0);
+    radii.insert(l.orbit->radius);
+    periods.insert(l.orbit->period_s);
+  }
+  EXPECT_EQ(radii.size(), 7u);  // 8 lights; made-up radii repeat every 5, the demo's two differ
+  EXPECT_EQ(periods.size(), 8u);
+  for (const SceneDirectionalLight& l : s.lights.directional) EXPECT_FALSE(l.spin);
+  // Moving: a quarter of its period later light 0 is elsewhere, a whole period later back where it began.
+  lighting::LightSet at0 = lights_at(s, 0.0), later = lights_at(s, s.lights.point[0].orbit->period_s / 4.0);
+  EXPECT_GT(glm::length(later.point[0].position - at0.point[0].position), 10.0);
+  glm::dvec3 full = lights_at(s, s.lights.point[0].orbit->period_s).point[0].position;
+  for (int a = 0; a < 3; ++a) EXPECT_NEAR(full[a], at0.point[0].position[a], 1e-9) << a;
   EXPECT_EQ(s.output, (SceneOutput{1024, 768}));
   for (std::size_t i = 0; i < s.objects.size(); ++i) {
     EXPECT_EQ(s.objects[i].sprite, map.tiles[map.placed[i].sprite]);
@@ -415,4 +560,147 @@ TEST(SceneJson, ThePapersMapBecomesAScene) {
   EXPECT_EQ(parse_scene_json(to_json(s), "s.json"), s);
   // The default relative path is from a scene beside the repository checkout (main/) to ../shared.
   EXPECT_EQ(scene_from_seed_map(map).sprites[0].path, "../shared/seed-assets/sprites/tiles/grass01/flat");
+}
+
+// ---- the scene's lights as engine/lighting types ------------------------------------------------------
+
+TEST(SceneLights, OrbitIsExactAtTheStartAndAtQuarterTurns) {
+  LightOrbit o{{1e6 + 0.5, -250.25, 70.0}, 64.0, 8.0, 0.0};
+  EXPECT_EQ(orbit_position(o, 0.0), glm::dvec3(1e6 + 64.5, -250.25, 70.0));
+  EXPECT_EQ(orbit_position(o, 2.0), glm::dvec3(1e6 + 0.5, -186.25, 70.0));  // T/4: a quarter turn counter-clockwise
+  EXPECT_EQ(orbit_position(o, 4.0), glm::dvec3(1e6 - 63.5, -250.25, 70.0));
+  EXPECT_EQ(orbit_position(o, 6.0), glm::dvec3(1e6 + 0.5, -314.25, 70.0));
+  EXPECT_EQ(orbit_position(o, 8.0), orbit_position(o, 0.0));
+  // Late frames: whole turns are dropped before the angle, so a million periods on it is still exact.
+  EXPECT_EQ(orbit_position(o, 8e6 + 2.0), orbit_position(o, 2.0));
+  // The phase shifts the start: 90 degrees starts where phase 0 is at T/4.
+  o.phase_deg = 90.0;
+  EXPECT_EQ(orbit_position(o, 0.0), glm::dvec3(1e6 + 0.5, -186.25, 70.0));
+  EXPECT_EQ(orbit_position(o, 2.0), glm::dvec3(1e6 - 63.5, -250.25, 70.0));
+  o.phase_deg = -450.0;  // = -90: negative and beyond a turn
+  EXPECT_EQ(orbit_position(o, 0.0), glm::dvec3(1e6 + 0.5, -314.25, 70.0));
+  // In between: on the circle at the right angle.
+  o.phase_deg = 0.0;
+  glm::dvec3 p = orbit_position(o, 1.0);  // 45 degrees
+  EXPECT_NEAR(p.x - o.center.x, 64.0 * std::sqrt(0.5), 1e-9);
+  EXPECT_NEAR(p.y - o.center.y, 64.0 * std::sqrt(0.5), 1e-12);
+  p = orbit_position(o, 8.0 / 3.0);  // 120 degrees
+  EXPECT_NEAR(p.x - o.center.x, -32.0, 1e-9);
+  EXPECT_NEAR(p.y - o.center.y, 32.0 * std::sqrt(3.0), 1e-12);
+}
+
+TEST(SceneLights, LightsAtMovesOrbitsAndSpinsAndConvertsEveryField) {
+  Scene s = sample_scene();
+  s.lights.ambient = {0.1, 0.2, 0.3};
+  s.lights.point[2].orbit = LightOrbit{{100.0, 200.0, 70.0}, 50.0, 8.0, 0.0};
+  s.lights.spot[1].orbit = LightOrbit{{-10.0, 20.0, 250.0}, 30.0, 4.0, 180.0};
+  s.lights.directional[1].direction = {1.0, 0.0, 0.8};
+  s.lights.directional[1].spin = LightSpin{12.0};
+  s = parse_scene_json(to_json(s), "s.json");  // what a renderer gets from the file
+
+  lighting::LightSet l = lights_at(s, 0.0);
+  EXPECT_EQ(l.ambient.colour, glm::vec3(0.1f, 0.2f, 0.3f));
+  ASSERT_EQ(l.directional.size(), 2u);
+  EXPECT_EQ(l.directional[0].toward, glm::dvec3(1.0, 0.0, 0.8));
+  EXPECT_EQ(l.directional[0].colour, glm::vec3(0.75f, 0.75f, 0.94f));
+  EXPECT_EQ(l.directional[0].intensity, 1.0f);
+  EXPECT_EQ(l.directional[1].toward, glm::dvec3(1.0, 0.0, 0.8));
+  EXPECT_EQ(l.directional[1].colour, glm::vec3(0.5f, 0.25f, 0.125f));
+  EXPECT_EQ(l.directional[1].intensity, 0.7f);
+  ASSERT_EQ(l.point.size(), 3u);
+  const lighting::PointLight& p0 = l.point[0];
+  EXPECT_EQ(p0.position, glm::dvec3(40.0, 200.0, 70.0));
+  EXPECT_EQ(p0.colour, glm::vec3(1.0f, 0.0f, 0.0f));
+  EXPECT_EQ(p0.intensity, 1.0f);
+  EXPECT_EQ(p0.falloff, lighting::Falloff::paper_linear);
+  EXPECT_EQ(p0.k, 0.01f);
+  EXPECT_EQ(p0.range, 0.0f);  // absent range: no window
+  EXPECT_EQ(l.point[1].position, glm::dvec3(1e6, 1e6, 70.0));
+  EXPECT_EQ(l.point[1].falloff, lighting::Falloff::inverse_square);
+  EXPECT_EQ(l.point[1].k, 1e-4f);
+  EXPECT_EQ(l.point[1].range, 512.0f);
+  EXPECT_EQ(l.point[1].intensity, 2.5f);
+  EXPECT_EQ(l.point[2].position, glm::dvec3(150.0, 200.0, 70.0));
+  EXPECT_EQ(l.point[2].colour, glm::vec3(0.0f, 1.0f, 0.5f));
+  EXPECT_EQ(l.point[2].intensity, 3.0f);
+  EXPECT_EQ(l.point[2].falloff, lighting::Falloff::paper_squared);
+  EXPECT_EQ(l.point[2].k, 1.1f);
+  ASSERT_EQ(l.spot.size(), 2u);
+  const lighting::SpotLight& s0 = l.spot[0];
+  EXPECT_EQ(s0.light.position, glm::dvec3(0.0, 0.0, 300.0));
+  EXPECT_EQ(s0.direction, glm::dvec3(0.0, 0.0, -1.0));
+  EXPECT_EQ(s0.light.colour, glm::vec3(2.0f));
+  EXPECT_EQ(s0.light.intensity, 0.25f);
+  EXPECT_EQ(s0.light.falloff, lighting::Falloff::paper_squared);
+  EXPECT_EQ(s0.light.k, 1.1f);
+  EXPECT_EQ(s0.light.range, 800.0f);
+  EXPECT_EQ(s0.inner_deg, 15.0f);
+  EXPECT_EQ(s0.outer_deg, 25.0f);
+  EXPECT_EQ(l.spot[1].light.position, glm::dvec3(-40.0, 20.0, 250.0));  // phase 180
+  EXPECT_EQ(l.spot[1].direction, glm::dvec3(1.0, -1.0, -1.0));
+  EXPECT_EQ(l.spot[1].light.range, 600.0f);
+  EXPECT_EQ(l.spot[1].light.falloff, lighting::Falloff::inverse_square);
+  EXPECT_EQ(l.spot[1].inner_deg, 0.0f);
+  EXPECT_EQ(l.spot[1].outer_deg, 10.0f);
+  EXPECT_EQ(l.spot[1].light.intensity, 0.0f);
+
+  // A quarter of each period later: orbits a quarter turn on, the spun direction turned 90 degrees about
+  // Z, fixed lights where they were.
+  lighting::LightSet q = lights_at(s, 2.0);
+  EXPECT_EQ(q.point[2].position, glm::dvec3(100.0, 250.0, 70.0));
+  EXPECT_EQ(q.point[0].position, glm::dvec3(40.0, 200.0, 70.0));
+  EXPECT_EQ(lights_at(s, 1.0).spot[1].light.position, glm::dvec3(-10.0, -10.0, 250.0));  // 180 + 90 degrees
+  EXPECT_EQ(lights_at(s, 1.0).spot[1].direction, glm::dvec3(1.0, -1.0, -1.0));         // the cone does not turn
+  EXPECT_EQ(lights_at(s, 3.0).directional[1].toward, glm::dvec3(0.0, 1.0, 0.8));
+  EXPECT_EQ(lights_at(s, 6.0).directional[1].toward, glm::dvec3(-1.0, 0.0, 0.8));
+  EXPECT_EQ(lights_at(s, 9.0).directional[1].toward, glm::dvec3(0.0, -1.0, 0.8));
+  EXPECT_EQ(lights_at(s, 3.0).directional[0].toward, glm::dvec3(1.0, 0.0, 0.8));
+  EXPECT_EQ(spin_direction({0.3, -0.4, 1.0}, LightSpin{4.0}, 1.0), glm::dvec3(0.4, 0.3, 1.0));
+  EXPECT_EQ(spin_direction({0.3, -0.4, 1.0}, LightSpin{4.0}, 2.0), glm::dvec3(-0.3, 0.4, 1.0));
+  EXPECT_EQ(spin_direction({0.3, -0.4, 1.0}, LightSpin{4.0}, 0.0), glm::dvec3(0.3, -0.4, 1.0));
+  // The spin keeps the length and the elevation.
+  glm::dvec3 d = lights_at(s, 1.0).directional[1].toward;  // 30 degrees
+  EXPECT_NEAR(d.x, std::cos(M_PI / 6.0), 1e-15);
+  EXPECT_NEAR(d.y, 0.5, 1e-15);
+  EXPECT_EQ(d.z, 0.8);
+  // The same time always gives the same lights.
+  EXPECT_EQ(lights_at(s, 1.2345).point[2].position, lights_at(s, 1.2345).point[2].position);
+}
+
+TEST(SceneLights, OptionsSpecularAndFrameTimes) {
+  Scene s;
+  lighting::Options o = lighting_options(s);
+  EXPECT_EQ(o.mode, lighting::Mode::paper);
+  EXPECT_EQ(o.view_angle_deg, 30.0);
+  EXPECT_EQ(o.exposure, 1.0);
+  EXPECT_EQ(o.tone_map, lighting::ToneMap::clamp);
+  EXPECT_FALSE(specular_enabled(s));  // the paper's model has no specular, whatever the flag says
+  s.view.angle_deg = 45.0;
+  s.lighting = {LightingModel::extended, 2.5, Tonemap::reinhard, true};
+  o = lighting_options(s);
+  EXPECT_EQ(o.mode, lighting::Mode::extended);
+  EXPECT_EQ(o.view_angle_deg, 45.0);
+  EXPECT_EQ(o.exposure, 2.5);
+  EXPECT_EQ(o.tone_map, lighting::ToneMap::reinhard);
+  EXPECT_TRUE(specular_enabled(s));
+  s.lighting.tonemap = Tonemap::aces;
+  EXPECT_EQ(lighting_options(s).tone_map, lighting::ToneMap::aces_fitted);
+  s.lighting.specular = false;
+  EXPECT_FALSE(specular_enabled(s));
+
+  EXPECT_EQ(frame_time_s(s, 0), 0.0);
+  EXPECT_EQ(frame_time_s(s, 45), 1.5);  // 30 fps by default
+  s.output.fps = 24.0;
+  EXPECT_EQ(frame_time_s(s, 6), 0.25);
+  EXPECT_EQ(frame_time_s(s, 4000000000u), 4e9 / 24.0);
+  // Frames at the orbit's quarter periods land exactly on its axes.
+  LightOrbit orbit{{0.0, 0.0, 10.0}, 100.0, 2.0, 0.0};
+  EXPECT_EQ(orbit_position(orbit, frame_time_s(s, 12)), glm::dvec3(0.0, 100.0, 10.0));
+}
+
+TEST(SceneLights, FalloffIsTheLightingType) {
+  static_assert(std::is_same_v<Falloff, lighting::Falloff>);
+  EXPECT_STREQ(to_string(lighting::Falloff::inverse_square), "inverse-square");
+  EXPECT_STREQ(to_string(Falloff::paper_linear), "paper-linear");
+  EXPECT_STREQ(to_string(Falloff::paper_squared), "paper-squared");
 }
