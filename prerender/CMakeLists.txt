@@ -6,6 +6,7 @@ add_library(relume_prerender
   layers/encoding.cpp
   output/texturepacker_json.cpp
   output/seed_format.cpp
+  procedural/demo_models.cpp
   prerender.cpp)
 target_include_directories(relume_prerender PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(relume_prerender PRIVATE RELUME_VERSION="${PROJECT_VERSION}")
