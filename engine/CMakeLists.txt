@@ -11,6 +11,7 @@ add_library(relume_engine
   platform/window.cpp
   platform/swapchain.cpp
   demo/test_pattern.cpp
+  overlay/text_overlay.cpp
   sprite/sprite_meta.cpp)
 # view/dimetric.h is header-only: the projection shared by prerender/ and the runtime.
 target_include_directories(relume_engine PUBLIC ${PROJECT_SOURCE_DIR})

@@ -11,6 +11,8 @@ relume_add_shader_library(relume_shaders
     test_pattern.frag
     textured_quad.vert
     textured_quad.frag
+    text_overlay.vert
+    text_overlay.frag
     prerender_layers.vert
     prerender_layers.frag)
 target_link_libraries(relume_shaders PUBLIC relume_gpu_interface)

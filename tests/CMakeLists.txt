@@ -60,6 +60,7 @@ add_subdirectory(model)
 add_subdirectory(lighting)
 add_subdirectory(scene)
 add_subdirectory(prerender)
+add_subdirectory(overlay)
 add_subdirectory(procedural)
 
 # `relume prerender` as a user runs it: exit codes 0 ok, 1 bad input, 2 usage.
