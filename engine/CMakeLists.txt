@@ -20,3 +20,4 @@ target_link_libraries(relume_engine
   PRIVATE glfw PkgConfig::OpenImageIO nlohmann_json::nlohmann_json relume_warnings)
 add_subdirectory(lighting)
 add_subdirectory(scene)
+add_subdirectory(runtime)

@@ -14,5 +14,9 @@ relume_add_shader_library(relume_shaders
     text_overlay.vert
     text_overlay.frag
     prerender_layers.vert
-    prerender_layers.frag)
+    prerender_layers.frag
+    sprite.vert
+    sprite_gbuffer.frag
+    sprite_forward.frag
+    lighting_resolve.frag)
 target_link_libraries(relume_shaders PUBLIC relume_gpu_interface)

@@ -60,8 +60,9 @@ add_subdirectory(model)
 add_subdirectory(lighting)
 add_subdirectory(scene)
 add_subdirectory(prerender)
-add_subdirectory(overlay)
+add_subdirectory(runtime)
 add_subdirectory(procedural)
+add_subdirectory(overlay)
 
 # `relume prerender` as a user runs it: exit codes 0 ok, 1 bad input, 2 usage.
 set(SHARED_DIR ${PROJECT_SOURCE_DIR}/../shared)

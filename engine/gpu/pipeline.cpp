@@ -67,7 +67,25 @@ Pipeline create_graphics_pipeline(const Device& device, const GraphicsPipelineDe
   const shaders::ShaderBlob* stages[] = {desc.vertex, desc.fragment};
 
   Pipeline pipeline;
-  for (const SetBindings& set : merge_reflected_sets(stages)) {
+  std::vector<SetBindings> sets = merge_reflected_sets(stages);
+  if (!desc.declared_sets.empty()) {
+    for (size_t s = 0; s < sets.size(); ++s) {
+      for (const VkDescriptorSetLayoutBinding& r : sets[s].bindings) {
+        const VkDescriptorSetLayoutBinding* d = nullptr;
+        if (s < desc.declared_sets.size())
+          for (const VkDescriptorSetLayoutBinding& b : desc.declared_sets[s].bindings)
+            if (b.binding == r.binding) d = &b;
+        if (!d || d->descriptorType != r.descriptorType || d->descriptorCount != r.descriptorCount ||
+            (d->stageFlags & r.stageFlags) != r.stageFlags)
+          throw VulkanError(VK_ERROR_INITIALIZATION_FAILED,
+                            std::string("creating ") + desc.debug_name + ": set " + std::to_string(s) + " binding " +
+                                std::to_string(r.binding) + " used by the shaders is not declared (or differs) in the "
+                                "pipeline's declared set layouts");
+      }
+    }
+    sets.assign(desc.declared_sets.begin(), desc.declared_sets.end());
+  }
+  for (const SetBindings& set : sets) {
     VkDescriptorSetLayoutCreateInfo info{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
     info.bindingCount = uint32_t(set.bindings.size());
     info.pBindings = set.bindings.data();

@@ -22,6 +22,11 @@ struct SpecValue {
 
 enum class Blend { none, premultiplied_alpha, straight_alpha };
 
+// The union of the stages' reflected bindings per set, checked for conflicting declarations.
+struct SetBindings {
+  std::vector<VkDescriptorSetLayoutBinding> bindings;
+};
+
 struct GraphicsPipelineDesc {
   const shaders::ShaderBlob* vertex = nullptr;
   const shaders::ShaderBlob* fragment = nullptr;
@@ -36,6 +41,10 @@ struct GraphicsPipelineDesc {
   VkCullModeFlags cull = VK_CULL_MODE_NONE;
   VkFrontFace front_face = VK_FRONT_FACE_COUNTER_CLOCKWISE;
   std::span<const SpecValue> specialization;  // applied to both stages
+  // Set layouts stated by the caller (index = set number) instead of reflected ones, so pipelines whose
+  // shaders use different subsets of one set (the frame set) can share its descriptor sets. Every
+  // reflected binding must be declared here with the same type and count and a stage mask covering it.
+  std::span<const SetBindings> declared_sets;
   const char* debug_name = "pipeline";
 };
 
@@ -50,10 +59,6 @@ struct Pipeline {
 
 Pipeline create_graphics_pipeline(const Device& device, const GraphicsPipelineDesc& desc);
 
-// The union of the stages' reflected bindings per set, checked for conflicting declarations.
-struct SetBindings {
-  std::vector<VkDescriptorSetLayoutBinding> bindings;
-};
 std::vector<SetBindings> merge_reflected_sets(std::span<const shaders::ShaderBlob* const> stages);
 
 struct DescriptorPoolDesc {

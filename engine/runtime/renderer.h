@@ -1,0 +1,124 @@
+// The runtime's frame: sprites drawn as quads whose texels carry 3D positions, lit by any number of
+// lights. Three passes (relume/runtime.h has the picture): G-buffer of the opaque texels with depth from
+// each texel's reconstructed position (no painter's sorting), one lighting pass per screen pixel with
+// per-tile light lists, and a forward pass for translucent texels blended over the result.
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <memory>
+#include <optional>
+#include <span>
+#include <vector>
+
+#include <glm/vec3.hpp>
+#include <vulkan/vulkan_core.h>
+
+#include "engine/gpu/handle.h"
+#include "engine/gpu/pipeline.h"
+#include "engine/gpu/resources.h"
+#include "engine/gpu/target.h"
+#include "engine/lighting/light_binning.h"
+#include "engine/lighting/lights.h"
+#include "engine/lighting/reference.h"
+#include "engine/runtime/sprite_pages.h"
+
+namespace relume::runtime {
+
+// How per-object data reaches the sprite shaders. The design's path is push constants; NOTES.md found
+// them slow on lavapipe 22.3, so an instance-buffer path (objects[gl_InstanceIndex]) sits beside it and
+// bench/ measures both.
+enum class ObjectPath { push_constants, instance_buffer };
+
+struct RendererDesc {
+  VkFormat color_format = VK_FORMAT_R8G8B8A8_UNORM;  // the target's; an sRGB format is handled
+  ObjectPath object_path = ObjectPath::push_constants;
+  int tile_size = 16;           // screen px per light-list tile
+  uint32_t frames_in_flight = 2;
+};
+
+struct ClipBox {
+  glm::dvec3 min{0.0}, max{0.0};  // world px relative to the object's position
+};
+
+struct DrawObject {
+  SpriteId sprite = 0;
+  glm::dvec3 position{0.0};  // world px of the sprite's origin
+  double rotation_deg = 0.0; // the nearest facing is drawn
+  std::optional<ClipBox> clip;
+};
+
+struct FrameView {
+  double angle_deg = 30.0;
+  glm::dvec3 centre{0.0};  // world point at the centre of the target
+  double zoom = 1.0;       // screen px per world px
+};
+
+struct FrameDesc {
+  FrameView view;
+  const lighting::LightSet* lights = nullptr;  // world space, double precision
+  lighting::Options options;                   // mode, exposure, tone map (view angle comes from `view`)
+  bool specular = true;                        // extended mode: Blinn-Phong for glossy sprites
+  glm::vec3 background{0.0f};                  // display-encoded colour where no sprite is
+  std::span<const DrawObject> objects;
+  uint32_t frame_slot = 0;  // < frames_in_flight; the slot's previous frame must have finished
+  // Recorded inside the final rendering scope (after the forward pass): overlays, debug drawing.
+  std::function<void(VkCommandBuffer, const gpu::FrameTarget&)> overlay;
+};
+
+struct FrameStats {
+  uint32_t objects_drawn = 0;
+  uint32_t objects_culled = 0;  // off screen, clipped away or empty facings
+  uint32_t draws = 0;           // draw calls in the sprite passes
+  uint32_t page_binds = 0;
+  uint32_t point_lights = 0, spot_lights = 0, directional_lights = 0;
+  uint32_t max_lights_per_tile = 0;
+  double mean_lights_per_tile = 0.0;
+  double cpu_ms = 0.0;  // recording, binning and buffer writes
+};
+
+// A sprite drawn at another view angle than the frame's: an error, never a wrong image.
+struct ViewAngleMismatch : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+class Renderer {
+ public:
+  Renderer(const gpu::Device& device, const SpritePages& pages, const RendererDesc& desc);
+  ~Renderer();
+  Renderer(const Renderer&) = delete;
+  Renderer& operator=(const Renderer&) = delete;
+
+  // Records the whole frame into `cmd`. The target's colour image is in COLOR_ATTACHMENT_OPTIMAL on
+  // entry and left so. A target of a new size rebuilds the G-buffer (after waiting for the device).
+  FrameStats record(VkCommandBuffer cmd, const gpu::FrameTarget& target, const FrameDesc& frame);
+
+  const RendererDesc& desc() const { return desc_; }
+  size_t pipeline_count() const { return pipelines_.size(); }
+
+ private:
+  struct Slot;
+  struct GBuffer;
+  const gpu::Pipeline& pipeline(int kind, std::span<const gpu::SpecValue> spec);
+  void ensure_gbuffer(VkExtent2D extent);
+
+  const gpu::Device& device_;
+  const SpritePages& pages_;
+  RendererDesc desc_;
+  gpu::SetBindings frame_bindings_, texture_bindings_;
+  gpu::UniqueDescriptorSetLayout frame_layout_, gbuffer_layout_;
+  gpu::UniqueDescriptorPool pool_;
+  gpu::UniqueSampler sampler_;
+  std::vector<std::unique_ptr<Slot>> slots_;
+  std::unique_ptr<GBuffer> gbuffer_;
+  std::map<std::vector<uint32_t>, gpu::Pipeline> pipelines_;
+  lighting::TileLists point_tiles_, spot_tiles_;
+  std::map<std::pair<int, double>, double> display_slopes_;  // (tone map, exposure) -> slope
+};
+
+// Which facing of `sprite` an object rotated by `rotation_deg` shows: the nearest one (ties: the first).
+uint32_t nearest_facing(const PagedSprite& sprite, double rotation_deg);
+
+}  // namespace relume::runtime

@@ -1,0 +1,202 @@
+#include "engine/runtime/sprite_pages.h"
+
+#include <algorithm>
+#include <cstring>
+#include <stdexcept>
+
+#include "engine/gpu/context.h"
+#include "engine/gpu/error.h"
+#include "engine/gpu/pipeline.h"
+#include "engine/runtime/set_layouts.h"
+
+namespace relume::runtime {
+
+gpu::UniqueDescriptorSetLayout create_set_layout(VkDevice device, const gpu::SetBindings& set, const char* what) {
+  VkDescriptorSetLayoutCreateInfo info{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
+  info.bindingCount = uint32_t(set.bindings.size());
+  info.pBindings = set.bindings.data();
+  VkDescriptorSetLayout layout = VK_NULL_HANDLE;
+  gpu::check(vkCreateDescriptorSetLayout(device, &info, nullptr, &layout), std::string("creating the ") + what + " layout");
+  return gpu::UniqueDescriptorSetLayout(device, layout);
+}
+
+namespace {
+
+constexpr VkFormat kPageFormats[gpu::kPageTextureCount] = {VK_FORMAT_R8G8B8A8_UNORM, VK_FORMAT_R16G16B16A16_UNORM,
+                                                           VK_FORMAT_R16G16B16A16_UNORM};
+constexpr const char* kPageNames[gpu::kPageTextureCount] = {"sprite page colour", "sprite page normal",
+                                                            "sprite page offset"};
+
+}  // namespace
+
+struct SpritePages::Page {
+  atlas::BinaryTreePacker packer;
+  gpu::Image textures[gpu::kPageTextureCount];
+  gpu::UniqueDescriptorPool pool;
+  VkDescriptorSet set = VK_NULL_HANDLE;
+  explicit Page(const atlas::PackerDesc& d) : packer(d) {}
+};
+
+SpritePages::SpritePages(const gpu::Device& device, const PageDesc& desc) : device_(device) {
+  size_ = std::min(desc.size, device.info().limits.maxImageDimension2D);
+  padding_ = desc.padding;
+  if (size_ == 0) throw std::invalid_argument("sprite pages: the page size must not be 0");
+  set_layout_ = create_set_layout(device.get(), texture_set_bindings(), "sprite page set");
+  sampler_ = gpu::create_sampler(device, {.filter = VK_FILTER_NEAREST});
+}
+
+SpritePages::~SpritePages() = default;
+
+SpritePages::Page& SpritePages::open_page() {
+  auto page = std::make_unique<Page>(atlas::PackerDesc{size_, size_, padding_});
+  for (uint32_t t = 0; t < gpu::kPageTextureCount; ++t)
+    page->textures[t] = gpu::create_image(
+        device_, {.width = size_, .height = size_, .format = kPageFormats[t],
+                  .usage = VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT,
+                  .debug_name = kPageNames[t]});
+  // Padding and free space are zero: transparent background wherever a tap may land.
+  device_.submit_once(
+      [&](VkCommandBuffer cmd) {
+        for (const gpu::Image& image : page->textures) {
+          gpu::transition(cmd, image.get(), image.aspect,
+                          {.from = VK_IMAGE_LAYOUT_UNDEFINED, .to = VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
+                           .dst_stage = VK_PIPELINE_STAGE_2_CLEAR_BIT, .dst_access = VK_ACCESS_2_TRANSFER_WRITE_BIT});
+          VkClearColorValue zero{};
+          VkImageSubresourceRange range{VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
+          vkCmdClearColorImage(cmd, image.get(), VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, &zero, 1, &range);
+          gpu::transition(cmd, image.get(), image.aspect,
+                          {.from = VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, .to = VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
+                           .src_stage = VK_PIPELINE_STAGE_2_CLEAR_BIT, .src_access = VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                           .dst_stage = VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
+                           .dst_access = VK_ACCESS_2_SHADER_SAMPLED_READ_BIT});
+        }
+      },
+      "clearing a new sprite page");
+  VkDescriptorPoolSize pool_size{VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, gpu::kPageTextureCount};
+  page->pool = gpu::create_descriptor_pool(device_, {.max_sets = 1, .sizes = {&pool_size, 1}});
+  page->set = gpu::allocate_descriptor_set(device_, page->pool.get(), set_layout_.get());
+  for (uint32_t t = 0; t < gpu::kPageTextureCount; ++t)
+    gpu::write_combined_image_sampler(device_, page->set, t, page->textures[t].view.get(), sampler_.get());
+  pages_.push_back(std::move(page));
+  return *pages_.back();
+}
+
+SpriteId SpritePages::add(const std::string& name, const SpriteTexels& texels) {
+  PagedSprite sprite;
+  sprite.name = name;
+  sprite.view_angle_deg = texels.view_angle_deg;
+  sprite.origin_x = texels.origin_x;
+  sprite.origin_y = texels.origin_y;
+  sprite.width = texels.width;
+  sprite.height = texels.height;
+  sprite.box_min = texels.box_min;
+  sprite.box_max = texels.box_max;
+  sprite.glossy = texels.glossy;
+
+  // Place every facing first (opening pages as needed), then upload per page in one submission.
+  struct Upload {
+    const FacingTexels* facing;
+    PagedFacing placed;
+  };
+  std::vector<Upload> uploads;
+  for (const FacingTexels& f : texels.facings) {
+    PagedFacing placed;
+    placed.facing_deg = f.facing_deg;
+    placed.trim_x = f.x;
+    placed.trim_y = f.y;
+    if (f.width == 0 || f.height == 0) {
+      placed.empty = true;
+      sprite.facings.push_back(placed);
+      continue;
+    }
+    for (uint32_t y = 0; y < f.height; ++y)
+      for (uint32_t x = 0; x < f.width; ++x) {
+        uint8_t a = f.color.u8(x, y, 3);
+        placed.has_opaque |= a == 255;
+        placed.has_translucent |= a > 0 && a < 255;
+      }
+    atlas::BinaryTreePacker probe({size_, size_, padding_});
+    if (!probe.fits_empty_page(f.width, f.height))
+      throw std::invalid_argument(texels.folder.string() + ": a facing of " + std::to_string(f.width) + "x" +
+                                  std::to_string(f.height) + " texels does not fit a " + std::to_string(size_) +
+                                  " px sprite page");
+    std::optional<atlas::Rect> rect;
+    uint32_t page = 0;
+    for (; page < pages_.size() && !rect; ++page) rect = pages_[page]->packer.insert(f.width, f.height);
+    if (rect) {
+      --page;
+    } else {
+      open_page();
+      page = uint32_t(pages_.size() - 1);
+      rect = pages_[page]->packer.insert(f.width, f.height);
+    }
+    placed.page = page;
+    placed.rect = *rect;
+    sprite.facings.push_back(placed);
+    uploads.push_back({&f, placed});
+  }
+
+  for (uint32_t page = 0; page < pages_.size(); ++page) {
+    std::vector<const Upload*> mine;
+    for (const Upload& u : uploads)
+      if (u.placed.page == page) mine.push_back(&u);
+    if (mine.empty()) continue;
+    VkDeviceSize bytes = 0;
+    for (const Upload* u : mine)
+      bytes += u->facing->color.pixels.size() + u->facing->normal.pixels.size() + u->facing->offset.pixels.size();
+    gpu::Buffer staging = gpu::create_buffer(device_, {.size = bytes, .usage = VK_BUFFER_USAGE_TRANSFER_SRC_BIT,
+                                                       .memory = gpu::MemoryUse::upload,
+                                                       .debug_name = "sprite page staging"});
+    std::vector<VkBufferImageCopy> regions[gpu::kPageTextureCount];
+    VkDeviceSize at = 0;
+    for (const Upload* u : mine) {
+      const CpuImage* images[gpu::kPageTextureCount] = {&u->facing->color, &u->facing->normal, &u->facing->offset};
+      for (uint32_t t = 0; t < gpu::kPageTextureCount; ++t) {
+        std::memcpy(static_cast<std::byte*>(staging.mapped) + at, images[t]->pixels.data(), images[t]->pixels.size());
+        VkBufferImageCopy r{};
+        r.bufferOffset = at;
+        r.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+        r.imageOffset = {int32_t(u->placed.rect.x), int32_t(u->placed.rect.y), 0};
+        r.imageExtent = {u->placed.rect.w, u->placed.rect.h, 1};
+        regions[t].push_back(r);
+        at += images[t]->pixels.size();
+      }
+    }
+    Page& p = *pages_[page];
+    device_.submit_once(
+        [&](VkCommandBuffer cmd) {
+          for (uint32_t t = 0; t < gpu::kPageTextureCount; ++t) {
+            const gpu::Image& image = p.textures[t];
+            // Earlier frames' reads of this page finish before the copy overwrites free texels.
+            gpu::transition(cmd, image.get(), image.aspect,
+                            {.from = VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, .to = VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
+                             .src_stage = VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
+                             .src_access = VK_ACCESS_2_SHADER_SAMPLED_READ_BIT,
+                             .dst_stage = VK_PIPELINE_STAGE_2_COPY_BIT, .dst_access = VK_ACCESS_2_TRANSFER_WRITE_BIT});
+            vkCmdCopyBufferToImage(cmd, staging.get(), image.get(), VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
+                                   uint32_t(regions[t].size()), regions[t].data());
+            gpu::transition(cmd, image.get(), image.aspect,
+                            {.from = VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, .to = VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
+                             .src_stage = VK_PIPELINE_STAGE_2_COPY_BIT, .src_access = VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                             .dst_stage = VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
+                             .dst_access = VK_ACCESS_2_SHADER_SAMPLED_READ_BIT});
+          }
+        },
+        "uploading sprite texels to a page");
+  }
+  sprites_.push_back(std::move(sprite));
+  return SpriteId(sprites_.size() - 1);
+}
+
+VkDescriptorSet SpritePages::page_set(uint32_t page) const { return pages_.at(page)->set; }
+
+double SpritePages::occupancy(uint32_t page) const { return pages_.at(page)->packer.occupancy(); }
+
+CpuImage SpritePages::read_texture(uint32_t page, uint32_t texture) const {
+  const gpu::Image& image = pages_.at(page)->textures[texture];
+  CpuImage out = CpuImage::make(size_, size_, 4, texture == 0 ? PixelType::u8 : PixelType::u16);
+  gpu::read_image(device_, image, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, out.pixels);
+  return out;
+}
+
+}  // namespace relume::runtime

@@ -1,0 +1,89 @@
+// Sprite pages: the layers of many sprites packed into a few GPU textures with the paper's packer
+// (engine/atlas), one descriptor set per page, so a frame binds a set only when the page changes.
+// All textures of a page share one layout: a facing's colour, normal and offset texels sit in the
+// same rectangle of each texture, with a ring of padding (transparent texels) around it.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <vulkan/vulkan_core.h>
+
+#include "engine/atlas/binary_tree_packer.h"
+#include "engine/gpu/handle.h"
+#include "engine/gpu/resources.h"
+#include "engine/runtime/sprite_source.h"
+
+namespace relume::gpu {
+class Device;
+}
+
+namespace relume::runtime {
+
+struct PageDesc {
+  uint32_t size = 1024;  // square pages, clamped to the device's maxImageDimension2D
+  uint32_t padding = 1;  // texels kept free around every facing (bilinear needs 1)
+};
+
+// Where one facing lives.
+struct PagedFacing {
+  double facing_deg = 0.0;
+  uint32_t page = 0;
+  atlas::Rect rect;         // content rect on the page (the trimmed facing)
+  uint32_t trim_x = 0, trim_y = 0;  // the rect's corner in the sprite's image coordinates
+  bool empty = false;       // nothing covered: never drawn
+  bool has_opaque = false;       // some texel has alpha 255 (G-buffer pass)
+  bool has_translucent = false;  // some texel has 0 < alpha < 255 (forward pass)
+};
+
+// What the renderer needs of a sprite once its texels are on the GPU.
+struct PagedSprite {
+  std::string name;
+  double view_angle_deg = 30.0;
+  double origin_x = 0.0, origin_y = 0.0;
+  uint32_t width = 0, height = 0;
+  glm::dvec3 box_min{0.0}, box_max{0.0};
+  bool glossy = false;
+  std::vector<PagedFacing> facings;
+};
+
+using SpriteId = uint32_t;
+
+class SpritePages {
+ public:
+  SpritePages(const gpu::Device& device, const PageDesc& desc = {});
+  ~SpritePages();
+  SpritePages(const SpritePages&) = delete;
+  SpritePages& operator=(const SpritePages&) = delete;
+
+  // Packs and uploads every facing; a full page opens a new one. May be called between frames while
+  // rendering: the upload waits for nothing but orders itself after earlier reads of the page
+  // (queue-order barrier). Throws std::invalid_argument when a facing is larger than a page.
+  SpriteId add(const std::string& name, const SpriteTexels& texels);
+
+  const PagedSprite& sprite(SpriteId id) const { return sprites_.at(id); }
+  size_t sprite_count() const { return sprites_.size(); }
+  uint32_t page_count() const { return uint32_t(pages_.size()); }
+  VkDescriptorSet page_set(uint32_t page) const;
+  VkDescriptorSetLayout set_layout() const { return set_layout_.get(); }
+  double occupancy(uint32_t page) const;  // content texels / page texels
+  uint32_t page_size() const { return size_; }
+  // The page's texels read back (tests): colour RGBA8, normal and offset RGBA16.
+  CpuImage read_texture(uint32_t page, uint32_t texture) const;
+
+ private:
+  struct Page;
+  Page& open_page();
+
+  const gpu::Device& device_;
+  uint32_t size_ = 0;
+  uint32_t padding_ = 0;
+  gpu::UniqueDescriptorSetLayout set_layout_;
+  gpu::UniqueSampler sampler_;
+  std::vector<std::unique_ptr<Page>> pages_;
+  std::vector<PagedSprite> sprites_;
+};
+
+}  // namespace relume::runtime

@@ -1,0 +1,209 @@
+#include "engine/runtime/sprite_source.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <optional>
+
+#include <glm/geometric.hpp>
+
+#include "engine/scene/seed_sprite.h"
+#include "engine/sprite/sprite_meta.h"
+#include "prerender/layers/encoding.h"
+
+namespace relume::runtime {
+
+namespace {
+
+using sprite::SpriteFormatError;
+
+uint16_t unorm16(double t) { return uint16_t(std::lround(std::clamp(t, 0.0, 1.0) * 65535.0)); }
+
+void put_u16(CpuImage& image, uint32_t x, uint32_t y, double a, double b, double c, double d) {
+  auto* p = reinterpret_cast<uint16_t*>(image.pixel(x, y));
+  p[0] = unorm16(a);
+  p[1] = unorm16(b);
+  p[2] = unorm16(c);
+  p[3] = unorm16(d);
+}
+
+double channel(const CpuImage& image, uint32_t x, uint32_t y, uint32_t c) {
+  const std::byte* p = image.pixel(x, y);
+  if (image.type == PixelType::u16) return double(reinterpret_cast<const uint16_t*>(p)[c]) / 65535.0;
+  return double(uint8_t(p[c])) / 255.0;
+}
+
+// The layer images of one sprite folder, each file read once (atlas sheets are shared by every view).
+class LayerFiles {
+ public:
+  explicit LayerFiles(std::filesystem::path folder) : folder_(std::move(folder)) {}
+  const CpuImage& get(const std::string& file) {
+    auto it = images_.find(file);
+    if (it == images_.end()) it = images_.emplace(file, read_png_file(folder_ / file)).first;
+    return it->second;
+  }
+
+ private:
+  std::filesystem::path folder_;
+  std::map<std::string, CpuImage> images_;
+};
+
+struct Layer {
+  const CpuImage* image = nullptr;
+  sprite::PixelRect rect;
+};
+
+Layer find_layer(const sprite::SpriteMeta& meta, const sprite::View& view, const std::string& name, size_t view_index,
+                 LayerFiles& files, const std::filesystem::path& meta_file, uint32_t min_channels, bool required) {
+  auto it = view.layers.find(name);
+  std::string field = "views[" + std::to_string(view_index) + "].layers." + name;
+  if (it == view.layers.end()) {
+    if (required) throw SpriteFormatError(meta_file, field, "missing (the runtime needs diffuse, normal and offset)");
+    return {};
+  }
+  const CpuImage& image = files.get(it->second.file);
+  const sprite::PixelRect& r = it->second.rect;
+  if (r.w != meta.width || r.h != meta.height || r.x + r.w > image.width || r.y + r.h > image.height)
+    throw SpriteFormatError(meta_file, field + ".rect",
+                            "does not hold a " + std::to_string(meta.width) + "x" + std::to_string(meta.height) +
+                                " image inside " + it->second.file);
+  if (image.channels < min_channels)
+    throw SpriteFormatError(meta_file, field, it->second.file + " has " + std::to_string(image.channels) +
+                                                  " channels, the encoding needs " + std::to_string(min_channels));
+  return {&image, r};
+}
+
+}  // namespace
+
+SpriteTexels load_sprite_texels(const std::filesystem::path& folder) {
+  const sprite::SpriteMeta meta = scene::read_sprite_folder(folder);
+  const std::filesystem::path meta_file =
+      std::filesystem::exists(folder / "sprite.json") ? folder / "sprite.json" : folder / "sprite.yaml";
+
+  auto layer_info = [&](const std::string& name, bool required) -> const sprite::LayerInfo* {
+    auto it = meta.layers.find(name);
+    if (it == meta.layers.end()) {
+      if (required) throw SpriteFormatError(meta_file, "layers." + name, "missing (the runtime needs it)");
+      return nullptr;
+    }
+    return &it->second;
+  };
+  const sprite::LayerInfo* diffuse_info = layer_info("diffuse", true);
+  if (diffuse_info->encoding != "srgb8")
+    throw SpriteFormatError(meta_file, "layers.diffuse.encoding", "unknown encoding '" + diffuse_info->encoding + "'");
+  const std::string normal_name = layer_info("normal", true)->encoding;
+  const std::string offset_name = layer_info("offset", true)->encoding;
+  const auto normal_encoding = prerender::parse_normal_encoding(normal_name);
+  if (!normal_encoding)
+    throw SpriteFormatError(meta_file, "layers.normal.encoding", "unknown encoding '" + normal_name + "'");
+  const auto offset_encoding = prerender::parse_offset_encoding(offset_name);
+  if (!offset_encoding)
+    throw SpriteFormatError(meta_file, "layers.offset.encoding", "unknown encoding '" + offset_name + "'");
+  const bool has_gloss = layer_info("gloss", false) != nullptr;
+
+  SpriteTexels out;
+  out.folder = folder;
+  out.view_angle_deg = meta.view_angle_deg;
+  out.width = meta.width;
+  out.height = meta.height;
+  out.origin_x = meta.origin[0];
+  out.origin_y = meta.origin[1];
+  out.box_min = {meta.box_min[0], meta.box_min[1], meta.box_min[2]};
+  out.box_max = {meta.box_max[0], meta.box_max[1], meta.box_max[2]};
+  for (int a = 0; a < 3; ++a)
+    if (!(out.box_max[a] > out.box_min[a]))
+      throw SpriteFormatError(meta_file, "box", "is empty on axis " + std::to_string(a));
+  const glm::dvec3 box_size = out.box_max - out.box_min;
+
+  prerender::OffsetSpace space;
+  space.box = {out.box_min, out.box_max};
+  space.view_angle_deg = meta.view_angle_deg;
+  space.origin_x = meta.origin[0];
+  space.origin_y = meta.origin[1];
+
+  // The rest pose; a sprite that only has animated views uses each facing's first frame.
+  bool any_rest = std::any_of(meta.views.begin(), meta.views.end(), [](const sprite::View& v) { return !v.animation; });
+  LayerFiles files(folder);
+  for (size_t vi = 0; vi < meta.views.size(); ++vi) {
+    const sprite::View& view = meta.views[vi];
+    if (any_rest ? view.animation.has_value() : view.frame != 0) continue;
+    const uint32_t offset_channels = *offset_encoding == prerender::OffsetEncoding::depth16 ? 1 : 3;
+    Layer diffuse = find_layer(meta, view, "diffuse", vi, files, meta_file, 4, true);
+    Layer normal = find_layer(meta, view, "normal", vi, files, meta_file, 3, true);
+    Layer offset = find_layer(meta, view, "offset", vi, files, meta_file, offset_channels, true);
+    Layer gloss = has_gloss ? find_layer(meta, view, "gloss", vi, files, meta_file, 2, false) : Layer{};
+
+    // Sub-images as their own CpuImages, so the encoding's decoders see plain (x, y).
+    auto crop = [&](const Layer& l) {
+      CpuImage c = CpuImage::make(meta.width, meta.height, l.image->channels, l.image->type);
+      for (uint32_t y = 0; y < meta.height; ++y)
+        std::copy_n(l.image->pixel(l.rect.x, l.rect.y + y), c.row_bytes(), c.pixel(0, y));
+      return c;
+    };
+    CpuImage d = crop(diffuse), n = crop(normal), o = crop(offset);
+    std::optional<CpuImage> g;
+    if (gloss.image) g = crop(gloss);
+
+    if (d.type != PixelType::u8)
+      throw SpriteFormatError(meta_file, "views[" + std::to_string(vi) + "].layers.diffuse", "must be 8-bit RGBA");
+    // Covered: diffuse alpha > 0 and an offset that is not the background code.
+    std::vector<std::optional<glm::dvec3>> positions(size_t(meta.width) * meta.height);
+    uint32_t x0 = meta.width, y0 = meta.height, x1 = 0, y1 = 0;
+    for (uint32_t y = 0; y < meta.height; ++y)
+      for (uint32_t x = 0; x < meta.width; ++x) {
+        if (d.u8(x, y, 3) == 0) continue;
+        auto p = prerender::decode_offset(*offset_encoding, o, space, x, y);
+        if (!p) continue;
+        positions[size_t(y) * meta.width + x] = p;
+        x0 = std::min(x0, x), y0 = std::min(y0, y), x1 = std::max(x1, x + 1), y1 = std::max(y1, y + 1);
+      }
+
+    FacingTexels f;
+    f.facing_deg = view.facing_deg;
+    if (x1 > x0) f.x = x0, f.y = y0, f.width = x1 - x0, f.height = y1 - y0;
+    f.color = CpuImage::make(f.width, f.height, 4, PixelType::u8);
+    f.normal = CpuImage::make(f.width, f.height, 4, PixelType::u16);
+    f.offset = CpuImage::make(f.width, f.height, 4, PixelType::u16);
+    for (uint32_t y = 0; y < f.height; ++y)
+      for (uint32_t x = 0; x < f.width; ++x) {
+        const uint32_t sx = f.x + x, sy = f.y + y;
+        const auto& p = positions[size_t(sy) * meta.width + sx];
+        if (!p) continue;
+        std::copy_n(d.pixel(sx, sy), 4, f.color.pixel(x, y));
+        glm::dvec3 nn = glm::dvec3(prerender::decode_normal(*normal_encoding, n, sx, sy));
+        // The paper's rgb8 codes map to 16 bits exactly (code * 257); other encodings decode first.
+        if (*normal_encoding == prerender::NormalEncoding::rgb8)
+          nn = {channel(n, sx, sy, 0) * 2.0 - 1.0, channel(n, sx, sy, 1) * 2.0 - 1.0, channel(n, sx, sy, 2) * 2.0 - 1.0};
+        double gl = 0.0, metal = 0.0;
+        if (g) gl = channel(*g, sx, sy, 0), metal = channel(*g, sx, sy, 1);
+        if (gl > 0.0) out.glossy = true;
+        put_u16(f.normal, x, y, nn.x * 0.5 + 0.5, nn.y * 0.5 + 0.5, nn.z * 0.5 + 0.5, gl);
+        glm::dvec3 t = (*p - out.box_min) / box_size;
+        if (*offset_encoding != prerender::OffsetEncoding::depth16)
+          t = {channel(o, sx, sy, 0), channel(o, sx, sy, 1), channel(o, sx, sy, 2)};  // exact, no round trip
+        put_u16(f.offset, x, y, t.x, t.y, t.z, metal);
+      }
+    out.facings.push_back(std::move(f));
+  }
+  if (out.facings.empty()) throw SpriteFormatError(meta_file, "views", "has no view to draw");
+  return out;
+}
+
+DecodedTexel decode_texel(const SpriteTexels& sprite, const FacingTexels& facing, uint32_t x, uint32_t y) {
+  DecodedTexel t;
+  t.alpha = facing.color.u8(x, y, 3) / 255.0;
+  t.covered = t.alpha > 0.0;
+  if (!t.covered) return t;
+  t.albedo_code = {facing.color.u8(x, y, 0) / 255.0, facing.color.u8(x, y, 1) / 255.0, facing.color.u8(x, y, 2) / 255.0};
+  glm::dvec3 n{channel(facing.normal, x, y, 0), channel(facing.normal, x, y, 1), channel(facing.normal, x, y, 2)};
+  n = n * 2.0 - 1.0;
+  double len = glm::length(n);
+  t.normal = len > 1e-20 ? n / len : glm::dvec3(0.0, 0.0, 1.0);
+  t.gloss = channel(facing.normal, x, y, 3);
+  glm::dvec3 o{channel(facing.offset, x, y, 0), channel(facing.offset, x, y, 1), channel(facing.offset, x, y, 2)};
+  t.offset = sprite.box_min + o * (sprite.box_max - sprite.box_min);
+  t.metallic = channel(facing.offset, x, y, 3);
+  return t;
+}
+
+}  // namespace relume::runtime

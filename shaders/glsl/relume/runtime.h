@@ -1,0 +1,117 @@
+// The runtime's GPU interface, shared by C++ and GLSL (niagara's config.h): set and binding numbers,
+// specialization-constant ids and the layouts of every per-frame buffer. Members are vec4/uvec4 only,
+// so std140/std430 and C++ offsets agree without padding rules.
+//
+// Frame graph (docs/ARCHITECTURE.md, "Runtime"):
+//   1. G-buffer pass: sprite.vert + sprite_gbuffer.frag draw the opaque texels of every object into
+//      albedo / normal / position targets, with depth from each texel's reconstructed 3D position.
+//   2. Lighting pass: fullscreen.vert + lighting_resolve.frag shade each screen pixel once.
+//   3. Forward pass: sprite.vert + sprite_forward.frag shade translucent texels (supersampled edges)
+//      and blend them over the lit image, depth-tested against the G-buffer.
+#ifndef RELUME_RUNTIME_H
+#define RELUME_RUNTIME_H
+
+#include "relume/interface.h"
+
+#ifdef __cplusplus
+namespace relume::gpu {
+#endif
+
+// Set kSetFrame (0): written once per frame.
+RELUME_CONSTANT(uint, kBindingFrameUniforms, 0);   // FrameUniforms (uniform buffer)
+RELUME_CONSTANT(uint, kBindingDirectional, 1);     // GpuDirectionalLight[] (storage)
+RELUME_CONSTANT(uint, kBindingPointLights, 2);     // GpuPointLight[]
+RELUME_CONSTANT(uint, kBindingSpotLights, 3);      // GpuSpotLight[]
+RELUME_CONSTANT(uint, kBindingPointTiles, 4);      // uint[]: tile offsets (tiles + 1), then light indices
+RELUME_CONSTANT(uint, kBindingSpotTiles, 5);       // the same for spot lights
+RELUME_CONSTANT(uint, kBindingObjects, 6);         // SpriteObject[] (instance-buffer path only)
+
+// Set kSetPage (1) in the sprite passes: one sprite page. Colour holds the sprite's sRGB codes in a
+// UNORM texture and the shader decodes them with the exact IEC 61966-2-1 curve: llvmpipe's hardware
+// sRGB decode is an approximation that, amplified by bright lights, put the paper's model more than
+// 1/255 off its reference (measured in tests/runtime). The normal texture holds n*0.5+0.5 in rgb and gloss in a, the offset texture the position inside the
+// sprite's box in rgb and metallic in a (all 16-bit unorm).
+RELUME_CONSTANT(uint, kBindingPageNormal, 1);
+RELUME_CONSTANT(uint, kBindingPageOffset, 2);
+RELUME_CONSTANT(uint, kPageTextureCount, 3);
+
+// Set 1 in the lighting pass: the G-buffer, read with texelFetch.
+RELUME_CONSTANT(uint, kSetGBuffer, 1);
+RELUME_CONSTANT(uint, kBindingGBufferAlbedo, 0);    // rgb: sRGB codes / 255 as the page holds them, a = coverage
+RELUME_CONSTANT(uint, kBindingGBufferNormal, 1);    // xyz normal, w = metallic
+RELUME_CONSTANT(uint, kBindingGBufferPosition, 2);  // xyz camera-relative world px, w = gloss
+
+// Specialization constants: what a scene uses decides which code exists in the pipeline.
+RELUME_CONSTANT(uint, kSpecLightingMode, 0);     // 0 = the paper's model exactly, 1 = extended
+RELUME_CONSTANT(uint, kSpecDirectionalCount, 1); // directional lights (a loop bound, so not a uniform)
+RELUME_CONSTANT(uint, kSpecPointLights, 2);      // 1 if any point light: the per-tile point loop exists
+RELUME_CONSTANT(uint, kSpecSpotLights, 3);       // 1 if any spot light
+RELUME_CONSTANT(uint, kSpecSpecular, 4);         // 1 if some sprite is glossy (extended mode only)
+RELUME_CONSTANT(uint, kSpecToneMap, 5);          // 0 clamp, 1 Reinhard, 2 ACES fitted
+RELUME_CONSTANT(uint, kSpecFalloffs, 6);         // bit mask of the falloffs in use (1 << Falloff)
+RELUME_CONSTANT(uint, kSpecObjectsFromBuffer, 7);// 1: per-object data from kBindingObjects[gl_InstanceIndex]
+RELUME_CONSTANT(uint, kSpecTargetSrgb, 8);       // 1: the output target encodes sRGB itself
+
+// Falloff codes (engine/lighting/lights.h order).
+RELUME_CONSTANT(uint, kFalloffPaperLinear, 0);
+RELUME_CONSTANT(uint, kFalloffPaperSquared, 1);
+RELUME_CONSTANT(uint, kFalloffInverseSquare, 2);
+
+// Alpha at or above which a texel is opaque (G-buffer); below it and above 0 it is translucent
+// (forward pass). 8-bit alpha 255 only: anything less is a partially covered edge texel.
+RELUME_CONSTANT(float, kOpaqueAlpha, 0.998f);  // between 254/255 and 1
+
+// The same spelling declares a C++ struct and a GLSL struct.
+#define RELUME_STRUCT(Name) struct Name
+
+RELUME_STRUCT(FrameUniforms) {
+  vec4 screen;       // width, height, 1/width, 1/height (px)
+  vec4 view_dir;     // xyz: unit vector toward the camera; w: exposure
+  vec4 depth;        // depth = depth.x * (p . view_dir) + depth.y, in [0,1], 0 = nearest
+  vec4 ambient;      // rgb: ia
+  vec4 background;   // rgb: display-encoded colour of pixels no sprite covers; a: 1
+  uvec4 tiles;       // tile size px, tiles x, tiles y, 0
+  uvec4 counts;      // directional, point, spot lights, objects
+};
+
+RELUME_STRUCT(GpuDirectionalLight) {
+  vec4 toward;    // xyz unit direction toward the light
+  vec4 radiance;  // rgb: colour * intensity
+};
+
+RELUME_STRUCT(GpuPointLight) {
+  vec4 position;  // xyz camera-relative world px; w: falloff code (kFalloff*)
+  vec4 radiance;  // rgb: colour * intensity
+  vec4 falloff;   // x: k, y: range (inverse square window; <= 0 none), zw: 0
+};
+
+RELUME_STRUCT(GpuSpotLight) {
+  vec4 position;   // as GpuPointLight
+  vec4 radiance;
+  vec4 falloff;
+  vec4 direction;  // xyz unit axis from the light into the scene; w: cos(outer)
+  vec4 cone;       // x: cos(inner); y: 1 if inner <= outer (hard edge), zw: 0
+};
+
+// Per-object data: a push-constant block (the design's path) or one element of the object buffer.
+#define RELUME_SPRITE_OBJECT_FIELDS                                                                     \
+  vec4 screen_rect; /* x0, y0, x1, y1: the quad in screen px (clipped to the clip box's projection) */  \
+  vec4 texel_rect;  /* u0, v0, u1, v1: page texel coordinates at the quad's corners */                  \
+  vec4 position;    /* xyz: the object origin, camera-relative world px */                              \
+  vec4 box_min;     /* xyz: the sprite's offset box min (world px from the origin) */                  \
+  vec4 box_size;    /* xyz: its size */                                                                 \
+  vec4 clip_min;    /* xyz: clip box min relative to the origin (huge when unclipped) */                \
+  vec4 clip_max;    /* xyz: clip box max */
+
+RELUME_STRUCT(SpriteObject) { RELUME_SPRITE_OBJECT_FIELDS };
+
+#ifdef __cplusplus
+static_assert(sizeof(FrameUniforms) == 112);
+static_assert(sizeof(GpuPointLight) == 48);
+static_assert(sizeof(GpuSpotLight) == 80);
+static_assert(sizeof(SpriteObject) == 112);
+static_assert(sizeof(SpriteObject) <= kMaxPushConstantBytes);
+}  // namespace relume::gpu
+#endif
+
+#endif

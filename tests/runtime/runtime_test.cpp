@@ -1,0 +1,419 @@
+// The runtime on lavapipe, validation on (any message fails): the Vulkan image against the CPU
+// reference (engine/lighting/reference.h) evaluated in double precision on the very texels the pages
+// hold, occlusion from reconstructed depth, sprite pages, both object-data paths.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+
+#include <glm/common.hpp>
+#include <glm/geometric.hpp>
+#include <glm/vector_relational.hpp>
+#include <gtest/gtest.h>
+
+#include "engine/gpu/context.h"
+#include "engine/gpu/target.h"
+#include "engine/runtime/renderer.h"
+#include "engine/runtime/sprite_pages.h"
+#include "engine/runtime/sprite_source.h"
+#include "tests/gpu_fixture.h"
+#include "tests/runtime/synthetic_sprites.h"
+
+namespace relume {
+namespace {
+
+using lighting::Falloff;
+using runtime::DrawObject;
+using runtime::FrameDesc;
+using runtime::ObjectPath;
+
+const std::filesystem::path kShared = RELUME_SHARED_DIR;
+
+struct Comparison {
+  double max_error = 0.0;              // 8-bit units, pixels a sprite covers with alpha 255
+  double max_error_translucent = 0.0;  // pixels blended by the forward pass
+  double max_error_background = 0.0;
+  double share_over_half = 0.0;        // of the covered pixels' channels
+  size_t covered = 0;
+  uint32_t worst_x = 0, worst_y = 0;  // where the opaque maximum is, for the failure message
+  double worst_gpu = 0.0, worst_expected = 0.0;
+};
+
+class RuntimeTest : public test::GpuTest {
+ protected:
+  static constexpr uint32_t kWidth = 160, kHeight = 128;
+
+  CpuImage render(const runtime::SpritePages& pages, FrameDesc frame, ObjectPath path = ObjectPath::push_constants,
+                  uint32_t w = kWidth, uint32_t h = kHeight, runtime::FrameStats* stats = nullptr) {
+    runtime::Renderer renderer(device(), pages, {.color_format = VK_FORMAT_R8G8B8A8_UNORM, .object_path = path});
+    gpu::OffscreenTarget target(device(), {.width = w, .height = h, .color_format = VK_FORMAT_R8G8B8A8_UNORM});
+    runtime::FrameStats s;
+    target.render([&](VkCommandBuffer cmd, const gpu::FrameTarget& t) { s = renderer.record(cmd, t, frame); });
+    if (stats) *stats = s;
+    return target.read_color();
+  }
+
+  // Expected display value (0..255) of every pixel of a one-object frame, straight from the texels.
+  // covered: 0 background, 1 opaque texel, 2 translucent texel.
+  static std::vector<glm::dvec3> reference(const runtime::SpriteTexels& sprite, const DrawObject& object,
+                                           const FrameDesc& frame, uint32_t w, uint32_t h, std::vector<int>* covered) {
+    lighting::Options options = frame.options;
+    options.view_angle_deg = frame.view.angle_deg;
+    const lighting::View lv{frame.view.angle_deg, frame.view.centre, frame.view.zoom, int(w), int(h)};
+    const glm::dvec2 o = lighting::to_screen(lv, object.position);
+    const runtime::FacingTexels& f = sprite.facings[0];
+    const glm::dvec3 background = glm::round(glm::dvec3(frame.background) * 255.0);
+    std::vector<glm::dvec3> out(size_t(w) * h, background);
+    covered->assign(out.size(), 0);
+    for (uint32_t py = 0; py < h; ++py)
+      for (uint32_t px = 0; px < w; ++px) {
+        double ix = sprite.origin_x + (px + 0.5 - o.x) / frame.view.zoom;
+        double iy = sprite.origin_y + (py + 0.5 - o.y) / frame.view.zoom;
+        int64_t c = int64_t(std::floor(ix)) - f.x, r = int64_t(std::floor(iy)) - f.y;
+        if (c < 0 || r < 0 || c >= f.width || r >= f.height) continue;
+        runtime::DecodedTexel t = runtime::decode_texel(sprite, f, uint32_t(c), uint32_t(r));
+        if (!t.covered) continue;
+        if (object.clip) {
+          glm::dvec3 rel = t.offset;
+          if (glm::any(glm::lessThan(rel, object.clip->min)) || glm::any(glm::greaterThan(rel, object.clip->max))) continue;
+        }
+        lighting::Surface s;
+        s.albedo = t.albedo_code;
+        if (options.mode == lighting::Mode::extended)
+          for (int i = 0; i < 3; ++i) s.albedo[i] = lighting::srgb_decode(t.albedo_code[i]);
+        s.normal = t.normal;
+        s.position = object.position + t.offset;
+        s.gloss = frame.specular ? t.gloss : 0.0;
+        s.metallic = t.metallic;
+        glm::dvec3 d = lighting::shade(s, *frame.lights, options).display;
+        out[size_t(py) * w + px] = t.alpha >= 0.998 ? d : t.alpha * d + (1.0 - t.alpha) * background;
+        (*covered)[size_t(py) * w + px] = t.alpha >= 0.998 ? 1 : 2;
+      }
+    return out;
+  }
+
+  static Comparison compare(const CpuImage& image, const std::vector<glm::dvec3>& expected,
+                            const std::vector<int>& covered, const std::string& name) {
+    Comparison c;
+    size_t over = 0;
+    for (uint32_t y = 0; y < image.height; ++y)
+      for (uint32_t x = 0; x < image.width; ++x) {
+        size_t i = size_t(y) * image.width + x;
+        c.covered += covered[i] != 0;
+        for (int ch = 0; ch < 3; ++ch) {
+          double e = std::abs(double(image.u8(x, y, uint32_t(ch))) - expected[i][ch]);
+          double& worst = covered[i] == 1 ? c.max_error : covered[i] == 2 ? c.max_error_translucent : c.max_error_background;
+          if (covered[i] == 1 && e > c.max_error) c.worst_x = x, c.worst_y = y, c.worst_gpu = image.u8(x, y, uint32_t(ch)), c.worst_expected = expected[i][ch];
+          worst = std::max(worst, e);
+          if (covered[i] && e > 0.5) ++over;
+        }
+      }
+    c.share_over_half = double(over) / (3.0 * double(std::max<size_t>(c.covered, 1)));
+    std::printf("%-40s max error %.3f opaque, %.3f translucent, %.3f background (8-bit units); %.3f%% of covered "
+                "channels off by > 0.5; %zu px covered\n",
+                name.c_str(), c.max_error, c.max_error_translucent, c.max_error_background, 100.0 * c.share_over_half,
+                c.covered);
+    return c;
+  }
+
+  // One sprite at `position`, the view centred on it unless `centre` says otherwise; both object paths.
+  Comparison expect_matches_reference(const runtime::SpriteTexels& sprite, const lighting::LightSet& lights,
+                                      lighting::Options options, const std::string& name,
+                                      glm::dvec3 position = glm::dvec3(0.0), std::optional<runtime::ClipBox> clip = {}) {
+    runtime::SpritePages pages(device());
+    runtime::SpriteId id = pages.add(name, sprite);
+    DrawObject object{id, position, 0.0, clip};
+    FrameDesc frame;
+    frame.view = {sprite.view_angle_deg, position, 1.0};
+    frame.lights = &lights;
+    frame.options = options;
+    frame.background = {20.0f / 255.0f, 40.0f / 255.0f, 60.0f / 255.0f};
+    frame.objects = {&object, 1};
+    std::vector<int> covered;
+    std::vector<glm::dvec3> expected = reference(sprite, object, frame, kWidth, kHeight, &covered);
+    Comparison result;
+    for (ObjectPath path : {ObjectPath::push_constants, ObjectPath::instance_buffer}) {
+      CpuImage image = render(pages, frame, path);
+      result = compare(image, expected, covered,
+                       name + (path == ObjectPath::push_constants ? " (push)" : " (instance)"));
+      EXPECT_LE(result.max_error, 1.0) << name << " at pixel (" << result.worst_x << ", " << result.worst_y
+                                       << "): GPU " << result.worst_gpu << ", reference " << result.worst_expected;
+      // Blending runs in the fixed-function unit, which on llvmpipe rounds the shaded colour to 8 bits
+      // before it blends (as GL does on an 8-bit target): half a unit more than a shader output.
+      EXPECT_LE(result.max_error_translucent, 1.5) << name;
+      EXPECT_EQ(result.max_error_background, 0.0) << name;
+      EXPECT_GT(result.covered, 1000u) << name << ": the sprite must cover part of the frame";
+    }
+    return result;
+  }
+};
+
+lighting::PointLight point(glm::dvec3 p, Falloff f, float k, float range = 0.0f, glm::vec3 colour = glm::vec3(1.0f)) {
+  lighting::PointLight l;
+  l.position = p;
+  l.falloff = f;
+  l.k = k;
+  l.range = range;
+  l.colour = colour;
+  return l;
+}
+
+lighting::LightSet ambient_only(float a) {
+  lighting::LightSet s;
+  s.ambient.colour = glm::vec3(a);
+  return s;
+}
+
+TEST_F(RuntimeTest, AmbientOnlyMatchesReference) {
+  expect_matches_reference(test::make_dome({}), ambient_only(0.7f), {}, "paper ambient");
+}
+
+TEST_F(RuntimeTest, DirectionalLightsMatchReference) {
+  lighting::LightSet lights = ambient_only(0.1f);
+  lights.directional.push_back({{1.0, -0.5, 1.0}, {1.0f, 0.9f, 0.8f}, 0.8f});
+  lights.directional.push_back({{-1.0, -1.0, 0.3}, {0.2f, 0.3f, 1.0f}, 0.6f});
+  expect_matches_reference(test::make_dome({}), lights, {}, "paper directional");
+}
+
+TEST_F(RuntimeTest, PointLightPaperLinearMatchesReference) {
+  lighting::LightSet lights = ambient_only(0.05f);
+  lights.point.push_back(point({50.0, -40.0, 60.0}, Falloff::paper_linear, 0.01f));
+  lights.point.push_back(point({-60.0, -10.0, 20.0}, Falloff::paper_linear, 0.02f, 0.0f, {1.0f, 0.4f, 0.2f}));
+  expect_matches_reference(test::make_dome({}), lights, {}, "paper point, linear falloff");
+}
+
+TEST_F(RuntimeTest, PointLightPaperSquaredMatchesReference) {
+  lighting::LightSet lights = ambient_only(0.05f);
+  lights.point.push_back(point({30.0, -50.0, 45.0}, Falloff::paper_squared, 1.0f));
+  lights.point.push_back(point({-20.0, 60.0, 80.0}, Falloff::paper_squared, 2.5f, 0.0f, {0.3f, 0.9f, 0.4f}));
+  expect_matches_reference(test::make_dome({}), lights, {}, "paper point, squared falloff");
+}
+
+TEST_F(RuntimeTest, InverseSquareWithRangeMatchesReference) {
+  lighting::LightSet lights = ambient_only(0.05f);
+  // The window ends inside the dome, so the range edge crosses the sprite.
+  lights.point.push_back(point({20.0, -30.0, 50.0}, Falloff::inverse_square, 0.0005f, 70.0f));
+  lights.point.push_back(point({-45.0, -5.0, 10.0}, Falloff::inverse_square, 0.001f, 400.0f, {0.5f, 0.5f, 1.0f}));
+  expect_matches_reference(test::make_dome({}), lights, {}, "inverse square with range");
+}
+
+TEST_F(RuntimeTest, SpotLightsMatchReference) {
+  lighting::LightSet lights = ambient_only(0.05f);
+  lighting::SpotLight soft;
+  soft.light = point({0.0, -20.0, 120.0}, Falloff::inverse_square, 0.00005f, 400.0f);
+  soft.direction = {0.0, 0.2, -1.0};
+  soft.inner_deg = 8.0f;
+  soft.outer_deg = 18.0f;
+  lighting::SpotLight hard = soft;
+  hard.light = point({-80.0, -80.0, 40.0}, Falloff::paper_linear, 0.01f, 0.0f, {1.0f, 0.5f, 0.2f});
+  hard.direction = {1.0, 1.0, -0.4};
+  hard.inner_deg = 12.0f;
+  hard.outer_deg = 12.0f;  // inner >= outer: a hard edge
+  lights.spot = {soft, hard};
+  expect_matches_reference(test::make_dome({}), lights, {}, "spot lights");
+}
+
+lighting::LightSet mixed_lights() {
+  lighting::LightSet lights = ambient_only(0.08f);
+  lights.directional.push_back({{0.5, -1.0, 1.2}, {1.0f, 0.95f, 0.9f}, 1.5f});
+  lights.point.push_back(point({40.0, -50.0, 40.0}, Falloff::inverse_square, 0.0004f, 300.0f, {1.0f, 0.6f, 0.3f}));
+  lights.point.back().intensity = 3.0f;
+  return lights;
+}
+
+TEST_F(RuntimeTest, ExtendedModeEachToneMapMatchesReference) {
+  for (lighting::ToneMap op : {lighting::ToneMap::clamp, lighting::ToneMap::reinhard, lighting::ToneMap::aces_fitted}) {
+    lighting::Options o;
+    o.mode = lighting::Mode::extended;
+    o.exposure = 1.3;
+    o.tone_map = op;
+    expect_matches_reference(test::make_dome({}), mixed_lights(), o, "extended, tone map " + std::to_string(int(op)));
+  }
+}
+
+TEST_F(RuntimeTest, GlossyAndMetallicSpriteMatchesReference) {
+  lighting::Options o;
+  o.mode = lighting::Mode::extended;
+  expect_matches_reference(test::make_dome({.gloss = 0.6}), mixed_lights(), o, "extended, gloss 0.6");
+  expect_matches_reference(test::make_dome({.gloss = 0.35, .metallic = 0.8}), mixed_lights(), o,
+                           "extended, gloss 0.35 metallic 0.8");
+}
+
+TEST_F(RuntimeTest, TranslucentEdgesAreShadedByTheForwardPass) {
+  lighting::LightSet lights = mixed_lights();
+  expect_matches_reference(test::make_dome({.edge_alpha = 0.5}), lights, {}, "translucent edge, paper");
+  lighting::Options o;
+  o.mode = lighting::Mode::extended;
+  expect_matches_reference(test::make_dome({.edge_alpha = 0.25}), lights, o, "translucent edge, extended");
+}
+
+TEST_F(RuntimeTest, ScenesFarFromTheOriginLightTheSame) {
+  // 10^6 px away: float32 would step 0.0625 px there; positions are made camera-relative in double.
+  const glm::dvec3 far{1.0e6, -1.0e6, 0.0};
+  lighting::LightSet lights = ambient_only(0.05f);
+  lights.point.push_back(point(far + glm::dvec3(10.0, -30.0, 45.0), Falloff::inverse_square, 0.0005f, 150.0f));
+  lights.point.push_back(point(far + glm::dvec3(-30.0, 10.0, 30.0), Falloff::paper_squared, 1.0f));
+  expect_matches_reference(test::make_dome({}), lights, {}, "10^6 px from the origin", far);
+}
+
+TEST_F(RuntimeTest, ClipBoxDiscardsTexelsOutsideIt) {
+  runtime::ClipBox clip{{-100.0, -100.0, -5.0}, {100.0, 100.0, 100.0}};  // the dome's top only
+  Comparison c = expect_matches_reference(test::make_dome({}), ambient_only(0.9f), {}, "clip box", glm::dvec3(0.0), clip);
+  EXPECT_LT(c.covered, 5100u);  // the unclipped dome covers ~5000 px and the clip removes its lower part
+}
+
+TEST_F(RuntimeTest, SeedTileMatchesReference) {
+  runtime::SpriteTexels tile = runtime::load_sprite_texels(kShared / "seed-assets/sprites/tiles/grass01/flat");
+  lighting::LightSet lights = ambient_only(0.1f);
+  lights.directional.push_back({{1.0, -1.0, 1.0}, {0.9f, 0.9f, 0.8f}, 1.0f});
+  lights.point.push_back(point({30.0, -30.0, 40.0}, Falloff::paper_squared, 1.0f));
+  expect_matches_reference(tile, lights, {}, "seed tile flat");
+}
+
+// Two walls whose depths cross: each pixel must show the wall nearer to the camera there, which
+// painter's order cannot get right for both halves.
+TEST_F(RuntimeTest, CrossingDepthsOccludeCorrectly) {
+  runtime::SpriteTexels red = test::make_wall(100.0, 40.0, 20.0, {1.0, 0.0, 0.0});
+  runtime::SpriteTexels blue = test::make_wall(100.0, 40.0, 70.0, {0.0, 0.0, 1.0});
+  runtime::SpritePages pages(device());
+  runtime::SpriteId r = pages.add("red", red), b = pages.add("blue", blue);
+  const lighting::LightSet lights = ambient_only(1.0f);
+  for (bool red_first : {true, false}) {
+    DrawObject objects[2] = {{red_first ? r : b, {0, 0, 0}, 0.0, {}}, {red_first ? b : r, {0, 0, 0}, 0.0, {}}};
+    FrameDesc frame;
+    frame.view = {30.0, {0.0, 0.0, 20.0}, 1.0};
+    frame.lights = &lights;
+    frame.objects = objects;
+    CpuImage image = render(pages, frame);
+    // Expected: per pixel, the wall whose decoded position is nearer the camera.
+    const glm::dvec3 v = lighting::view_direction(30.0);
+    const lighting::View lv{30.0, frame.view.centre, 1.0, int(kWidth), int(kHeight)};
+    size_t checked = 0, wrong = 0, red_wins = 0, blue_wins = 0;
+    for (uint32_t py = 0; py < kHeight; ++py)
+      for (uint32_t px = 0; px < kWidth; ++px) {
+        double best_t = -1e300;
+        int winner = -1;
+        for (int k = 0; k < 2; ++k) {
+          const runtime::SpriteTexels& s = k == 0 ? red : blue;
+          glm::dvec2 o = lighting::to_screen(lv, glm::dvec3(0.0));
+          int64_t c = int64_t(std::floor(s.origin_x + px + 0.5 - o.x)), rr = int64_t(std::floor(s.origin_y + py + 0.5 - o.y));
+          if (c < 0 || rr < 0 || c >= s.width || rr >= s.height) continue;
+          runtime::DecodedTexel t = runtime::decode_texel(s, s.facings[0], uint32_t(c), uint32_t(rr));
+          if (!t.covered) continue;
+          double depth = glm::dot(t.offset, v);
+          if (depth > best_t + 1e-3) best_t = depth, winner = k;
+          else if (std::abs(depth - best_t) <= 1e-3) winner = -2;  // a tie: the crossing line itself
+        }
+        if (winner < 0) continue;
+        ++checked;
+        (winner == 0 ? red_wins : blue_wins)++;
+        bool is_red = image.u8(px, py, 0) > 200 && image.u8(px, py, 2) < 50;
+        bool is_blue = image.u8(px, py, 2) > 200 && image.u8(px, py, 0) < 50;
+        if ((winner == 0 && !is_red) || (winner == 1 && !is_blue)) ++wrong;
+      }
+    std::printf("crossing walls (%s first): %zu px checked, red nearer on %zu, blue on %zu, %zu wrong\n",
+                red_first ? "red" : "blue", checked, red_wins, blue_wins, wrong);
+    EXPECT_GT(red_wins, 300u);  // both walls win somewhere: the depths really cross
+    EXPECT_GT(blue_wins, 300u);
+    EXPECT_EQ(wrong, 0u);
+  }
+}
+
+TEST_F(RuntimeTest, ASpriteAtAnotherViewAngleIsAnError) {
+  runtime::SpritePages pages(device());
+  runtime::SpriteId id = pages.add("dome45", test::make_dome({.view_angle_deg = 45.0}));
+  DrawObject object{id, {0, 0, 0}, 0.0, {}};
+  const lighting::LightSet lights = ambient_only(1.0f);
+  FrameDesc frame;
+  frame.view = {30.0, {0, 0, 0}, 1.0};
+  frame.lights = &lights;
+  frame.objects = {&object, 1};
+  try {
+    render(pages, frame);
+    FAIL() << "expected ViewAngleMismatch";
+  } catch (const runtime::ViewAngleMismatch& e) {
+    EXPECT_NE(std::string(e.what()).find("dome45: pre-rendered at a view angle of 45"), std::string::npos) << e.what();
+  }
+}
+
+TEST_F(RuntimeTest, PagesPackFacingsWithoutOverlapAndKeepPadding) {
+  runtime::SpritePages pages(device(), {.size = 512, .padding = 1});
+  std::vector<runtime::SpriteId> ids;
+  for (int i = 0; i < 40; ++i)
+    ids.push_back(pages.add("dome" + std::to_string(i), test::make_dome({.radius = 20.0 + (i % 7) * 6.0})));
+  EXPECT_GE(pages.page_count(), 2u);  // 40 domes do not fit one 512 px page: more pages opened
+  std::map<uint32_t, std::vector<atlas::Rect>> rects;
+  for (runtime::SpriteId id : ids)
+    for (const runtime::PagedFacing& f : pages.sprite(id).facings) rects[f.page].push_back(f.rect);
+  for (auto& [page, list] : rects) {
+    for (size_t i = 0; i < list.size(); ++i) {
+      const atlas::Rect& a = list[i];
+      EXPECT_GE(a.x, 1u);
+      EXPECT_GE(a.y, 1u);
+      EXPECT_LE(a.x + a.w + 1, 512u);
+      EXPECT_LE(a.y + a.h + 1, 512u);
+      for (size_t j = i + 1; j < list.size(); ++j) {
+        const atlas::Rect& b = list[j];
+        bool apart = a.x + a.w + 2 <= b.x || b.x + b.w + 2 <= a.x || a.y + a.h + 2 <= b.y || b.y + b.h + 2 <= a.y;
+        EXPECT_TRUE(apart) << "page " << page << " rects " << i << " and " << j << " overlap or share padding";
+      }
+    }
+  }
+  // The texels on the GPU are the sprite's, at its rect; padding stays transparent.
+  const runtime::PagedFacing& f = pages.sprite(ids[3]).facings[0];
+  CpuImage colour = pages.read_texture(f.page, 0);
+  runtime::SpriteTexels dome = test::make_dome({.radius = 20.0 + 3 * 6.0});
+  for (uint32_t y = 0; y < f.rect.h; ++y)
+    for (uint32_t x = 0; x < f.rect.w; ++x)
+      for (uint32_t c = 0; c < 4; ++c)
+        ASSERT_EQ(colour.u8(f.rect.x + x, f.rect.y + y, c), dome.facings[0].color.u8(x, y, c));
+  for (uint32_t x = f.rect.x - 1; x <= f.rect.x + f.rect.w; ++x) {
+    EXPECT_EQ(colour.u8(x, f.rect.y - 1, 3), 0);
+    EXPECT_EQ(colour.u8(x, f.rect.y + f.rect.h, 3), 0);
+  }
+}
+
+TEST_F(RuntimeTest, UniformTilesFillAPage) {
+  // The paper's flat tile covers its whole 128x96 image (nothing to trim). Without padding the page
+  // reaches the arithmetic limit, 8 x 10 tiles = 93.75%; the default 1-texel ring (so a bilinear tap
+  // never reads a neighbour) leaves room for 7 x 10 = 82.03%.
+  runtime::SpriteTexels tile = runtime::load_sprite_texels(kShared / "seed-assets/sprites/tiles/grass01/flat");
+  ASSERT_EQ(tile.facings[0].width, 128u);
+  ASSERT_EQ(tile.facings[0].height, 96u);
+  for (uint32_t padding : {0u, 1u}) {
+    runtime::SpritePages pages(device(), {.size = 1024, .padding = padding});
+    uint32_t added = 0;
+    while (pages.page_count() <= 1) {
+      pages.add("tile" + std::to_string(added), tile);
+      ++added;
+    }
+    std::printf("128x96 tiles, padding %u: %u fit one 1024 page, occupancy %.4f\n", padding, added - 1,
+                pages.occupancy(0));
+    EXPECT_GE(pages.occupancy(0), padding == 0 ? 0.93 : 0.82);
+  }
+}
+
+TEST_F(RuntimeTest, ObjectPathsAndPageBindsAgree) {
+  runtime::SpritePages pages(device(), {.size = 256});
+  std::vector<runtime::SpriteId> ids;
+  for (int i = 0; i < 12; ++i) ids.push_back(pages.add("d" + std::to_string(i), test::make_dome({.radius = 30.0})));
+  ASSERT_GE(pages.page_count(), 2u);
+  std::vector<DrawObject> objects;
+  for (int i = 0; i < 12; ++i) objects.push_back({ids[size_t(i)], {i * 20.0 - 120.0, i * 7.0 - 40.0, 0.0}, 0.0, {}});
+  lighting::LightSet lights = mixed_lights();
+  FrameDesc frame;
+  frame.view = {30.0, {0, 0, 0}, 1.0};
+  frame.lights = &lights;
+  frame.objects = objects;
+  runtime::FrameStats push_stats, instance_stats;
+  CpuImage a = render(pages, frame, ObjectPath::push_constants, 256, 192, &push_stats);
+  CpuImage b = render(pages, frame, ObjectPath::instance_buffer, 256, 192, &instance_stats);
+  EXPECT_EQ(a.pixels, b.pixels);
+  EXPECT_EQ(push_stats.page_binds, pages.page_count());  // one bind per page, objects sorted by page
+  EXPECT_EQ(push_stats.objects_drawn, 12u);
+  EXPECT_LT(instance_stats.draws, push_stats.draws);  // instanced runs per page
+}
+
+}  // namespace
+}  // namespace relume
