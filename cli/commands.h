@@ -4,10 +4,19 @@
 #include <filesystem>
 #include <string>
 
+#include "engine/runtime/renderer.h"
 #include "prerender/prerender.h"
 
 namespace CLI {
 class App;
+}
+
+namespace relume::gpu {
+class Device;
+class Instance;
+}
+namespace relume::runtime {
+class SceneRuntime;
 }
 
 namespace relume::cli {
@@ -21,6 +30,33 @@ struct GlobalOptions {
 };
 
 int run_info(const GlobalOptions& global);
+
+// kOk when the validation layers reported nothing, else kGpuError (after printing the counts).
+int report_validation(const gpu::Instance& instance);
+
+// `relume render SCENE --out FILE.png [--frames N]`.
+struct RenderOptions {
+  std::filesystem::path scene;
+  std::filesystem::path out = "out/render.png";
+  uint32_t frames = 1;
+  uint32_t first_frame = 0;
+  std::string object_path = "push";  // push | instance (per-object data path, see engine/runtime/renderer.h)
+  uint32_t width = 0, height = 0;    // 0: the scene's output size
+};
+int run_render(const GlobalOptions& global, const RenderOptions& options);
+
+// Headless frames of a loaded scene: frame i is written to `out` when frames == 1, else to
+// <stem>-<NNNN><ext> beside it. Returns the files written.
+struct RenderJob {
+  std::filesystem::path out;
+  uint32_t frames = 1;
+  uint32_t first_frame = 0;
+  runtime::ObjectPath object_path = runtime::ObjectPath::push_constants;
+  bool quiet = false;
+};
+std::vector<std::filesystem::path> render_frames(const gpu::Device& device, runtime::SceneRuntime& scene,
+                                                 const RenderJob& job);
+std::filesystem::path frame_file(const std::filesystem::path& out, uint32_t frame, uint32_t frames);
 
 struct DemoOptions {
   std::filesystem::path out = "out/demo.png";

@@ -13,13 +13,6 @@ namespace relume::cli {
 
 namespace {
 
-int report_validation(const gpu::Instance& instance) {
-  const gpu::ValidationCounts& counts = instance.validation_counts();
-  if (counts.total() == 0) return kOk;
-  std::fprintf(stderr, "relume: %u validation errors and %u warnings\n", counts.errors.load(), counts.warnings.load());
-  return kGpuError;
-}
-
 int run_headless(const GlobalOptions& global, const DemoOptions& options) {
   gpu::Instance instance({.validation = global.validation});
   gpu::Device device(instance, {.request = global.device});

@@ -64,4 +64,11 @@ int run_info(const GlobalOptions& global) {
   return instance.validation_counts().total() ? kGpuError : kOk;
 }
 
+int report_validation(const gpu::Instance& instance) {
+  const gpu::ValidationCounts& counts = instance.validation_counts();
+  if (counts.total() == 0) return kOk;
+  std::fprintf(stderr, "relume: %u validation errors and %u warnings\n", counts.errors.load(), counts.warnings.load());
+  return kGpuError;
+}
+
 }  // namespace relume::cli

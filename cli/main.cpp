@@ -6,6 +6,8 @@
 #include "cli/commands.h"
 #include "engine/gpu/error.h"
 #include "engine/image/cpu_image.h"
+#include "engine/scene/scene.h"
+#include "engine/sprite/sprite_meta.h"
 
 int main(int argc, char** argv) {
   using namespace relume::cli;
@@ -30,6 +32,22 @@ int main(int argc, char** argv) {
   demo_cmd->add_option("--frames", demo.frames, "With --window: close after this many frames (0 = when closed)");
   demo_cmd->add_option("--screenshot", demo.screenshot, "With --window: save the last frame shown to this PNG");
 
+  RenderOptions render;
+  CLI::App* render_cmd = app.add_subcommand(
+      "render", "Render a scene (JSON, or the paper's map .yaml) headless to PNG files, on lavapipe or a GPU");
+  render_cmd->add_option("scene", render.scene, "Scene file (docs/SCENE_FORMAT.md) or the paper's testMap.yaml")
+      ->required();
+  render_cmd->add_option("--out", render.out, "PNG file; with --frames N > 1, frames go to <stem>-NNNN.png")
+      ->capture_default_str();
+  render_cmd->add_option("--frames", render.frames, "Number of frames (lights move with time = frame / fps)")
+      ->capture_default_str()->check(CLI::Range(1u, 100000u));
+  render_cmd->add_option("--first-frame", render.first_frame, "Number of the first frame")->capture_default_str();
+  render_cmd->add_option("--object-path", render.object_path,
+                         "Per-object data: push (push constants) or instance (an instance buffer)")
+      ->capture_default_str()->check(CLI::IsMember({"push", "instance"}));
+  render_cmd->add_option("--width", render.width, "Override the scene's output width")->check(CLI::Range(1, 16384));
+  render_cmd->add_option("--height", render.height, "Override the scene's output height")->check(CLI::Range(1, 16384));
+
   PrerenderCommand prerender;
   add_prerender_command(app, prerender);
 
@@ -44,10 +62,20 @@ int main(int argc, char** argv) {
     if (app.got_subcommand("info")) return run_info(global);
     if (app.got_subcommand("demo")) return run_demo(global, demo);
     if (app.got_subcommand("prerender")) return run_prerender(global, prerender);
+    if (app.got_subcommand("render")) return run_render(global, render);
   } catch (const relume::prerender::UsageError& e) {
     std::fprintf(stderr, "relume: %s\n", e.what());
     return kUsage;
   } catch (const relume::prerender::ModelError& e) {
+    std::fprintf(stderr, "relume: %s\n", e.what());
+    return kBadInput;
+  } catch (const relume::scene::SceneFormatError& e) {
+    std::fprintf(stderr, "relume: %s\n", e.what());
+    return kBadInput;
+  } catch (const relume::sprite::SpriteFormatError& e) {
+    std::fprintf(stderr, "relume: %s\n", e.what());
+    return kBadInput;
+  } catch (const relume::runtime::ViewAngleMismatch& e) {
     std::fprintf(stderr, "relume: %s\n", e.what());
     return kBadInput;
   } catch (const std::filesystem::filesystem_error& e) {

@@ -142,8 +142,11 @@ SpriteId SpritePages::add(const std::string& name, const SpriteTexels& texels) {
       if (u.placed.page == page) mine.push_back(&u);
     if (mine.empty()) continue;
     VkDeviceSize bytes = 0;
+    // Each region starts on a 16-byte boundary: copies need offsets that are multiples of the texel size.
+    auto aligned = [](VkDeviceSize n) { return (n + 15) & ~VkDeviceSize(15); };
     for (const Upload* u : mine)
-      bytes += u->facing->color.pixels.size() + u->facing->normal.pixels.size() + u->facing->offset.pixels.size();
+      bytes += aligned(u->facing->color.pixels.size()) + aligned(u->facing->normal.pixels.size()) +
+               aligned(u->facing->offset.pixels.size());
     gpu::Buffer staging = gpu::create_buffer(device_, {.size = bytes, .usage = VK_BUFFER_USAGE_TRANSFER_SRC_BIT,
                                                        .memory = gpu::MemoryUse::upload,
                                                        .debug_name = "sprite page staging"});
@@ -159,7 +162,7 @@ SpriteId SpritePages::add(const std::string& name, const SpriteTexels& texels) {
         r.imageOffset = {int32_t(u->placed.rect.x), int32_t(u->placed.rect.y), 0};
         r.imageExtent = {u->placed.rect.w, u->placed.rect.h, 1};
         regions[t].push_back(r);
-        at += images[t]->pixels.size();
+        at += aligned(images[t]->pixels.size());
       }
     }
     Page& p = *pages_[page];

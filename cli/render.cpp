@@ -1,0 +1,70 @@
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+
+#include "cli/commands.h"
+#include "engine/gpu/context.h"
+#include "engine/gpu/target.h"
+#include "engine/runtime/renderer.h"
+#include "engine/runtime/scene_runtime.h"
+
+namespace relume::cli {
+
+std::filesystem::path frame_file(const std::filesystem::path& out, uint32_t frame, uint32_t frames) {
+  if (frames <= 1) return out;
+  char suffix[32];
+  std::snprintf(suffix, sizeof suffix, "-%04u", frame);
+  return out.parent_path() / (out.stem().string() + suffix + out.extension().string());
+}
+
+std::vector<std::filesystem::path> render_frames(const gpu::Device& device, runtime::SceneRuntime& scene,
+                                                 const RenderJob& job) {
+  const uint32_t width = scene.scene().output.width, height = scene.scene().output.height;
+  // An 8-bit UNORM target: the shaders write display values themselves (sRGB-encoded in the extended
+  // model), exactly what the PNG stores.
+  gpu::OffscreenTarget target(device, {.width = width, .height = height, .color_format = VK_FORMAT_R8G8B8A8_UNORM});
+  runtime::Renderer renderer(device, scene.pages(), {.color_format = VK_FORMAT_R8G8B8A8_UNORM,
+                                                     .object_path = job.object_path, .frames_in_flight = 1});
+  if (job.out.has_parent_path()) std::filesystem::create_directories(job.out.parent_path());
+  std::vector<std::filesystem::path> written;
+  double total_ms = 0.0;
+  runtime::FrameStats stats;
+  for (uint32_t i = 0; i < job.frames; ++i) {
+    runtime::FrameDesc frame = scene.frame(job.first_frame + i);
+    auto start = std::chrono::steady_clock::now();
+    target.render([&](VkCommandBuffer cmd, const gpu::FrameTarget& t) { stats = renderer.record(cmd, t, frame); });
+    total_ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    std::filesystem::path file = frame_file(job.out, job.first_frame + i, job.frames);
+    write_image_file(file, target.read_color());
+    written.push_back(file);
+    if (!job.quiet) std::printf("%s\n", file.string().c_str());
+  }
+  if (!job.quiet)
+    std::fprintf(stderr,
+                 "rendered %u frame(s) of %ux%u on %s: %.2f ms per frame (record + GPU, readback excluded); "
+                 "%u objects drawn, %u culled, %u draws, %u page binds; lights: %u directional, %u point, %u spot, "
+                 "at most %u per %d px tile (mean %.1f)\n",
+                 job.frames, width, height, device.info().name.c_str(), total_ms / std::max(1u, job.frames),
+                 stats.objects_drawn, stats.objects_culled, stats.draws, stats.page_binds, stats.directional_lights,
+                 stats.point_lights, stats.spot_lights, stats.max_lights_per_tile, renderer.desc().tile_size,
+                 stats.mean_lights_per_tile);
+  return written;
+}
+
+int run_render(const GlobalOptions& global, const RenderOptions& options) {
+  gpu::Instance instance({.validation = global.validation});
+  gpu::Device device(instance, {.request = global.device});
+  runtime::SceneRuntime scene(device, options.scene);
+  if (options.width) scene.scene().output.width = options.width;
+  if (options.height) scene.scene().output.height = options.height;
+  RenderJob job;
+  job.out = options.out;
+  job.frames = options.frames;
+  job.first_frame = options.first_frame;
+  job.object_path = options.object_path == "instance" ? runtime::ObjectPath::instance_buffer
+                                                       : runtime::ObjectPath::push_constants;
+  render_frames(device, scene, job);
+  return report_validation(instance);
+}
+
+}  // namespace relume::cli

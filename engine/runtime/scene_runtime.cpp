@@ -1,0 +1,94 @@
+#include "engine/runtime/scene_runtime.h"
+
+#include <cmath>
+#include <map>
+#include <stdexcept>
+
+#include <glm/common.hpp>
+
+#include "engine/lighting/reference.h"
+#include "engine/scene/scene_lights.h"
+#include "engine/scene/seed_map.h"
+
+namespace relume::runtime {
+
+scene::Scene read_scene_file(const std::filesystem::path& file) {
+  std::string ext = file.extension().string();
+  if (ext == ".yaml" || ext == ".yml") {
+    scene::SeedMap map = scene::read_seed_map_yaml(file);
+    scene::SeedSceneOptions options;
+    options.seed_assets = "..";  // maps/testMap.yaml: tile paths are relative to seed-assets/
+    return scene::scene_from_seed_map(map, options);
+  }
+  return scene::read_scene_json(file);
+}
+
+SceneRuntime::SceneRuntime(const gpu::Device& device, const std::filesystem::path& scene_file, const PageDesc& pages)
+    : SceneRuntime(device, read_scene_file(scene_file), scene_file, pages) {}
+
+SceneRuntime::SceneRuntime(const gpu::Device& device, scene::Scene scene, const std::filesystem::path& scene_file,
+                           const PageDesc& pages)
+    : scene_(std::move(scene)), pages_(std::make_unique<SpritePages>(device, pages)) {
+  load(scene_file);
+}
+
+void SceneRuntime::load(const std::filesystem::path& scene_file) {
+  std::map<std::string, SpriteId> by_name;
+  for (size_t i = 0; i < scene_.sprites.size(); ++i) {
+    const scene::SceneSprite& s = scene_.sprites[i];
+    const std::string field = "sprites[" + std::to_string(i) + "]";
+    SpriteTexels texels;
+    try {
+      texels = load_sprite_texels(scene::sprite_folder(scene_file, s));
+    } catch (const std::exception& e) {
+      throw scene::SceneFormatError(scene_file, field, "sprite \"" + s.name + "\": " + e.what());
+    }
+    if (std::abs(texels.view_angle_deg - scene_.view.angle_deg) > 1e-6)
+      throw scene::SceneFormatError(scene_file, field,
+                                    "sprite \"" + s.name + "\" was pre-rendered at a view angle of " +
+                                        std::to_string(texels.view_angle_deg) + " degrees, the scene's view is at " +
+                                        std::to_string(scene_.view.angle_deg) + " (re-render it with --angle)");
+    SpriteId id;
+    try {
+      id = pages_->add(s.name, texels);
+    } catch (const std::invalid_argument& e) {
+      throw scene::SceneFormatError(scene_file, field, e.what());
+    }
+    sprite_ids_.push_back(id);
+    by_name[s.name] = id;
+  }
+  for (size_t i = 0; i < scene_.objects.size(); ++i) {
+    const scene::SceneObject& o = scene_.objects[i];
+    auto it = by_name.find(o.sprite);
+    if (it == by_name.end())  // parse_scene_json checks references already; a hand-built scene may not
+      throw scene::SceneFormatError(scene_file, "objects[" + std::to_string(i) + "].sprite",
+                                    "no sprite named \"" + o.sprite + "\"");
+    DrawObject d{it->second, o.position, o.rotation_deg, {}};
+    if (o.clip_box) d.clip = ClipBox{o.clip_box->min, o.clip_box->max};
+    objects_.push_back(d);
+  }
+  lights_ = scene::lights_at(scene_, 0.0);
+}
+
+FrameDesc SceneRuntime::frame(uint32_t frame_number) { return frame_at(scene::frame_time_s(scene_, frame_number)); }
+
+FrameDesc SceneRuntime::frame_at(double time_s) {
+  lights_ = scene::lights_at(scene_, time_s);
+  FrameDesc f;
+  f.view = {scene_.view.angle_deg, {scene_.view.center_x, scene_.view.center_y, 0.0}, scene_.view.zoom};
+  f.lights = &lights_;
+  f.options = scene::lighting_options(scene_);
+  f.specular = scene::specular_enabled(scene_);
+  f.background = display_background(scene_);
+  f.objects = objects_;
+  return f;
+}
+
+glm::vec3 display_background(const scene::Scene& scene) {
+  glm::dvec3 b = scene.output.background;
+  if (scene.lighting.model == scene::LightingModel::extended)
+    for (int i = 0; i < 3; ++i) b[i] = lighting::srgb_encode(b[i]);
+  return glm::clamp(glm::vec3(b), glm::vec3(0.0f), glm::vec3(1.0f));
+}
+
+}  // namespace relume::runtime
