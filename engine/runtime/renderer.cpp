@@ -6,6 +6,7 @@
 #include <limits>
 #include <numeric>
 
+#include <glm/common.hpp>
 #include <glm/geometric.hpp>
 
 #include "engine/gpu/context.h"
@@ -62,6 +63,15 @@ void flatten(const lighting::TileLists& lists, std::vector<uint32_t>& out) {
 }
 
 }  // namespace
+
+glm::dvec2 snapped_origin(const lighting::View& view, double origin_x, double origin_y, const glm::dvec3& position) {
+  const glm::dvec2 origin = view.zoom * glm::dvec2(origin_x, origin_y);
+  return glm::round(lighting::to_screen(view, position) - origin) + origin;
+}
+
+glm::dvec2 snapped_origin(const lighting::View& view, const PagedSprite& sprite, const glm::dvec3& position) {
+  return snapped_origin(view, sprite.origin_x, sprite.origin_y, position);
+}
 
 uint32_t nearest_facing(const PagedSprite& sprite, double rotation_deg) {
   uint32_t best = 0;
@@ -213,7 +223,10 @@ FrameStats Renderer::record(VkCommandBuffer cmd, const gpu::FrameTarget& target,
       ++stats.objects_culled;
       continue;
     }
-    const glm::dvec2 o = lighting::to_screen(lv, object.position);
+    // The image's corner snapped to the pixel grid: at zoom 1 every texel centre then falls on a pixel
+    // centre (no texel skipped or doubled, whatever the view centre); positions keep their exact world
+    // values, only where the image lands moves, by less than half a pixel.
+    const glm::dvec2 o = snapped_origin(lv, sprite, object.position);
     double x0 = o.x + zoom * (f.trim_x - sprite.origin_x), y0 = o.y + zoom * (f.trim_y - sprite.origin_y);
     double x1 = x0 + zoom * f.rect.w, y1 = y0 + zoom * f.rect.h;
     glm::dvec3 clip_min(-1e30), clip_max(1e30);
@@ -227,8 +240,9 @@ FrameStats Renderer::record(VkCommandBuffer cmd, const gpu::FrameTarget& target,
         cx0 = std::min(cx0, s.x), cy0 = std::min(cy0, s.y), cx1 = std::max(cx1, s.x), cy1 = std::max(cy1, s.y);
       }
       // Only pixels inside the clip box's projection are rasterized at all (the paper's culling).
-      x0 = std::max(x0, std::floor(cx0)), y0 = std::max(y0, std::floor(cy0));
-      x1 = std::min(x1, std::ceil(cx1)), y1 = std::min(y1, std::ceil(cy1));
+      // (1 px of margin: the snapped image may sit up to half a pixel off the projection.)
+      x0 = std::max(x0, std::floor(cx0) - 1.0), y0 = std::max(y0, std::floor(cy0) - 1.0);
+      x1 = std::min(x1, std::ceil(cx1) + 1.0), y1 = std::min(y1, std::ceil(cy1) + 1.0);
     }
     if (x1 <= std::max(x0, 0.0) || y1 <= std::max(y0, 0.0) || x0 >= width || y0 >= height) {
       ++stats.objects_culled;

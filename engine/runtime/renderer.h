@@ -118,6 +118,11 @@ class Renderer {
   std::map<std::pair<int, double>, double> display_slopes_;  // (tone map, exposure) -> slope
 };
 
+// Where the object origin lands on screen (px, y down): its projection, moved so the sprite image's
+// top-left corner sits on a whole pixel (what the renderer draws; CPU references use it too).
+glm::dvec2 snapped_origin(const lighting::View& view, const PagedSprite& sprite, const glm::dvec3& position);
+glm::dvec2 snapped_origin(const lighting::View& view, double origin_x, double origin_y, const glm::dvec3& position);
+
 // Which facing of `sprite` an object rotated by `rotation_deg` shows: the nearest one (ties: the first).
 uint32_t nearest_facing(const PagedSprite& sprite, double rotation_deg);
 

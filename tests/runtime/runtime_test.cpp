@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <map>
 
@@ -15,6 +16,8 @@
 #include "engine/gpu/context.h"
 #include "engine/gpu/target.h"
 #include "engine/runtime/renderer.h"
+#include "engine/runtime/scene_runtime.h"
+#include "engine/scene/scene_lights.h"
 #include "engine/runtime/sprite_pages.h"
 #include "engine/runtime/sprite_source.h"
 #include "tests/gpu_fixture.h"
@@ -61,7 +64,7 @@ class RuntimeTest : public test::GpuTest {
     lighting::Options options = frame.options;
     options.view_angle_deg = frame.view.angle_deg;
     const lighting::View lv{frame.view.angle_deg, frame.view.centre, frame.view.zoom, int(w), int(h)};
-    const glm::dvec2 o = lighting::to_screen(lv, object.position);
+    const glm::dvec2 o = runtime::snapped_origin(lv, sprite.origin_x, sprite.origin_y, object.position);
     const runtime::FacingTexels& f = sprite.facings[0];
     const glm::dvec3 background = glm::round(glm::dvec3(frame.background) * 255.0);
     std::vector<glm::dvec3> out(size_t(w) * h, background);
@@ -413,6 +416,123 @@ TEST_F(RuntimeTest, ObjectPathsAndPageBindsAgree) {
   EXPECT_EQ(push_stats.page_binds, pages.page_count());  // one bind per page, objects sorted by page
   EXPECT_EQ(push_stats.objects_drawn, 12u);
   EXPECT_LT(instance_stats.draws, push_stats.draws);  // instanced runs per page
+}
+
+
+// The paper's map (testMap.yaml, its sprites unchanged) with the paper demo's lights: rendered twice
+// bit for bit the same, every pixel against a CPU z-buffer + reference of the same texels, and the
+// faces turned toward the point lights brighter than those turned away.
+TEST_F(RuntimeTest, PaperMapMatchesReferenceAndIsStable) {
+  const std::filesystem::path map_file = kShared / "seed-assets/maps/testMap.yaml";
+  runtime::SceneRuntime scene(device(), map_file);
+  const uint32_t w = 1024, h = 768;
+  runtime::FrameDesc frame = scene.frame(0);
+  CpuImage a = render(scene.pages(), frame, ObjectPath::push_constants, w, h);
+  CpuImage b = render(scene.pages(), frame, ObjectPath::push_constants, w, h);
+  EXPECT_EQ(a.pixels, b.pixels) << "two renders of the same frame differ";
+
+  // CPU: the nearest texel per pixel over every object (what the depth test keeps), then shade().
+  const scene::Scene& sc = scene.scene();
+  std::vector<runtime::SpriteTexels> sprites;
+  std::map<std::string, size_t> index;
+  for (const scene::SceneSprite& s : sc.sprites) {
+    index[s.name] = sprites.size();
+    sprites.push_back(runtime::load_sprite_texels(scene::sprite_folder(map_file, s)));
+  }
+  const lighting::View lv{frame.view.angle_deg, frame.view.centre, 1.0, int(w), int(h)};
+  const glm::dvec3 v = lighting::view_direction(frame.view.angle_deg);
+  // Every surface under each pixel; the GPU keeps the nearest opaque one (depth test) and blends the
+  // translucent ones in front of it (forward pass).
+  struct Layer {
+    double t;
+    runtime::DecodedTexel texel;
+    glm::dvec3 position;
+  };
+  std::vector<std::vector<Layer>> layers(size_t(w) * h);
+  for (const scene::SceneObject& o : sc.objects) {
+    const runtime::SpriteTexels& s = sprites[index.at(o.sprite)];
+    const runtime::FacingTexels& f = s.facings[0];
+    const glm::dvec2 origin = runtime::snapped_origin(lv, s.origin_x, s.origin_y, o.position);
+    for (uint32_t y = 0; y < f.height; ++y)
+      for (uint32_t x = 0; x < f.width; ++x) {
+        runtime::DecodedTexel t = runtime::decode_texel(s, f, x, y);
+        if (!t.covered) continue;
+        double px = std::floor(origin.x + (f.x + x + 0.5 - s.origin_x)), py = std::floor(origin.y + (f.y + y + 0.5 - s.origin_y));
+        if (px < 0 || py < 0 || px >= w || py >= h) continue;
+        layers[size_t(py) * w + size_t(px)].push_back(
+            {glm::dot(o.position - frame.view.centre + t.offset, v), t, o.position + t.offset});
+      }
+  }
+  lighting::Options options = frame.options;
+  options.view_angle_deg = frame.view.angle_deg;
+  auto shade = [&](const Layer& l) {
+    lighting::Surface surface;
+    surface.albedo = l.texel.albedo_code;
+    surface.normal = l.texel.normal;
+    surface.position = l.position;
+    return lighting::shade(surface, *frame.lights, options).display;
+  };
+  const glm::dvec3 background = glm::round(glm::dvec3(frame.background) * 255.0);
+  size_t covered = 0, within = 0, ambiguous = 0, translucent = 0;
+  double toward_sum = 0.0, away_sum = 0.0;
+  size_t toward_n = 0, away_n = 0;
+  for (uint32_t y = 0; y < h; ++y)
+    for (uint32_t x = 0; x < w; ++x) {
+      std::vector<Layer>& list = layers[size_t(y) * w + x];
+      if (list.empty()) continue;
+      ++covered;
+      std::sort(list.begin(), list.end(), [](const Layer& p, const Layer& q) { return p.t > q.t; });
+      size_t base = 0;
+      while (base < list.size() && list[base].texel.alpha < 0.998) ++base;
+      // Two opaque surfaces within float rounding of each other, or translucent ones stacked: the
+      // result depends on rounding or draw order, not on the model.
+      bool tie = base + 1 < list.size() && list[base].t - list[base + 1].t < 0.01;
+      if (tie || base > 1) {
+        ++ambiguous;
+        continue;
+      }
+      glm::dvec3 expected = base < list.size() ? glm::round(shade(list[base])) : background;
+      double tolerance = 1.0;
+      if (base == 1) {  // one translucent texel in front: blended over the 8-bit result behind it
+        const double alpha = list[0].texel.alpha;
+        expected = alpha * shade(list[0]) + (1.0 - alpha) * expected;
+        tolerance = 1.5;
+        ++translucent;
+      } else {
+        expected = shade(list[base]);
+      }
+      double err = 0.0;
+      for (uint32_t c = 0; c < 3; ++c) err = std::max(err, std::abs(a.u8(x, y, c) - expected[c]));
+      within += err <= tolerance;
+      if (err > tolerance && std::getenv("RELUME_DEBUG_MAP") && (x + y) % 97 == 0)
+        std::printf("  (%u,%u) gpu %d %d %d ref %.1f %.1f %.1f layers %zu base %zu\n", x, y, a.u8(x, y, 0),
+                    a.u8(x, y, 1), a.u8(x, y, 2), expected.r, expected.g, expected.b, list.size(), base);
+      if (base != 0) continue;
+      const Layer& n = list[0];
+      lighting::Surface surface;
+      surface.albedo = n.texel.albedo_code;
+      // Plausibility: facing the paper demo's main (bright, bluish-white) directional light vs facing
+      // away from both directional lights.
+      const auto& d = frame.lights->directional;
+      double main = glm::dot(n.texel.normal, glm::normalize(d.at(0).toward));
+      double other = glm::dot(n.texel.normal, glm::normalize(d.at(1).toward));
+      double luminance = 0.2126 * a.u8(x, y, 0) + 0.7152 * a.u8(x, y, 1) + 0.0722 * a.u8(x, y, 2);
+      double albedo = 0.2126 * surface.albedo.r + 0.7152 * surface.albedo.g + 0.0722 * surface.albedo.b;
+      if (albedo < 0.05) continue;
+      if (main > 0.5) toward_sum += luminance / albedo, ++toward_n;
+      if (main < 0.0 && other < 0.0) away_sum += luminance / albedo, ++away_n;
+    }
+  const double share = double(within) / double(covered - ambiguous);
+  std::printf("paper map: %zu px covered (%zu under one translucent texel), %zu ambiguous, %.4f%% of the rest "
+              "within tolerance of the reference; "
+              "brightness/albedo facing the main light %.1f (%zu px), facing away from both %.1f (%zu px)\n",
+              covered, translucent, ambiguous, 100.0 * share, toward_sum / double(std::max<size_t>(toward_n, 1)), toward_n,
+              away_sum / double(std::max<size_t>(away_n, 1)), away_n);
+  EXPECT_GT(covered, size_t(w) * h / 3);
+  EXPECT_GE(share, 0.999);
+  ASSERT_GT(toward_n, 1000u);
+  ASSERT_GT(away_n, 100u);
+  EXPECT_GT(toward_sum / double(toward_n), 1.2 * away_sum / double(away_n));
 }
 
 }  // namespace
