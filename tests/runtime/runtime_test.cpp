@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cctype>
 #include <cstdlib>
 #include <filesystem>
 #include <map>
@@ -113,6 +114,25 @@ class RuntimeTest : public test::GpuTest {
         }
       }
     c.share_over_half = double(over) / (3.0 * double(std::max<size_t>(c.covered, 1)));
+    if (c.max_error > 1.0 || c.max_error_translucent > 1.5 || c.max_error_background > 0.0) {
+      // Filament-style evidence: actual, expected and |difference| x 32 beside the test.
+      CpuImage want = CpuImage::make(image.width, image.height, 4, PixelType::u8), diff = want;
+      for (uint32_t y = 0; y < image.height; ++y)
+        for (uint32_t x = 0; x < image.width; ++x)
+          for (uint32_t ch = 0; ch < 4; ++ch) {
+            double e = ch == 3 ? 255.0 : expected[size_t(y) * image.width + x][ch];
+            want.pixel(x, y)[ch] = std::byte(uint8_t(std::clamp(std::lround(e), 0l, 255l)));
+            double d = ch == 3 ? 255.0 : std::abs(image.u8(x, y, ch) - e) * 32.0;
+            diff.pixel(x, y)[ch] = std::byte(uint8_t(std::clamp(std::lround(d), 0l, 255l)));
+          }
+      std::string stem = name;
+      for (char& ch : stem)
+        if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
+      write_image_file(stem + "-actual.png", image);
+      write_image_file(stem + "-expected.png", want);
+      write_image_file(stem + "-diff.png", diff);
+      std::printf("  wrote %s-{actual,expected,diff}.png\n", stem.c_str());
+    }
     std::printf("%-40s max error %.3f opaque, %.3f translucent, %.3f background (8-bit units); %.3f%% of covered "
                 "channels off by > 0.5; %zu px covered\n",
                 name.c_str(), c.max_error, c.max_error_translucent, c.max_error_background, 100.0 * c.share_over_half,
@@ -123,12 +143,13 @@ class RuntimeTest : public test::GpuTest {
   // One sprite at `position`, the view centred on it unless `centre` says otherwise; both object paths.
   Comparison expect_matches_reference(const runtime::SpriteTexels& sprite, const lighting::LightSet& lights,
                                       lighting::Options options, const std::string& name,
-                                      glm::dvec3 position = glm::dvec3(0.0), std::optional<runtime::ClipBox> clip = {}) {
+                                      glm::dvec3 position = glm::dvec3(0.0), std::optional<runtime::ClipBox> clip = {},
+                                      double zoom = 1.0) {
     runtime::SpritePages pages(device());
     runtime::SpriteId id = pages.add(name, sprite);
     DrawObject object{id, position, 0.0, clip};
     FrameDesc frame;
-    frame.view = {sprite.view_angle_deg, position, 1.0};
+    frame.view = {sprite.view_angle_deg, position, zoom};
     frame.lights = &lights;
     frame.options = options;
     frame.background = {20.0f / 255.0f, 40.0f / 255.0f, 60.0f / 255.0f};
@@ -418,6 +439,83 @@ TEST_F(RuntimeTest, ObjectPathsAndPageBindsAgree) {
   EXPECT_LT(instance_stats.draws, push_stats.draws);  // instanced runs per page
 }
 
+
+TEST_F(RuntimeTest, ZoomedViewMatchesReference) {
+  // Zoom 2: each texel covers 2x2 screen pixels (nearest texel, as the reference maps them).
+  expect_matches_reference(test::make_dome({.radius = 28.0}), mixed_lights(), {}, "zoom 2", glm::dvec3(0.0), {}, 2.0);
+  lighting::Options o;
+  o.mode = lighting::Mode::extended;
+  // Minified: a zoom whose texel boundaries never fall exactly on a pixel centre in this frame (with a
+  // rational zoom like 0.75 some do, and nearest sampling may then take either texel).
+  expect_matches_reference(test::make_dome({.radius = 50.0, .gloss = 0.5}), mixed_lights(), o, "zoom 0.7071",
+                           glm::dvec3(0.0), {}, 0.7071);
+}
+
+TEST_F(RuntimeTest, ThousandsOfLightsMatchReference) {
+  // No light maximum: 3000 windowed point lights and 500 spots over and around one sprite; each pixel
+  // evaluates only its tile's list, and still matches the reference that sums every light.
+  lighting::LightSet lights = ambient_only(0.02f);
+  uint64_t state = 12345;
+  auto next = [&]() {  // a fixed LCG: the same lights on every machine
+    state = state * 6364136223846793005ull + 1442695040888963407ull;
+    return double(state >> 11) / double(1ull << 53);
+  };
+  for (int i = 0; i < 3000; ++i) {
+    glm::dvec3 p{next() * 200.0 - 100.0, next() * 200.0 - 100.0, next() * 80.0};
+    lighting::PointLight l = point(p, Falloff::inverse_square, 0.01f, float(8.0 + next() * 25.0),
+                                   {float(next()), float(next()), float(next())});
+    l.intensity = 0.6f;
+    lights.point.push_back(l);
+  }
+  for (int i = 0; i < 500; ++i) {
+    lighting::SpotLight s;
+    s.light = point({next() * 200.0 - 100.0, next() * 200.0 - 100.0, 20.0 + next() * 60.0}, Falloff::inverse_square,
+                    0.005f, float(20.0 + next() * 40.0));
+    s.light.intensity = 0.5f;
+    s.direction = {next() - 0.5, next() - 0.5, -1.0};
+    s.inner_deg = 10.0f;
+    s.outer_deg = 35.0f;
+    lights.spot.push_back(s);
+  }
+  lighting::Options o;
+  o.mode = lighting::Mode::extended;
+  o.tone_map = lighting::ToneMap::reinhard;
+  expect_matches_reference(test::make_dome({.radius = 45.0}), lights, o, "3000 point + 500 spot lights");
+}
+
+TEST_F(RuntimeTest, SpritesAddedBetweenFramesAppear) {
+  // Pages grow while a renderer uses them: a sprite added after a frame (onto a new page) is drawn by
+  // the next frame of the same renderer.
+  runtime::SpritePages pages(device(), {.size = 128});
+  runtime::SpriteId first = pages.add("first", test::make_dome({.radius = 30.0, .albedo_code = {1.0, 0.0, 0.0}}));
+  runtime::Renderer renderer(device(), pages, {.color_format = VK_FORMAT_R8G8B8A8_UNORM});
+  gpu::OffscreenTarget target(device(), {.width = kWidth, .height = kHeight, .color_format = VK_FORMAT_R8G8B8A8_UNORM});
+  const lighting::LightSet lights = ambient_only(1.0f);
+  std::vector<DrawObject> objects{{first, {-20.0, -20.0, 0.0}, 0.0, {}}};
+  FrameDesc frame;
+  frame.view = {30.0, {0, 0, 0}, 1.0};
+  frame.lights = &lights;
+  auto draw = [&] {
+    frame.objects = objects;
+    target.render([&](VkCommandBuffer cmd, const gpu::FrameTarget& t) { renderer.record(cmd, t, frame); });
+    return target.read_color();
+  };
+  auto count = [](const CpuImage& image, int channel) {
+    size_t n = 0;
+    for (uint32_t y = 0; y < image.height; ++y)
+      for (uint32_t x = 0; x < image.width; ++x) n += image.u8(x, y, uint32_t(channel)) > 200;
+    return n;
+  };
+  CpuImage before = draw();
+  EXPECT_GT(count(before, 0), 2000u);
+  EXPECT_EQ(count(before, 2), 0u);
+  runtime::SpriteId second = pages.add("second", test::make_dome({.radius = 30.0, .albedo_code = {0.0, 0.0, 1.0}}));
+  EXPECT_EQ(pages.page_count(), 2u);  // a 64 px dome leaves no room for another on a 128 px page
+  objects.push_back({second, {30.0, 30.0, 0.0}, 0.0, {}});
+  CpuImage after = draw();
+  EXPECT_GT(count(after, 0), 1000u);
+  EXPECT_GT(count(after, 2), 1000u);
+}
 
 // The paper's map (testMap.yaml, its sprites unchanged) with the paper demo's lights: rendered twice
 // bit for bit the same, every pixel against a CPU z-buffer + reference of the same texels, and the
