@@ -517,6 +517,36 @@ TEST_F(RuntimeTest, SpritesAddedBetweenFramesAppear) {
   EXPECT_GT(count(after, 2), 1000u);
 }
 
+TEST_F(RuntimeTest, ASceneWhoseSpriteHasAnotherViewAngleIsRefusedAtLoad) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "relume-runtime-angle";
+  std::filesystem::create_directories(dir);
+  scene::Scene s;
+  s.view.angle_deg = 45.0;
+  s.sprites.push_back({"flat", (kShared / "seed-assets/sprites/tiles/grass01/flat").string()});
+  s.objects.push_back({"flat", {0, 0, 0}, 0.0, {}});
+  scene::write_scene_json(s, dir / "scene.json");
+  try {
+    runtime::SceneRuntime loaded(device(), dir / "scene.json");
+    FAIL() << "expected a SceneFormatError";
+  } catch (const scene::SceneFormatError& e) {
+    std::string what = e.what();
+    EXPECT_NE(what.find("scene.json: sprites[0]: sprite \"flat\" was pre-rendered at a view angle of 30"), std::string::npos)
+        << what;
+  }
+}
+
+TEST(NearestFacing, PicksTheClosestFacingAcrossTheWrap) {
+  runtime::PagedSprite sprite;
+  for (double f : {0.0, 90.0, 180.0, 270.0}) sprite.facings.push_back({.facing_deg = f});
+  EXPECT_EQ(runtime::nearest_facing(sprite, 10.0), 0u);
+  EXPECT_EQ(runtime::nearest_facing(sprite, 350.0), 0u);
+  EXPECT_EQ(runtime::nearest_facing(sprite, -30.0), 0u);
+  EXPECT_EQ(runtime::nearest_facing(sprite, 100.0), 1u);
+  EXPECT_EQ(runtime::nearest_facing(sprite, 225.0 + 1e-6), 3u);
+  EXPECT_EQ(runtime::nearest_facing(sprite, 225.0), 2u);  // a tie goes to the first listed
+  EXPECT_EQ(runtime::nearest_facing(sprite, 720.0 + 181.0), 2u);
+}
+
 // The paper's map (testMap.yaml, its sprites unchanged) with the paper demo's lights: rendered twice
 // bit for bit the same, every pixel against a CPU z-buffer + reference of the same texels, and the
 // faces turned toward the point lights brighter than those turned away.
