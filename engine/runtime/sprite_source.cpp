@@ -63,10 +63,15 @@ Layer find_layer(const sprite::SpriteMeta& meta, const sprite::View& view, const
   }
   const CpuImage& image = files.get(it->second.file);
   const sprite::PixelRect& r = it->second.rect;
-  if (r.w != meta.width || r.h != meta.height || r.x + r.w > image.width || r.y + r.h > image.height)
+  // Without an atlas each view has its own file, which must be exactly the sprite's size (a larger image
+  // would otherwise be silently cropped to the stated size).
+  const bool own_file = !meta.texturepacker.has_value();
+  if (r.w != meta.width || r.h != meta.height || r.x + r.w > image.width || r.y + r.h > image.height ||
+      (own_file && (image.width != meta.width || image.height != meta.height)))
     throw SpriteFormatError(meta_file, field + ".rect",
                             "does not hold a " + std::to_string(meta.width) + "x" + std::to_string(meta.height) +
-                                " image inside " + it->second.file);
+                                " image inside " + it->second.file + " (" + std::to_string(image.width) + "x" +
+                                std::to_string(image.height) + ")");
   if (image.channels < min_channels)
     throw SpriteFormatError(meta_file, field, it->second.file + " has " + std::to_string(image.channels) +
                                                   " channels, the encoding needs " + std::to_string(min_channels));

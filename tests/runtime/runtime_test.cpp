@@ -7,6 +7,8 @@
 #include <cctype>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <map>
 
 #include <glm/common.hpp>
@@ -545,6 +547,63 @@ TEST(NearestFacing, PicksTheClosestFacingAcrossTheWrap) {
   EXPECT_EQ(runtime::nearest_facing(sprite, 225.0 + 1e-6), 3u);
   EXPECT_EQ(runtime::nearest_facing(sprite, 225.0), 2u);  // a tie goes to the first listed
   EXPECT_EQ(runtime::nearest_facing(sprite, 720.0 + 181.0), 2u);
+}
+
+// Hostile sprite folders: each refused with the file and the field, never a crash or a wrong image.
+class BadSpriteFolder : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = std::filesystem::temp_directory_path() /
+           ("relume-bad-sprite-" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    std::filesystem::remove_all(dir_);
+    std::filesystem::create_directories(dir_);
+    for (const auto& e : std::filesystem::directory_iterator(kShared / "seed-assets/sprites/tiles/grass01/flat"))
+      std::filesystem::copy_file(e.path(), dir_ / e.path().filename());
+  }
+  void TearDown() override { std::filesystem::remove_all(dir_); }
+  std::string error() {
+    try {
+      runtime::load_sprite_texels(dir_);
+    } catch (const std::exception& e) {
+      return e.what();
+    }
+    return "(no error)";
+  }
+  void replace_in_yaml(const std::string& from, const std::string& to) {
+    std::ifstream in(dir_ / "sprite.yaml", std::ios::binary);
+    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    size_t at = text.find(from);
+    ASSERT_NE(at, std::string::npos);
+    text.replace(at, from.size(), to);
+    std::ofstream(dir_ / "sprite.yaml", std::ios::binary | std::ios::trunc) << text;
+  }
+  std::filesystem::path dir_;
+};
+
+TEST_F(BadSpriteFolder, MissingLayerFileNamesTheFile) {
+  std::filesystem::remove(dir_ / "flat_normal_0.png");
+  EXPECT_NE(error().find("flat_normal_0.png"), std::string::npos) << error();
+}
+
+TEST_F(BadSpriteFolder, TruncatedPngNamesTheFile) {
+  std::filesystem::resize_file(dir_ / "flat_offset_0.png", 100);
+  EXPECT_NE(error().find("flat_offset_0.png"), std::string::npos) << error();
+}
+
+TEST_F(BadSpriteFolder, LayerOfTheWrongSizeIsRefused) {
+  replace_in_yaml("  - 128\n  - 96", "  - 128\n  - 64");  // the metadata says 128x64, the images are 128x96
+  EXPECT_NE(error().find("views[0].layers.diffuse.rect"), std::string::npos) << error();
+}
+
+TEST_F(BadSpriteFolder, EmptyBoxIsRefused) {
+  replace_in_yaml("    max:\n    - 1.469694", "    max:\n    - -1.469694");
+  std::string e = error();
+  EXPECT_TRUE(e.find("box") != std::string::npos || e.find("posExtents") != std::string::npos) << e;
+}
+
+TEST_F(BadSpriteFolder, NotAPngIsRefused) {
+  std::ofstream(dir_ / "flat_diffuse_0.png", std::ios::binary | std::ios::trunc) << "GIF89a not a png at all";
+  EXPECT_NE(error().find("flat_diffuse_0.png"), std::string::npos) << error();
 }
 
 // The paper's map (testMap.yaml, its sprites unchanged) with the paper demo's lights: rendered twice
