@@ -45,6 +45,17 @@ struct RenderOptions {
 };
 int run_render(const GlobalOptions& global, const RenderOptions& options);
 
+// `relume view SCENE`: the scene in a window, interactive (keys in cli/view.cpp).
+struct ViewOptions {
+  std::filesystem::path scene;
+  uint32_t width = 0, height = 0;     // 0: the scene's output size
+  uint32_t frames = 0;                // close after this many frames (0 = when closed)
+  std::filesystem::path screenshot;   // save the last frame shown here (needs --frames)
+  std::string object_path = "push";   // push | instance, as `relume render`
+  bool paused = false;                // start with the lights stopped at t = 0 (P toggles)
+};
+int run_view(const GlobalOptions& global, const ViewOptions& options);
+
 // Headless frames of a loaded scene: frame i is written to `out` when frames == 1, else to
 // <stem>-<NNNN><ext> beside it. Returns the files written.
 struct RenderJob {

@@ -48,6 +48,22 @@ int main(int argc, char** argv) {
   render_cmd->add_option("--width", render.width, "Override the scene's output width")->check(CLI::Range(1, 16384));
   render_cmd->add_option("--height", render.height, "Override the scene's output height")->check(CLI::Range(1, 16384));
 
+  ViewOptions view;
+  CLI::App* view_cmd = app.add_subcommand(
+      "view", "Show a scene in a window: pan, zoom, drag/add/remove lights, toggle features (keys: see the window)");
+  view_cmd->add_option("scene", view.scene, "Scene file (docs/SCENE_FORMAT.md) or the paper's testMap.yaml")
+      ->required();
+  view_cmd->add_option("--width", view.width, "Window width (default: the scene's output width)")
+      ->check(CLI::Range(1, 16384));
+  view_cmd->add_option("--height", view.height, "Window height (default: the scene's output height)")
+      ->check(CLI::Range(1, 16384));
+  view_cmd->add_option("--frames", view.frames, "Close after this many frames (0 = when the window is closed)")
+      ->capture_default_str();
+  view_cmd->add_option("--screenshot", view.screenshot, "Save the last frame shown to this PNG (needs --frames)");
+  view_cmd->add_option("--object-path", view.object_path, "Per-object data at start: push or instance (O toggles)")
+      ->capture_default_str()->check(CLI::IsMember({"push", "instance"}));
+  view_cmd->add_flag("--paused", view.paused, "Start with the lights stopped at t = 0 (P toggles)");
+
   PrerenderCommand prerender;
   add_prerender_command(app, prerender);
 
@@ -63,6 +79,7 @@ int main(int argc, char** argv) {
     if (app.got_subcommand("demo")) return run_demo(global, demo);
     if (app.got_subcommand("prerender")) return run_prerender(global, prerender);
     if (app.got_subcommand("render")) return run_render(global, render);
+    if (app.got_subcommand("view")) return run_view(global, view);
   } catch (const relume::prerender::UsageError& e) {
     std::fprintf(stderr, "relume: %s\n", e.what());
     return kUsage;

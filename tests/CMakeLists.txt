@@ -104,3 +104,26 @@ add_test(NAME Sanitizers.MalformedModelsRefusedUnderAsan
          COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DBINARY_DIR=${CMAKE_BINARY_DIR}
                  -DCXX=${CMAKE_CXX_COMPILER} -P ${CMAKE_CURRENT_SOURCE_DIR}/sanitize/malformed_under_asan.cmake)
 set_tests_properties(Sanitizers.MalformedModelsRefusedUnderAsan PROPERTIES TIMEOUT 1500)
+
+# `relume view` under Xvfb: the screenshot of frame 5 must show the scene `relume render` draws at
+# frame 0 (paused: the same lights, strict; moving: loose) with the overlay's text in the corner.
+add_executable(relume_view_check view_check.cpp)
+target_link_libraries(relume_view_check PRIVATE relume_engine relume_warnings)
+foreach(mode paused moving)
+  add_test(NAME View.ScreenshotShowsTheScene.${mode} COMMAND ${CMAKE_COMMAND}
+           -DRELUME=$<TARGET_FILE:relume> -DCHECK=$<TARGET_FILE:relume_view_check> -DXVFB_RUN=${XVFB_RUN}
+           -DSCENE=${SHARED_DIR}/seed-assets/maps/testMap.yaml -DOUT=${CLI_OUT}/view-${mode} -DMODE=${mode}
+           -P ${CMAKE_CURRENT_SOURCE_DIR}/view_test.cmake)
+  set_tests_properties(View.ScreenshotShowsTheScene.${mode} PROPERTIES ENVIRONMENT "${RELUME_TEST_ENV}" TIMEOUT 180)
+endforeach()
+relume_cli_test(View.MissingSceneIsBadInput RC 1
+  COMMAND $<TARGET_FILE:relume> view ${CLI_OUT}/no-such-scene.json --frames 1
+  STDERR "no-such-scene.json: \\(file\\): cannot be opened")
+# Without a display the viewer says so and exits with kGpuError (3), after the scene parsed fine.
+relume_cli_test(View.NoDisplayIsAGpuError RC 3
+  COMMAND ${CMAKE_COMMAND} -E env --unset=DISPLAY --unset=WAYLAND_DISPLAY
+          $<TARGET_FILE:relume> view ${SHARED_DIR}/seed-assets/maps/testMap.yaml --frames 1
+  STDERR "display")
+relume_cli_test(View.ScreenshotWithoutFramesIsAUsageError RC 2
+  COMMAND $<TARGET_FILE:relume> view ${SHARED_DIR}/seed-assets/maps/testMap.yaml --screenshot ${CLI_OUT}/x.png
+  STDERR "--screenshot needs --frames")

@@ -12,10 +12,13 @@ namespace relume::platform {
 
 using gpu::check;
 
-VkSurfaceFormatKHR choose_surface_format(const std::vector<VkSurfaceFormatKHR>& formats) {
-  for (VkFormat wanted : {VK_FORMAT_B8G8R8A8_SRGB, VK_FORMAT_R8G8B8A8_SRGB})
+VkSurfaceFormatKHR choose_surface_format(const std::vector<VkSurfaceFormatKHR>& formats, bool prefer_unorm) {
+  std::vector<VkFormat> wanted;
+  if (prefer_unorm) wanted = {VK_FORMAT_B8G8R8A8_UNORM, VK_FORMAT_R8G8B8A8_UNORM};
+  wanted.insert(wanted.end(), {VK_FORMAT_B8G8R8A8_SRGB, VK_FORMAT_R8G8B8A8_SRGB});
+  for (VkFormat w : wanted)
     for (const VkSurfaceFormatKHR& f : formats)
-      if (f.format == wanted && f.colorSpace == VK_COLOR_SPACE_SRGB_NONLINEAR_KHR) return f;
+      if (f.format == w && f.colorSpace == VK_COLOR_SPACE_SRGB_NONLINEAR_KHR) return f;
   return formats.front();
 }
 
@@ -80,7 +83,7 @@ bool Swapchain::rebuild() {
 
   VkExtent2D extent = choose_extent(caps, framebuffer);
   if (extent.width == 0 || extent.height == 0) return false;
-  VkSurfaceFormatKHR format = choose_surface_format(formats);
+  VkSurfaceFormatKHR format = choose_surface_format(formats, desc_.prefer_unorm);
   VkPresentModeKHR mode = VK_PRESENT_MODE_FIFO_KHR;  // always available
   if (!desc_.vsync)
     for (VkPresentModeKHR m : {VK_PRESENT_MODE_MAILBOX_KHR, VK_PRESENT_MODE_IMMEDIATE_KHR})

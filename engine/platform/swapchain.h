@@ -25,6 +25,9 @@ class Window;
 
 struct SwapchainDesc {
   bool vsync = true;  // FIFO; otherwise MAILBOX or IMMEDIATE where the surface offers them
+  // 8-bit UNORM before sRGB: for a renderer that writes display-encoded values itself (runtime::Renderer,
+  // like the PNGs of `relume render`), so blending happens on the same values as headless.
+  bool prefer_unorm = false;
 };
 
 enum class FrameResult {
@@ -48,6 +51,10 @@ class Swapchain {
   VkExtent2D extent() const { return extent_; }
   uint32_t rebuild_count() const { return rebuild_count_; }
   uint64_t frames_presented() const { return frames_presented_; }
+  // The frame-in-flight slot (< gpu::kFramesInFlight) that draw() records next, and is recording inside
+  // its callback: what a renderer keeping per-slot buffers takes as its slot, since the slot's fence
+  // has been waited on before the callback runs.
+  uint32_t frame_slot() const { return slot_; }
 
  private:
   struct FrameSlot {
@@ -84,8 +91,9 @@ class Swapchain {
   uint64_t frames_presented_ = 0;
 };
 
-// The surface format preference: 8-bit sRGB (BGRA, then RGBA), else whatever comes first.
-VkSurfaceFormatKHR choose_surface_format(const std::vector<VkSurfaceFormatKHR>& formats);
+// The surface format preference: 8-bit sRGB (BGRA, then RGBA), with prefer_unorm 8-bit UNORM (BGRA,
+// then RGBA) first, always in the sRGB colour space; else whatever comes first.
+VkSurfaceFormatKHR choose_surface_format(const std::vector<VkSurfaceFormatKHR>& formats, bool prefer_unorm = false);
 // Extent for a surface: its current extent when fixed, else the framebuffer size clamped to its limits.
 VkExtent2D choose_extent(const VkSurfaceCapabilitiesKHR& caps, VkExtent2D framebuffer);
 

@@ -1,0 +1,504 @@
+// `relume view SCENE`: the scene in a GLFW window, rendered by runtime::Renderer into the swapchain
+// every frame, with an overlay (frame time, light counts, key help) and interactive edits.
+//
+// Edits go to the scene::Scene that SceneRuntime::frame_at converts each frame, so they survive the
+// per-frame light update without a second copy of the lights: a grabbed light loses its orbit (it
+// stays where it is put), an added light is a fixed inverse-square light with a finite range.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include <vulkan/vulkan_core.h>
+#define GLFW_INCLUDE_NONE
+#include <GLFW/glfw3.h>
+
+#include "cli/commands.h"
+#include "engine/gpu/context.h"
+#include "engine/gpu/resources.h"
+#include "engine/gpu/target.h"
+#include "engine/lighting/light_binning.h"
+#include "engine/overlay/text_overlay.h"
+#include "engine/platform/swapchain.h"
+#include "engine/platform/window.h"
+#include "engine/runtime/renderer.h"
+#include "engine/runtime/scene_runtime.h"
+#include "engine/scene/scene.h"
+
+namespace relume::cli {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+constexpr double kPanSpeedPx = 600.0;   // screen px per second with a pan key held
+constexpr double kZoomStep = 1.1;       // per wheel notch or +/- press
+constexpr double kMinZoom = 0.05, kMaxZoom = 32.0;
+constexpr double kGrabRadiusPx = 24.0;  // a left press this close to a light's projection grabs it
+constexpr double kDoubleClickS = 0.35, kDoubleClickPx = 6.0;
+constexpr double kNewLightHeight = 64.0;  // world px above the scene's ground for an added light
+
+const char* const kHelp[] = {"arrows/WASD/right-drag: pan", "wheel/+-: zoom", "left-drag: move light",
+                             "L/double-click: add light", "Del: remove light", "M: model", "T: tone map",
+                             "G: specular", "P: pause", "O: object path", "H: hide overlay", "Q: quit"};
+
+// ---- Input: GLFW callbacks queue events; the frame loop handles them. The window's user pointer
+// belongs to platform::Window (resize tracking), so the queue is reached through a file-static.
+struct KeyEvent {
+  int key = 0, action = 0;
+};
+struct ButtonEvent {
+  int button = 0, action = 0;
+  glm::dvec2 at{0.0};  // framebuffer px, y down
+};
+struct InputQueue {
+  std::vector<KeyEvent> keys;
+  std::vector<ButtonEvent> buttons;
+  double scroll = 0.0;  // wheel notches, + = away from the user
+};
+InputQueue* g_input = nullptr;
+
+// The cursor in framebuffer pixels: GLFW reports window coordinates, which differ on HiDPI screens.
+glm::dvec2 cursor_px(GLFWwindow* window) {
+  double x = 0, y = 0;
+  glfwGetCursorPos(window, &x, &y);
+  int ww = 0, wh = 0, fw = 0, fh = 0;
+  glfwGetWindowSize(window, &ww, &wh);
+  glfwGetFramebufferSize(window, &fw, &fh);
+  if (ww > 0 && wh > 0) x *= double(fw) / ww, y *= double(fh) / wh;
+  return {x, y};
+}
+
+void on_key(GLFWwindow*, int key, int, int action, int) {
+  if (g_input && action != GLFW_RELEASE) g_input->keys.push_back({key, action});
+}
+void on_button(GLFWwindow* window, int button, int action, int) {
+  if (g_input) g_input->buttons.push_back({button, action, cursor_px(window)});
+}
+void on_scroll(GLFWwindow*, double, double y) {
+  if (g_input) g_input->scroll += y;
+}
+
+// ---- The view: lighting::to_screen and its inverse at a given height.
+lighting::View screen_view(const scene::Scene& s, VkExtent2D extent) {
+  return {s.view.angle_deg, {s.view.center_x, s.view.center_y, 0.0}, s.view.zoom, int(extent.width),
+          int(extent.height)};
+}
+
+// The world point at height z that lighting::to_screen puts at `screen`. Inverts
+// sx = (x + y)/sqrt(2), sy = (y - x)/sqrt(2) sin(a) + z cos(a); nothing at a side view (sin a = 0),
+// where the ground is edge-on.
+std::optional<glm::dvec3> world_at(const lighting::View& v, glm::dvec2 screen, double z) {
+  double a = v.angle_deg * (M_PI / 180.0);
+  double s = std::sin(a), c = std::cos(a);
+  if (s < 1e-6) return std::nullopt;
+  double sx = (screen.x - 0.5 * v.width) / v.zoom, sy = (0.5 * v.height - screen.y) / v.zoom;
+  double dz = z - v.centre.z;
+  double sum = std::sqrt(2.0) * sx;                 // x + y
+  double diff = std::sqrt(2.0) * (sy - dz * c) / s;  // y - x
+  return v.centre + glm::dvec3((sum - diff) / 2, (sum + diff) / 2, dz);
+}
+
+// Moves the view so the ground point under `from` ends up under `to` (drag) or, with from/to swapped,
+// so the view travels by to - from (keys).
+void pan(scene::Scene& s, VkExtent2D extent, glm::dvec2 from, glm::dvec2 to) {
+  lighting::View v = screen_view(s, extent);
+  std::optional<glm::dvec3> a = world_at(v, from, 0.0), b = world_at(v, to, 0.0);
+  if (!a || !b) return;
+  s.view.center_x += a->x - b->x;
+  s.view.center_y += a->y - b->y;
+}
+
+// Zoom by `factor` keeping the ground point under `about` where it is.
+void zoom(scene::Scene& s, VkExtent2D extent, glm::dvec2 about, double factor) {
+  std::optional<glm::dvec3> before = world_at(screen_view(s, extent), about, 0.0);
+  s.view.zoom = std::clamp(s.view.zoom * factor, kMinZoom, kMaxZoom);
+  std::optional<glm::dvec3> after = world_at(screen_view(s, extent), about, 0.0);
+  if (!before || !after) return;
+  s.view.center_x += before->x - after->x;
+  s.view.center_y += before->y - after->y;
+}
+
+// ---- Lights, addressed in the scene (index i of point/spot is index i of the frame's LightSet).
+struct LightRef {
+  bool spot = false;
+  size_t index = 0;
+};
+
+template <class L>
+glm::dvec3 position_at(const L& light, double time_s) {
+  return light.orbit ? scene::orbit_position(*light.orbit, time_s) : light.position;
+}
+
+// The point or spot light whose projection is nearest `screen`, if any is within max_px.
+std::optional<LightRef> nearest_light(const scene::Scene& s, VkExtent2D extent, double time_s, glm::dvec2 screen,
+                                      double max_px) {
+  lighting::View v = screen_view(s, extent);
+  std::optional<LightRef> best;
+  double best_d = max_px;
+  auto consider = [&](const glm::dvec3& p, LightRef ref) {
+    glm::dvec2 d = lighting::to_screen(v, p) - screen;
+    double dist = std::sqrt(d.x * d.x + d.y * d.y);
+    if (dist <= best_d) best_d = dist, best = ref;
+  };
+  for (size_t i = 0; i < s.lights.point.size(); ++i) consider(position_at(s.lights.point[i], time_s), {false, i});
+  for (size_t i = 0; i < s.lights.spot.size(); ++i) consider(position_at(s.lights.spot[i], time_s), {true, i});
+  return best;
+}
+
+glm::dvec3& light_position(scene::Scene& s, LightRef ref) {
+  return ref.spot ? s.lights.spot[ref.index].position : s.lights.point[ref.index].position;
+}
+
+// Grabbing a light stops its orbit where it is now, so it stays where it is dropped.
+void freeze(scene::Scene& s, LightRef ref, double time_s) {
+  auto stop = [&](auto& light) {
+    light.position = position_at(light, time_s);
+    light.orbit.reset();
+  };
+  ref.spot ? stop(s.lights.spot[ref.index]) : stop(s.lights.point[ref.index]);
+}
+
+void remove_light(scene::Scene& s, LightRef ref) {
+  if (ref.spot) s.lights.spot.erase(s.lights.spot.begin() + std::ptrdiff_t(ref.index));
+  else s.lights.point.erase(s.lights.point.begin() + std::ptrdiff_t(ref.index));
+}
+
+// Mean height of the objects' origins: where "the ground" is for a light added at the cursor.
+double ground_height(const scene::Scene& s) {
+  if (s.objects.empty()) return 0.0;
+  double sum = 0.0;
+  for (const scene::SceneObject& o : s.objects) sum += o.position.z;
+  return sum / double(s.objects.size());
+}
+
+// A fixed point light with a finite range, so the tile binning can cull it like the scene's own.
+scene::ScenePointLight new_light(const glm::dvec3& position, size_t n) {
+  static const glm::dvec3 colours[] = {{1.0, 0.85, 0.6}, {0.45, 0.75, 1.0}, {0.55, 1.0, 0.5}, {1.0, 0.5, 0.9}};
+  scene::ScenePointLight l;
+  l.position = position;
+  l.color = colours[n % std::size(colours)];
+  l.falloff = scene::Falloff::inverse_square;
+  l.k = 2e-4;  // al = 1/(1 + k d^2): about 0.55 straight below at 64 px
+  l.range = 320.0;
+  l.intensity = 2.0;
+  return l;
+}
+
+const char* object_path_name(runtime::ObjectPath p) {
+  return p == runtime::ObjectPath::push_constants ? "push constants" : "instance buffer";
+}
+
+// The overlay in a rendering scope of its own after the renderer's. Not FrameDesc::overlay: the
+// renderer's final scope also holds its G-buffer depth attachment, and TextOverlay's pipeline is made
+// for colour only, which would not match that scope (VUID-vkCmdDraw-pDepthAttachment-06181).
+void draw_overlay(VkCommandBuffer cmd, const gpu::FrameTarget& target, const overlay::TextOverlay& text,
+                  std::span<const overlay::TextLine> lines) {
+  if (lines.empty()) return;  // hidden (H)
+  // The lighting and forward passes' writes must land before this scope loads the image.
+  gpu::transition(cmd, target.color_image, VK_IMAGE_ASPECT_COLOR_BIT,
+                  {.from = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, .to = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
+                   .src_stage = VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
+                   .src_access = VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT,
+                   .dst_stage = VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
+                   .dst_access = VK_ACCESS_2_COLOR_ATTACHMENT_READ_BIT | VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT});
+  VkRenderingAttachmentInfo colour{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
+  colour.imageView = target.color_view;
+  colour.imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
+  colour.loadOp = VK_ATTACHMENT_LOAD_OP_LOAD;  // text goes over the frame
+  colour.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
+  VkRenderingInfo info{VK_STRUCTURE_TYPE_RENDERING_INFO};
+  info.renderArea = {{0, 0}, target.extent};
+  info.layerCount = 1;
+  info.colorAttachmentCount = 1;
+  info.pColorAttachments = &colour;
+  vkCmdBeginRendering(cmd, &info);
+  text.draw(cmd, target, lines);  // sets its own viewport and scissor
+  vkCmdEndRendering(cmd);
+}
+
+}  // namespace
+
+int run_view(const GlobalOptions& global, const ViewOptions& options) {
+  if (!options.screenshot.empty() && options.frames == 0) {
+    std::fprintf(stderr, "relume: view --screenshot needs --frames N (the screenshot is of frame N)\n");
+    return kUsage;
+  }
+  // Parse the scene before any window exists, so a bad file is reported as such even without a display.
+  scene::Scene parsed = runtime::read_scene_file(options.scene);
+  if (options.width) parsed.output.width = options.width;
+  if (options.height) parsed.output.height = options.height;
+
+  gpu::Instance instance({.validation = global.validation,
+                          .extensions = platform::Window::required_instance_extensions()});
+  platform::Window window({.title = "relume view: " + options.scene.filename().string(),
+                           .width = parsed.output.width, .height = parsed.output.height});
+  platform::Surface surface(instance.get(), window);
+  gpu::Device device(instance, {.request = global.device, .present_surface = surface.get()});
+  runtime::SceneRuntime scene_runtime(device, std::move(parsed), options.scene);
+  scene::Scene& scene = scene_runtime.scene();
+  // UNORM where offered: the renderer writes display values itself, so the window shows (and the
+  // screenshot holds) the bytes `relume render` writes, translucent edges blended the same way too.
+  platform::Swapchain swapchain(device, surface.get(), window, {.prefer_unorm = true});
+
+  runtime::ObjectPath object_path = options.object_path == "instance" ? runtime::ObjectPath::instance_buffer
+                                                                       : runtime::ObjectPath::push_constants;
+  auto make_renderer = [&](VkFormat format) {
+    return std::make_unique<runtime::Renderer>(
+        device, scene_runtime.pages(),
+        runtime::RendererDesc{.color_format = format, .object_path = object_path,
+                              .frames_in_flight = gpu::kFramesInFlight});
+  };
+  std::unique_ptr<runtime::Renderer> renderer = make_renderer(swapchain.format());
+  auto text = std::make_unique<overlay::TextOverlay>(device, swapchain.format());
+  // Declared after the renderer, so destroyed before it: an exception out of the loop must not free
+  // buffers that frames in flight still read.
+  struct IdleOnExit {
+    VkDevice device;
+    ~IdleOnExit() { vkDeviceWaitIdle(device); }
+  } idle_on_exit{device.get()};
+
+  InputQueue input;
+  g_input = &input;
+  struct Unhook {  // the callbacks must not outlive `input`
+    GLFWwindow* w;
+    ~Unhook() {
+      glfwSetKeyCallback(w, nullptr);
+      glfwSetMouseButtonCallback(w, nullptr);
+      glfwSetScrollCallback(w, nullptr);
+      g_input = nullptr;
+    }
+  } unhook{window.handle()};
+  glfwSetKeyCallback(window.handle(), on_key);
+  glfwSetMouseButtonCallback(window.handle(), on_button);
+  glfwSetScrollCallback(window.handle(), on_scroll);
+
+  bool paused = options.paused;
+  bool show_overlay = true;
+  double light_time = 0.0;  // seconds of light motion shown (stops while paused)
+  std::optional<LightRef> grabbed;
+  double grabbed_z = 0.0;
+  bool panning = false;
+  glm::dvec2 last_cursor = cursor_px(window.handle());
+  double last_click_s = -1.0;
+  glm::dvec2 last_click{0.0};
+  size_t lights_added = 0;
+  const double ground_z = ground_height(scene);
+
+  runtime::FrameStats stats;
+  double smoothed_ms = 0.0;
+  uint64_t frames = 0;
+  const Clock::time_point start = Clock::now();
+  Clock::time_point last = start, first_present{}, last_present{};
+
+  while (!window.should_close() && (options.frames == 0 || frames < options.frames)) {
+    window.poll_events();
+    const Clock::time_point now = Clock::now();
+    const double dt = std::chrono::duration<double>(now - last).count();
+    const double now_s = std::chrono::duration<double>(now - start).count();
+    last = now;
+    const VkExtent2D extent = swapchain.extent();
+    GLFWwindow* w = window.handle();
+    const glm::dvec2 cursor = cursor_px(w);
+
+    // Keys: toggles on the press only, zoom and remove also on auto-repeat.
+    for (const KeyEvent& k : input.keys) {
+      const bool press = k.action == GLFW_PRESS;
+      switch (k.key) {
+        case GLFW_KEY_ESCAPE:
+        case GLFW_KEY_Q: glfwSetWindowShouldClose(w, GLFW_TRUE); break;
+        case GLFW_KEY_EQUAL:
+        case GLFW_KEY_KP_ADD:
+          zoom(scene, extent, {0.5 * extent.width, 0.5 * extent.height}, kZoomStep);
+          break;
+        case GLFW_KEY_MINUS:
+        case GLFW_KEY_KP_SUBTRACT:
+          zoom(scene, extent, {0.5 * extent.width, 0.5 * extent.height}, 1.0 / kZoomStep);
+          break;
+        case GLFW_KEY_DELETE:
+        case GLFW_KEY_BACKSPACE:
+          if (std::optional<LightRef> r = nearest_light(scene, extent, light_time, cursor, HUGE_VAL)) {
+            remove_light(scene, *r);
+            grabbed.reset();  // indices moved
+          }
+          break;
+        case GLFW_KEY_L:
+          if (!press) break;
+          if (std::optional<glm::dvec3> p = world_at(screen_view(scene, extent), cursor, ground_z + kNewLightHeight))
+            scene.lights.point.push_back(new_light(*p, lights_added++));
+          break;
+        case GLFW_KEY_M:
+          if (press)
+            scene.lighting.model = scene.lighting.model == scene::LightingModel::paper ? scene::LightingModel::extended
+                                                                                      : scene::LightingModel::paper;
+          break;
+        case GLFW_KEY_T:
+          if (press) scene.lighting.tonemap = scene::Tonemap((int(scene.lighting.tonemap) + 1) % 3);
+          break;
+        case GLFW_KEY_G:
+          if (press) scene.lighting.specular = !scene.lighting.specular;
+          break;
+        case GLFW_KEY_P:
+          if (press) paused = !paused;
+          break;
+        case GLFW_KEY_H:
+          if (press) show_overlay = !show_overlay;
+          break;
+        case GLFW_KEY_O:
+          if (!press) break;
+          // The old renderer's buffers may still be read by frames in flight.
+          device.wait_idle();
+          object_path = object_path == runtime::ObjectPath::push_constants ? runtime::ObjectPath::instance_buffer
+                                                                           : runtime::ObjectPath::push_constants;
+          renderer = make_renderer(renderer->desc().color_format);
+          break;
+        default: break;
+      }
+    }
+    input.keys.clear();
+
+    // Mouse: left grabs the nearest light (or adds one on a double-click), right/middle pans.
+    for (const ButtonEvent& b : input.buttons) {
+      if (b.button == GLFW_MOUSE_BUTTON_LEFT && b.action == GLFW_PRESS) {
+        glm::dvec2 d = b.at - last_click;
+        bool double_click = now_s - last_click_s < kDoubleClickS && std::sqrt(d.x * d.x + d.y * d.y) < kDoubleClickPx;
+        last_click_s = double_click ? -1.0 : now_s;  // a third click starts a new pair
+        last_click = b.at;
+        grabbed = nearest_light(scene, extent, light_time, b.at, kGrabRadiusPx);
+        if (grabbed) {
+          freeze(scene, *grabbed, light_time);
+          grabbed_z = light_position(scene, *grabbed).z;
+        } else if (double_click) {
+          if (std::optional<glm::dvec3> p = world_at(screen_view(scene, extent), b.at, ground_z + kNewLightHeight))
+            scene.lights.point.push_back(new_light(*p, lights_added++));
+        }
+      } else if (b.button == GLFW_MOUSE_BUTTON_LEFT && b.action == GLFW_RELEASE) {
+        grabbed.reset();
+      } else if (b.button == GLFW_MOUSE_BUTTON_RIGHT || b.button == GLFW_MOUSE_BUTTON_MIDDLE) {
+        panning = b.action == GLFW_PRESS;
+      }
+    }
+    input.buttons.clear();
+    if (grabbed)
+      if (std::optional<glm::dvec3> p = world_at(screen_view(scene, extent), cursor, grabbed_z))
+        light_position(scene, *grabbed) = *p;
+    if (panning) pan(scene, extent, last_cursor, cursor);
+    last_cursor = cursor;
+    if (input.scroll != 0.0) zoom(scene, extent, cursor, std::pow(kZoomStep, input.scroll));
+    input.scroll = 0.0;
+
+    // Held keys pan at a steady screen speed whatever the frame rate.
+    glm::dvec2 step{0.0};
+    auto held = [&](int a, int b) { return glfwGetKey(w, a) == GLFW_PRESS || glfwGetKey(w, b) == GLFW_PRESS; };
+    if (held(GLFW_KEY_LEFT, GLFW_KEY_A)) step.x -= 1;
+    if (held(GLFW_KEY_RIGHT, GLFW_KEY_D)) step.x += 1;
+    if (held(GLFW_KEY_UP, GLFW_KEY_W)) step.y -= 1;
+    if (held(GLFW_KEY_DOWN, GLFW_KEY_S)) step.y += 1;
+    if (step != glm::dvec2(0.0)) {
+      glm::dvec2 c{0.5 * extent.width, 0.5 * extent.height};
+      pan(scene, extent, c + step * (kPanSpeedPx * dt), c);
+    }
+
+    if (!paused && frames > 0) light_time += dt;  // frame 0 is t = 0, like `relume render`
+    runtime::FrameDesc frame = scene_runtime.frame_at(light_time);
+    frame.frame_slot = swapchain.frame_slot();
+
+    // The overlay: a marker on each point ('+') and spot ('v') light, so there is something to grab,
+    // then the smoothed frame time and the previous frame's draw counts (this frame's are known only
+    // after recording), and the key help.
+    const lighting::LightSet& lights = *frame.lights;
+    const lighting::View view = screen_view(scene, extent);
+    std::vector<overlay::TextLine> lines;
+    auto marker = [&](const lighting::PointLight& l, const char* glyph) {
+      glm::dvec2 p = lighting::to_screen(view, l.position);
+      float peak = std::max({l.colour.r, l.colour.g, l.colour.b, 1e-6f});  // full brightness, the light's hue
+      lines.push_back({.text = glyph, .x = int(std::lround(p.x)) - int(overlay::line_width(glyph, 2) / 2),
+                       .y = int(std::lround(p.y)) - int(overlay::line_height(2) / 2),
+                       .color = {l.colour.r / peak, l.colour.g / peak, l.colour.b / peak, 1.0f}});
+    };
+    for (const lighting::PointLight& l : lights.point) marker(l, "+");
+    for (const lighting::SpotLight& l : lights.spot) marker(l.light, "v");
+    char buf[256];
+    std::snprintf(buf, sizeof buf, "%.1f ms  %.0f fps  %ux%u  %s", smoothed_ms,
+                  smoothed_ms > 0 ? 1000.0 / smoothed_ms : 0.0, extent.width, extent.height,
+                  device.info().name.c_str());
+    lines.push_back({.text = buf, .x = 8, .y = 8});
+    const int row = int(overlay::line_height(2));
+    std::snprintf(buf, sizeof buf, "lights: %zu directional, %zu point, %zu spot", lights.directional.size(),
+                  lights.point.size(), lights.spot.size());
+    lines.push_back({.text = buf, .x = 8, .y = 8 + row});
+    std::snprintf(buf, sizeof buf, "objects: %u drawn, %u culled, via %s", stats.objects_drawn, stats.objects_culled,
+                  object_path_name(object_path));
+    lines.push_back({.text = buf, .x = 8, .y = 8 + 2 * row});
+    std::snprintf(buf, sizeof buf, "model %s  tone map %s  specular %s%s", scene::to_string(scene.lighting.model),
+                  scene::to_string(scene.lighting.tonemap), scene.lighting.specular ? "on" : "off",
+                  paused ? "  PAUSED" : "");
+    lines.push_back({.text = buf, .x = 8, .y = 8 + 3 * row});
+    // Key help along the bottom, wrapped to the window's width.
+    std::vector<std::string> help_lines{""};
+    for (const char* item : kHelp) {
+      std::string joined = help_lines.back().empty() ? item : help_lines.back() + "  " + item;
+      if (help_lines.back().empty() || overlay::line_width(joined, 2) + 16 <= extent.width) help_lines.back() = joined;
+      else help_lines.push_back(item);
+    }
+    for (size_t i = 0; i < help_lines.size(); ++i)
+      lines.push_back({.text = help_lines[i], .x = 8, .y = int(extent.height) - 8 - int(help_lines.size() - i) * row});
+    if (!show_overlay) lines.clear();
+
+    if (!options.screenshot.empty() && frames + 1 == options.frames) swapchain.request_capture();
+    platform::FrameResult result = swapchain.draw([&](VkCommandBuffer cmd, const gpu::FrameTarget& target) {
+      if (target.color_format != renderer->desc().color_format) {
+        // A rebuilt swapchain with another format: the pipelines are format-specific.
+        device.wait_idle();
+        renderer = make_renderer(target.color_format);
+        text = std::make_unique<overlay::TextOverlay>(device, target.color_format);
+      }
+      stats = renderer->record(cmd, target, frame);
+      draw_overlay(cmd, target, *text, lines);
+    });
+    if (result == platform::FrameResult::skipped) {
+      window.wait_events(0.05);  // minimised: sleep instead of spinning
+      continue;
+    }
+    const Clock::time_point presented = Clock::now();
+    // Frame time = time between presents (the first: since its loop began; it pays for pipelines).
+    double ms = std::chrono::duration<double, std::milli>(presented - (frames ? last_present : now)).count();
+    smoothed_ms = frames <= 1 ? ms : 0.9 * smoothed_ms + 0.1 * ms;  // restarted at frame 1: no pipeline creation
+    if (frames == 0) first_present = presented;
+    last_present = presented;
+    ++frames;
+  }
+  device.wait_idle();
+
+  int rc = kOk;
+  if (!options.screenshot.empty()) {
+    std::optional<CpuImage> shot = swapchain.take_capture();
+    if (!shot) {
+      std::fprintf(stderr, "relume: no screenshot was captured (the window closed before frame %u, or the surface "
+                           "does not allow copies)\n", options.frames);
+      rc = kGpuError;
+    } else {
+      if (options.screenshot.has_parent_path()) std::filesystem::create_directories(options.screenshot.parent_path());
+      write_image_file(options.screenshot, *shot);
+      std::printf("%s\n", options.screenshot.string().c_str());
+    }
+  }
+  // The mean leaves out frame 0, which pays for pipeline creation.
+  double steady_s = std::chrono::duration<double>(last_present - first_present).count();
+  double mean_ms = frames > 1 ? 1000.0 * steady_s / double(frames - 1) : smoothed_ms;
+  std::fprintf(stderr,
+               "presented %llu frames of %ux%u on %s: mean frame time %.2f ms (%.1f fps, after the first); "
+               "last frame: %u objects drawn, lights %u directional, %u point, %u spot\n",
+               (unsigned long long)swapchain.frames_presented(), swapchain.extent().width, swapchain.extent().height,
+               device.info().name.c_str(), mean_ms, mean_ms > 0 ? 1000.0 / mean_ms : 0.0, stats.objects_drawn,
+               stats.directional_lights, stats.point_lights, stats.spot_lights);
+  int validation = report_validation(instance);
+  return rc != kOk ? rc : validation;
+}
+
+}  // namespace relume::cli
