@@ -73,9 +73,11 @@ struct DemoOptions {
   std::filesystem::path out = "out/demo.png";
   uint32_t width = 1024;
   uint32_t height = 768;
-  bool window = false;
-  uint32_t frames = 0;                // window: stop after this many frames (0 = until closed)
-  std::filesystem::path screenshot;   // window: save the last frame here
+  bool window = false;                // open the viewer even without DISPLAY set
+  bool no_window = false;             // never open the viewer
+  uint32_t frames = 0;                // viewer: stop after this many frames (0 = until closed)
+  std::filesystem::path screenshot;   // viewer: save the last frame here
+  uint32_t sequence = 24;             // headless frames written to <out dir>/demo/frames/
 };
 
 int run_demo(const GlobalOptions& global, const DemoOptions& options);

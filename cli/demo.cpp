@@ -1,78 +1,155 @@
+// `relume demo`: everything from nothing. Generates glTF tiles and props in code, pre-renders them with
+// the same code as `relume prerender`, lays out an isometric map with props and moving lights, renders
+// it headless to out/demo.png plus a short frame sequence, and opens the viewer when a display exists.
 #include <chrono>
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 
 #include "cli/commands.h"
-#include "engine/demo/test_pattern.h"
 #include "engine/gpu/context.h"
-#include "engine/gpu/target.h"
-#include "engine/platform/swapchain.h"
-#include "engine/platform/window.h"
+#include "engine/runtime/scene_runtime.h"
+#include "engine/scene/scene.h"
+#include "engine/scene/seed_map.h"
+#include "engine/view/dimetric.h"
+#include "prerender/procedural/demo_models.h"
 
 namespace relume::cli {
 
 namespace {
 
-int run_headless(const GlobalOptions& global, const DemoOptions& options) {
-  gpu::Instance instance({.validation = global.validation});
-  gpu::Device device(instance, {.request = global.device});
-  gpu::OffscreenTarget target(device, {.width = options.width, .height = options.height,
-                                       .color_format = VK_FORMAT_R8G8B8A8_SRGB});
-  demo::TestPattern pattern(device, VK_FORMAT_R8G8B8A8_SRGB);
-  target.render([&](VkCommandBuffer cmd, const gpu::FrameTarget& frame) { pattern.record(cmd, frame, 0.0f); });
-  CpuImage image = target.read_color();
+namespace fs = std::filesystem;
 
-  if (options.out.has_parent_path()) std::filesystem::create_directories(options.out.parent_path());
-  write_image_file(options.out, image);
-  std::printf("%s\n", options.out.string().c_str());
-  std::fprintf(stderr, "rendered %ux%u on %s\n", options.width, options.height, device.info().name.c_str());
-  return report_validation(instance);
+// The demo's map, laid out on the world grid of map cells (engine/scene/seed_map.h): every cell whose
+// projection falls on the screen gets a ground tile; a raised plateau with ramps down one side; props.
+scene::Scene demo_scene(uint32_t width, uint32_t height) {
+  scene::Scene s;
+  s.output = {width, height, {0.015, 0.02, 0.04}, 12.0};
+  s.lighting = {scene::LightingModel::extended, 1.1, scene::Tonemap::aces, true};
+  for (const prerender::DemoModel& m : prerender::demo_model_list()) s.sprites.push_back({m.name, "sprites/" + m.name});
+
+  const double cell = scene::kSeedCellWorld, level = scene::kSeedTileHeightWorld, top = scene::kSeedTileTopWorld;
+  auto at = [&](int x, int y, int l) { return glm::dvec3(x * cell, y * cell, l * level); };
+  // Cells projecting inside the screen (plus a margin), at zoom 1 around the origin.
+  const double half_w = width / 2.0 + 128.0, half_h = height / 2.0 + 96.0;
+  const int reach = int(std::ceil((half_w + 2.0 * half_h) / cell)) + 2;
+  auto plateau = [](int x, int y) { return x >= -2 && x <= 0 && y >= -1 && y <= 2; };
+  auto ramp = [](int x, int y) { return x == 1 && y >= -1 && y <= 2; };
+  for (int x = -reach; x <= reach; ++x)
+    for (int y = -reach; y <= reach; ++y) {
+      glm::dvec2 p = view::project(prerender::kDemoViewAngleDeg, at(x, y, 0));
+      if (std::abs(p.x) > half_w || std::abs(p.y) > half_h) continue;
+      s.objects.push_back({"tile-flat", at(x, y, 0), 0.0, {}});
+      if (plateau(x, y)) s.objects.push_back({"tile-flat", at(x, y, 1), 0.0, {}});
+      if (ramp(x, y)) s.objects.push_back({"tile-slope-se", at(x, y, 1), 0.0, {}});
+    }
+  // Props stand on the top face of the tile below them; rotations pick different facings.
+  struct Prop {
+    const char* sprite;
+    int x, y, level;
+    double rotation;
+  };
+  const Prop props[] = {{"pillar", -2, -1, 1, 0.0},  {"pillar", 0, 2, 1, 0.0},  {"sphere", -1, 0, 1, 30.0},
+                        {"ring", -1, 2, 1, 45.0},    {"crate", 2, -2, 0, 20.0}, {"crate", 3, -2, 0, 70.0},
+                        {"sphere", -3, -3, 0, 0.0},  {"pillar", 3, 3, 0, 0.0},  {"ring", 2, 4, 0, 100.0},
+                        {"crate", -4, 1, 0, 135.0},  {"pillar", -3, 4, 0, 0.0}, {"sphere", 4, 0, 0, 0.0}};
+  for (const Prop& p : props)
+    s.objects.push_back({p.sprite, at(p.x, p.y, p.level) + glm::dvec3(0.0, 0.0, top), p.rotation, {}});
+
+  // Night: a dim blue moon, warm and cool lamps circling the plateau, one sweeping spot light.
+  s.lights.ambient = {0.02, 0.025, 0.045};
+  s.lights.directional.push_back({{-0.5, -1.0, 1.4}, {0.45, 0.55, 0.8}, 0.12, {}});
+  const glm::dvec3 colours[] = {{1.0, 0.55, 0.25}, {0.3, 0.6, 1.0}, {1.0, 0.85, 0.5},
+                                {0.5, 1.0, 0.6},   {1.0, 0.4, 0.7}, {0.9, 0.9, 1.0}};
+  for (int i = 0; i < 6; ++i) {
+    scene::ScenePointLight l;
+    l.color = colours[i];
+    l.falloff = scene::Falloff::inverse_square;
+    l.k = 0.0004;
+    l.range = 300.0;
+    l.intensity = 2.2;
+    l.orbit = scene::LightOrbit{{-0.5 * cell, 0.5 * cell, 70.0 + 12.0 * (i % 3)}, 110.0 + 45.0 * i, 6.0 + 2.0 * i,
+                                60.0 * i};
+    l.position = scene::orbit_position(*l.orbit, 0.0);
+    s.lights.point.push_back(l);
+  }
+  scene::SceneSpotLight spot;
+  spot.color = {1.0, 0.95, 0.85};
+  spot.falloff = scene::Falloff::inverse_square;
+  spot.k = 0.00002;
+  spot.range = 600.0;
+  spot.intensity = 3.0;
+  spot.inner_deg = 10.0;
+  spot.outer_deg = 18.0;
+  spot.direction = {0.0, 0.0, -1.0};
+  spot.orbit = scene::LightOrbit{{0.0, 0.0, 320.0}, 220.0, 10.0, 0.0};
+  spot.position = scene::orbit_position(*spot.orbit, 0.0);
+  s.lights.spot.push_back(spot);
+  return s;
 }
 
-int run_windowed(const GlobalOptions& global, const DemoOptions& options) {
-  gpu::Instance instance({.validation = global.validation,
-                          .extensions = platform::Window::required_instance_extensions()});
-  platform::Window window({.title = "relume demo", .width = options.width, .height = options.height});
-  platform::Surface surface(instance.get(), window);
-  gpu::Device device(instance, {.request = global.device, .present_surface = surface.get()});
-  platform::Swapchain swapchain(device, surface.get(), window);
-  demo::TestPattern pattern(device, swapchain.format());
-
-  auto start = std::chrono::steady_clock::now();
-  uint64_t frames = 0;
-  while (!window.should_close() && (options.frames == 0 || frames < options.frames)) {
-    window.poll_events();
-    if (!options.screenshot.empty() && options.frames && frames + 1 == options.frames) swapchain.request_capture();
-    float time = std::chrono::duration<float>(std::chrono::steady_clock::now() - start).count();
-    auto result = swapchain.draw([&](VkCommandBuffer cmd, const gpu::FrameTarget& frame) {
-      pattern.record(cmd, frame, time);
-    });
-    if (result == platform::FrameResult::skipped) {
-      window.wait_events(0.05);  // minimised: sleep instead of spinning
-      continue;
-    }
-    ++frames;
-  }
-  device.wait_idle();
-  if (!options.screenshot.empty()) {
-    std::optional<CpuImage> shot = swapchain.take_capture();
-    if (!shot) {
-      std::fprintf(stderr, "relume: no screenshot was captured (the surface does not allow copies, or --frames is 0)\n");
-      return kGpuError;
-    }
-    if (options.screenshot.has_parent_path()) std::filesystem::create_directories(options.screenshot.parent_path());
-    write_image_file(options.screenshot, *shot);
-    std::printf("%s\n", options.screenshot.string().c_str());
-  }
-  std::fprintf(stderr, "presented %llu frames, swapchain built %u times, on %s\n",
-               (unsigned long long)swapchain.frames_presented(), swapchain.rebuild_count(), device.info().name.c_str());
-  return report_validation(instance);
-}
+bool display_present() { return std::getenv("DISPLAY") || std::getenv("WAYLAND_DISPLAY"); }
 
 }  // namespace
 
 int run_demo(const GlobalOptions& global, const DemoOptions& options) {
-  return options.window ? run_windowed(global, options) : run_headless(global, options);
+  const fs::path work = options.out.parent_path() / "demo";
+  gpu::Instance instance({.validation = global.validation});
+  gpu::Device device(instance, {.request = global.device});
+
+  // 1. Models, written as glTF files and pre-rendered exactly as `relume prerender` would.
+  auto start = std::chrono::steady_clock::now();
+  const std::vector<fs::path> models = prerender::write_demo_models(work / "models");
+  const std::vector<prerender::DemoModel> list = prerender::demo_model_list();
+  for (size_t i = 0; i < list.size(); ++i) {
+    const prerender::DemoModel& m = list[i];
+    prerender::PrerenderOptions p;
+    p.model = models[i];
+    p.out = work / "sprites" / m.name;
+    p.up_axis = m.up_axis;
+    p.angle_deg = prerender::kDemoViewAngleDeg;
+    p.rotations = prerender::evenly_spaced_facings(m.facings);
+    p.width = m.width;
+    p.height = m.height;
+    p.pixels_per_unit = m.pixels_per_unit;
+    // Tiles keep hard edges so neighbours meet without seams; props get smooth (translucent) silhouettes,
+    // which the runtime's forward pass blends.
+    p.supersample = m.facings > 1 ? 3 : 1;
+    prerender::prerender_sprite(device, p);
+  }
+  const double prerender_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+
+  // 2. The scene, as a JSON file anyone can open with `relume render` / `relume view`.
+  const fs::path scene_file = work / "scene.json";
+  scene::write_scene_json(demo_scene(options.width, options.height), scene_file);
+
+  // 3. Headless: the first frame to --out, a short sequence of moving lights beside it.
+  runtime::SceneRuntime scene(device, scene_file);
+  RenderJob still{.out = options.out, .frames = 1, .quiet = true};
+  render_frames(device, scene, still);
+  RenderJob sequence{.out = work / "frames" / "frame.png", .frames = options.sequence, .quiet = true};
+  std::vector<fs::path> frames = options.sequence ? render_frames(device, scene, sequence) : std::vector<fs::path>{};
+  std::printf("%s\n", options.out.string().c_str());
+  std::fprintf(stderr,
+               "relume demo: %zu models pre-rendered in %.1f s; scene %s (%zu objects, %zu lights); %zu frames in %s; "
+               "on %s\n",
+               models.size(), prerender_s, scene_file.string().c_str(), scene.objects().size(),
+               scene.scene().lights.directional.size() + scene.scene().lights.point.size() +
+                   scene.scene().lights.spot.size(),
+               frames.size(), (work / "frames").string().c_str(), device.info().name.c_str());
+  int rc = report_validation(instance);
+  if (rc != kOk) return rc;
+
+  // 4. The viewer, when there is a screen to show it on.
+  if (options.window || (display_present() && !options.no_window)) {
+    ViewOptions view;
+    view.scene = scene_file;
+    view.frames = options.frames;
+    view.screenshot = options.screenshot;
+    return run_view(global, view);
+  }
+  return kOk;
 }
 
 }  // namespace relume::cli

@@ -24,13 +24,17 @@ int main(int argc, char** argv) {
   app.add_subcommand("info", "List the Vulkan devices, the one chosen and why, its driver and limits");
 
   DemoOptions demo;
-  CLI::App* demo_cmd = app.add_subcommand("demo", "Render the demo scene headless to a PNG (or show it in a window)");
+  CLI::App* demo_cmd = app.add_subcommand(
+      "demo", "Generate models, pre-render them, light an isometric scene: PNG + frames, and the viewer if there is a display");
   demo_cmd->add_option("--out", demo.out, "PNG file to write")->capture_default_str();
   demo_cmd->add_option("--width", demo.width, "Image width in pixels")->capture_default_str()->check(CLI::Range(1, 16384));
   demo_cmd->add_option("--height", demo.height, "Image height in pixels")->capture_default_str()->check(CLI::Range(1, 16384));
-  demo_cmd->add_flag("--window", demo.window, "Show the demo in a window instead of writing a PNG");
-  demo_cmd->add_option("--frames", demo.frames, "With --window: close after this many frames (0 = when closed)");
-  demo_cmd->add_option("--screenshot", demo.screenshot, "With --window: save the last frame shown to this PNG");
+  demo_cmd->add_flag("--window", demo.window, "Open the viewer afterwards even if DISPLAY is not set");
+  demo_cmd->add_flag("--no-window", demo.no_window, "Never open the viewer (headless output only)");
+  demo_cmd->add_option("--frames", demo.frames, "Viewer: close after this many frames (0 = when closed)");
+  demo_cmd->add_option("--screenshot", demo.screenshot, "Viewer: save the last frame shown to this PNG");
+  demo_cmd->add_option("--sequence", demo.sequence, "Frames of moving lights written beside the PNG (demo/frames/)")
+      ->capture_default_str();
 
   RenderOptions render;
   CLI::App* render_cmd = app.add_subcommand(

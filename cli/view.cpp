@@ -194,34 +194,6 @@ const char* object_path_name(runtime::ObjectPath p) {
   return p == runtime::ObjectPath::push_constants ? "push constants" : "instance buffer";
 }
 
-// The overlay in a rendering scope of its own after the renderer's. Not FrameDesc::overlay: the
-// renderer's final scope also holds its G-buffer depth attachment, and TextOverlay's pipeline is made
-// for colour only, which would not match that scope (VUID-vkCmdDraw-pDepthAttachment-06181).
-void draw_overlay(VkCommandBuffer cmd, const gpu::FrameTarget& target, const overlay::TextOverlay& text,
-                  std::span<const overlay::TextLine> lines) {
-  if (lines.empty()) return;  // hidden (H)
-  // The lighting and forward passes' writes must land before this scope loads the image.
-  gpu::transition(cmd, target.color_image, VK_IMAGE_ASPECT_COLOR_BIT,
-                  {.from = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, .to = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
-                   .src_stage = VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
-                   .src_access = VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT,
-                   .dst_stage = VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
-                   .dst_access = VK_ACCESS_2_COLOR_ATTACHMENT_READ_BIT | VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT});
-  VkRenderingAttachmentInfo colour{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
-  colour.imageView = target.color_view;
-  colour.imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
-  colour.loadOp = VK_ATTACHMENT_LOAD_OP_LOAD;  // text goes over the frame
-  colour.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
-  VkRenderingInfo info{VK_STRUCTURE_TYPE_RENDERING_INFO};
-  info.renderArea = {{0, 0}, target.extent};
-  info.layerCount = 1;
-  info.colorAttachmentCount = 1;
-  info.pColorAttachments = &colour;
-  vkCmdBeginRendering(cmd, &info);
-  text.draw(cmd, target, lines);  // sets its own viewport and scissor
-  vkCmdEndRendering(cmd);
-}
-
 }  // namespace
 
 int run_view(const GlobalOptions& global, const ViewOptions& options) {
@@ -458,8 +430,9 @@ int run_view(const GlobalOptions& global, const ViewOptions& options) {
         renderer = make_renderer(target.color_format);
         text = std::make_unique<overlay::TextOverlay>(device, target.color_format);
       }
+      if (!lines.empty())  // hidden (H): no overlay pass at all
+        frame.overlay = [&](VkCommandBuffer c, const gpu::FrameTarget& t) { text->draw(c, t, lines); };
       stats = renderer->record(cmd, target, frame);
-      draw_overlay(cmd, target, *text, lines);
     });
     if (result == platform::FrameResult::skipped) {
       window.wait_events(0.05);  // minimised: sleep instead of spinning

@@ -99,6 +99,18 @@ relume_cli_test(Cli.PrerenderUnknownAnimationIsAUsageError RC 2
   COMMAND $<TARGET_FILE:relume> prerender ${SHARED_DIR}/models/Box/glTF-Binary/Box.glb --animation Walk --out ${CLI_OUT}/bad
   STDERR "no animation 'Walk'")
 
+# `relume render` as a user runs it: the paper's map headless, bad scenes refused with file + field.
+relume_cli_test(Cli.RenderPaperMapWritesFrames RC 0
+  COMMAND $<TARGET_FILE:relume> --validation render ${SHARED_DIR}/seed-assets/maps/testMap.yaml --out ${CLI_OUT}/map.png --frames 2 --width 320 --height 240
+  STDOUT "map-0000.png.*map-0001.png" FILE ${CLI_OUT}/map-0001.png REMOVE ${CLI_OUT}/map-0001.png)
+file(WRITE ${CLI_OUT}/bad-scene.json "{\"format\": \"relume-scene\", \"version\": 1, \"sprites\": [{\"name\": \"t\", \"path\": \"no-such-folder\"}], \"objects\": []}")
+relume_cli_test(Cli.RenderMissingSpriteIsBadInput RC 1
+  COMMAND $<TARGET_FILE:relume> render ${CLI_OUT}/bad-scene.json --out ${CLI_OUT}/bad.png
+  STDERR "bad-scene.json: sprites\\[0\\]: sprite \"t\": .*no-such-folder")
+relume_cli_test(Cli.RenderMissingSceneIsBadInput RC 1
+  COMMAND $<TARGET_FILE:relume> render ${CLI_OUT}/no-such-scene.json --out ${CLI_OUT}/bad.png
+  STDERR "no-such-scene.json")
+
 # Every malformed model refused under AddressSanitizer + UBSan (a separate build tree; minutes).
 add_test(NAME Sanitizers.MalformedModelsRefusedUnderAsan
          COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DBINARY_DIR=${CMAKE_BINARY_DIR}

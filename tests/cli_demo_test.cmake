@@ -1,6 +1,6 @@
 # `relume demo` as the README runs it: prints the PNG's path, and the PNG is really there.
 file(REMOVE "${OUT}")
-execute_process(COMMAND "${RELUME}" demo --out "${OUT}" --width 320 --height 240
+execute_process(COMMAND "${RELUME}" --validation demo --out "${OUT}" --width 320 --height 240 --sequence 2 --no-window
                 RESULT_VARIABLE result OUTPUT_VARIABLE stdout ERROR_VARIABLE stderr)
 if(NOT result EQUAL 0)
   message(FATAL_ERROR "relume demo failed (${result}):\n${stdout}\n${stderr}")
@@ -20,3 +20,11 @@ file(SIZE "${OUT}" size)
 if(size LESS 1000)
   message(FATAL_ERROR "${OUT} is suspiciously small (${size} bytes)")
 endif()
+# The demo is made from nothing: its own models, their sprites, the scene, the frame sequence.
+get_filename_component(dir "${OUT}" DIRECTORY)
+foreach(file demo/models/tile-flat.gltf demo/models/sphere.gltf demo/sprites/sphere/sprite.json demo/scene.json
+             demo/frames/frame-0000.png demo/frames/frame-0001.png)
+  if(NOT EXISTS "${dir}/${file}")
+    message(FATAL_ERROR "relume demo did not write ${dir}/${file}")
+  endif()
+endforeach()

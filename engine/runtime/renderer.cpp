@@ -520,8 +520,26 @@ FrameStats Renderer::record(VkCommandBuffer cmd, const gpu::FrameTarget& target,
       draw_one(*forward_pipeline, i);
     }
   }
-  if (frame.overlay) frame.overlay(cmd, target);
   vkCmdEndRendering(cmd);
+  if (frame.overlay) {  // its own pass, colour only: overlays know nothing of the G-buffer's depth
+    // The lit image's writes land before this scope loads it.
+    gpu::transition(cmd, target.color_image, VK_IMAGE_ASPECT_COLOR_BIT,
+                    {.from = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, .to = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
+                     .src_stage = VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
+                     .src_access = VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT,
+                     .dst_stage = VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
+                     .dst_access = VK_ACCESS_2_COLOR_ATTACHMENT_READ_BIT | VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT});
+    VkRenderingAttachmentInfo overlay_attachment = target_attachment;
+    overlay_attachment.loadOp = VK_ATTACHMENT_LOAD_OP_LOAD;
+    VkRenderingInfo overlay_rendering = rendering;
+    overlay_rendering.pDepthAttachment = nullptr;
+    overlay_rendering.pColorAttachments = &overlay_attachment;
+    vkCmdBeginRendering(cmd, &overlay_rendering);
+    vkCmdSetViewport(cmd, 0, 1, &viewport);
+    vkCmdSetScissor(cmd, 0, 1, &scissor);
+    frame.overlay(cmd, target);
+    vkCmdEndRendering(cmd);
+  }
 
   stats.cpu_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   return stats;

@@ -64,7 +64,8 @@ struct FrameDesc {
   glm::vec3 background{0.0f};                  // display-encoded colour where no sprite is
   std::span<const DrawObject> objects;
   uint32_t frame_slot = 0;  // < frames_in_flight; the slot's previous frame must have finished
-  // Recorded inside the final rendering scope (after the forward pass): overlays, debug drawing.
+  // Recorded after the forward pass in a rendering scope of its own with the target's colour attachment
+  // only (loaded, no depth): overlays, debug drawing.
   std::function<void(VkCommandBuffer, const gpu::FrameTarget&)> overlay;
 };
 
