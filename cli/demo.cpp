@@ -104,15 +104,7 @@ int run_demo(const GlobalOptions& global, const DemoOptions& options) {
   const std::vector<prerender::DemoModel> list = prerender::demo_model_list();
   for (size_t i = 0; i < list.size(); ++i) {
     const prerender::DemoModel& m = list[i];
-    prerender::PrerenderOptions p;
-    p.model = models[i];
-    p.out = work / "sprites" / m.name;
-    p.up_axis = m.up_axis;
-    p.angle_deg = prerender::kDemoViewAngleDeg;
-    p.rotations = prerender::evenly_spaced_facings(m.facings);
-    p.width = m.width;
-    p.height = m.height;
-    p.pixels_per_unit = m.pixels_per_unit;
+    prerender::PrerenderOptions p = prerender::demo_prerender_options(m, models[i], work / "sprites" / m.name);
     // Tiles keep hard edges so neighbours meet without seams; props get smooth (translucent) silhouettes,
     // which the runtime's forward pass blends.
     p.supersample = m.facings > 1 ? 3 : 1;

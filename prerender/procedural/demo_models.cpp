@@ -385,6 +385,20 @@ std::string demo_model_gltf(const DemoModel& model) {
   return to_gltf(model.name, r.build(), model.up_axis);
 }
 
+PrerenderOptions demo_prerender_options(const DemoModel& model, const std::filesystem::path& model_file,
+                                        const std::filesystem::path& out) {
+  PrerenderOptions options;
+  options.model = model_file;
+  options.out = out;
+  options.up_axis = model.up_axis;
+  options.angle_deg = kDemoViewAngleDeg;
+  options.rotations = evenly_spaced_facings(model.facings);
+  options.width = model.width;
+  options.height = model.height;
+  options.pixels_per_unit = model.pixels_per_unit;
+  return options;
+}
+
 std::vector<std::filesystem::path> write_demo_models(const std::filesystem::path& folder) {
   std::filesystem::create_directories(folder);
   std::vector<std::filesystem::path> written;

@@ -25,6 +25,7 @@
 #include <vector>
 
 #include "prerender/model/model.h"
+#include "prerender/prerender.h"
 
 namespace relume::prerender {
 
@@ -48,6 +49,11 @@ std::vector<DemoModel> demo_model_list();
 
 // The model's glTF JSON text; deterministic bytes. Throws std::invalid_argument for an unknown name.
 std::string demo_model_gltf(const DemoModel& model);
+
+// What `relume prerender` is told for a demo model: its up axis, the demo's view angle, its facings,
+// sprite size and scale (supersampling is the caller's choice).
+PrerenderOptions demo_prerender_options(const DemoModel& model, const std::filesystem::path& model_file,
+                                        const std::filesystem::path& out);
 
 // Writes every model of demo_model_list() as `folder / file_name` (creating the folder); returns the
 // paths written, in list order.

@@ -325,15 +325,8 @@ struct Rendered {
 };
 
 Rendered prerender_demo(const gpu::Device& device, const DemoModel& model, const fs::path& folder) {
-  prerender::PrerenderOptions options;
-  options.model = folder / model.file_name;
-  options.out = folder / (model.name + "-sprite");
-  options.up_axis = model.up_axis;
-  options.angle_deg = prerender::kDemoViewAngleDeg;
-  options.rotations = prerender::evenly_spaced_facings(model.facings);
-  options.width = model.width;
-  options.height = model.height;
-  options.pixels_per_unit = model.pixels_per_unit;
+  prerender::PrerenderOptions options =
+      prerender::demo_prerender_options(model, folder / model.file_name, folder / (model.name + "-sprite"));
   Rendered out;
   out.report = prerender::prerender_sprite(device, options);
   out.meta = sprite::read_sprite_json(options.out / "sprite.json");
