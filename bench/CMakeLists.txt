@@ -6,3 +6,8 @@ target_link_libraries(relume_bench_backend PRIVATE relume_engine benchmark::benc
 add_executable(relume_bench_prerender prerender_bench.cpp)
 target_link_libraries(relume_bench_prerender PRIVATE relume_prerender benchmark::benchmark relume_warnings)
 target_compile_definitions(relume_bench_prerender PRIVATE RELUME_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
+
+# Per-object push constants vs. the instance buffer on the runtime's frame (docs/PERFORMANCE.md).
+add_executable(relume_bench_runtime runtime_bench.cpp)
+target_link_libraries(relume_bench_runtime PRIVATE relume_runtime relume_engine benchmark::benchmark relume_warnings)
+target_compile_definitions(relume_bench_runtime PRIVATE RELUME_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
