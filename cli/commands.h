@@ -31,6 +31,11 @@ struct GlobalOptions {
 
 int run_info(const GlobalOptions& global);
 
+// On a CPU device (lavapipe) keep freed heap memory instead of returning it to the kernel after every
+// frame: llvmpipe allocates and frees its per-frame scene memory in 64 KiB blocks, and glibc's default
+// 128 KiB trim threshold makes every frame fault them in again (docs/PERFORMANCE.md: 3-10x per object).
+void tune_allocator_for(const gpu::Device& device);
+
 // kOk when the validation layers reported nothing, else kGpuError (after printing the counts).
 int report_validation(const gpu::Instance& instance);
 

@@ -97,6 +97,7 @@ int run_demo(const GlobalOptions& global, const DemoOptions& options) {
   const fs::path work = options.out.parent_path() / "demo";
   gpu::Instance instance({.validation = global.validation});
   gpu::Device device(instance, {.request = global.device});
+  tune_allocator_for(device);
 
   // 1. Models, written as glTF files and pre-rendered exactly as `relume prerender` would.
   auto start = std::chrono::steady_clock::now();

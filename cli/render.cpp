@@ -54,6 +54,7 @@ std::vector<std::filesystem::path> render_frames(const gpu::Device& device, runt
 int run_render(const GlobalOptions& global, const RenderOptions& options) {
   gpu::Instance instance({.validation = global.validation});
   gpu::Device device(instance, {.request = global.device});
+  tune_allocator_for(device);
   runtime::SceneRuntime scene(device, options.scene);
   if (options.width) scene.scene().output.width = options.width;
   if (options.height) scene.scene().output.height = options.height;

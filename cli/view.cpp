@@ -212,6 +212,7 @@ int run_view(const GlobalOptions& global, const ViewOptions& options) {
                            .width = parsed.output.width, .height = parsed.output.height});
   platform::Surface surface(instance.get(), window);
   gpu::Device device(instance, {.request = global.device, .present_surface = surface.get()});
+  tune_allocator_for(device);
   runtime::SceneRuntime scene_runtime(device, std::move(parsed), options.scene);
   scene::Scene& scene = scene_runtime.scene();
   // UNORM where offered: the renderer writes display values itself, so the window shows (and the

@@ -1,9 +1,14 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
-#include "relume/sprite_texel.glsl"
+#include "relume/sprite_object.glsl"
 
 layout(location = 0) out vec2 out_texel;
-layout(location = 1) flat out uint out_object;
+// The object's data for the fragment stage, constant over the quad (see relume/sprite_object.glsl).
+layout(location = 1) flat out vec3 out_position;
+layout(location = 2) flat out vec3 out_box_min;
+layout(location = 3) flat out vec3 out_box_size;
+layout(location = 4) flat out vec3 out_clip_min;
+layout(location = 5) flat out vec3 out_clip_max;
 
 void main() {
   // Two triangles from the vertex index: sprites need no vertex buffer.
@@ -11,6 +16,10 @@ void main() {
   vec2 c = corners[gl_VertexIndex];
   SpriteObject o = sprite_object(uint(gl_InstanceIndex));
   out_texel = mix(o.texel_rect.xy, o.texel_rect.zw, c);
-  out_object = uint(gl_InstanceIndex);
+  out_position = o.position.xyz;
+  out_box_min = o.box_min.xyz;
+  out_box_size = o.box_size.xyz;
+  out_clip_min = o.clip_min.xyz;
+  out_clip_max = o.clip_max.xyz;
   gl_Position = vec4(mix(o.screen_rect.xy, o.screen_rect.zw, c) * frame.screen.zw * 2.0 - 1.0, 0.0, 1.0);
 }

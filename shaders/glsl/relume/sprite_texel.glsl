@@ -1,19 +1,21 @@
-// What the sprite passes read for one fragment: the object's data (push constants or the object
-// buffer, chosen by a specialization constant) and the page texel under it, decoded to world space.
+// What the sprite passes read for one fragment: the page texel under it, decoded to world space with
+// the object's data that sprite.vert passes down as flat varyings (locations 1-5).
 #ifndef RELUME_SPRITE_TEXEL_GLSL
 #define RELUME_SPRITE_TEXEL_GLSL
 #include "relume/frame.glsl"
-#include "relume/push/sprite.h"
 
 layout(set = kSetPage, binding = kBindingPageColor) uniform sampler2D page_color;
 layout(set = kSetPage, binding = kBindingPageNormal) uniform sampler2D page_normal;
 layout(set = kSetPage, binding = kBindingPageOffset) uniform sampler2D page_offset;
 
-SpriteObject sprite_object(uint index) {
-  if (spec_objects_from_buffer != 0u) return objects[index];
-  return SpriteObject(push.screen_rect, push.texel_rect, push.position, push.box_min, push.box_size, push.clip_min,
-                      push.clip_max);
-}
+// The object's data a fragment needs (camera-relative world px), constant over the quad.
+struct SpriteVaryings {
+  vec3 position;
+  vec3 box_min;
+  vec3 box_size;
+  vec3 clip_min;
+  vec3 clip_max;
+};
 
 struct SpriteTexel {
   vec4 color;      // the stored sRGB codes / 255 (decoded by the lighting), straight alpha = coverage
@@ -24,8 +26,7 @@ struct SpriteTexel {
   bool inside;     // inside the object's clip box
 };
 
-SpriteTexel fetch_sprite_texel(vec2 texel_coord, uint object_index) {
-  SpriteObject o = sprite_object(object_index);
+SpriteTexel fetch_sprite_texel(vec2 texel_coord, SpriteVaryings o) {
   ivec2 tc = ivec2(floor(texel_coord));
   SpriteTexel t;
   t.color = texelFetch(page_color, tc, 0);
@@ -34,9 +35,9 @@ SpriteTexel fetch_sprite_texel(vec2 texel_coord, uint object_index) {
   vec3 nn = n.xyz * 2.0 - 1.0;
   t.normal = nn / max(length(nn), 1e-20);
   t.gloss = n.w;
-  vec3 rel = o.box_min.xyz + offset.xyz * o.box_size.xyz;
-  t.inside = all(greaterThanEqual(rel, o.clip_min.xyz)) && all(lessThanEqual(rel, o.clip_max.xyz));
-  t.position = o.position.xyz + rel;
+  vec3 rel = o.box_min + offset.xyz * o.box_size;
+  t.inside = all(greaterThanEqual(rel, o.clip_min)) && all(lessThanEqual(rel, o.clip_max));
+  t.position = o.position + rel;
   t.metallic = offset.w;
   return t;
 }
@@ -45,5 +46,14 @@ SpriteTexel fetch_sprite_texel(vec2 texel_coord, uint object_index) {
 float sprite_depth(vec3 position) {
   return clamp(frame.depth.x * dot(position, frame.view_dir.xyz) + frame.depth.y, 0.0, 1.0);
 }
+
+#define RELUME_SPRITE_FRAGMENT_INPUTS                        \
+  layout(location = 0) in vec2 in_texel;                     \
+  layout(location = 1) flat in vec3 in_position;             \
+  layout(location = 2) flat in vec3 in_box_min;              \
+  layout(location = 3) flat in vec3 in_box_size;             \
+  layout(location = 4) flat in vec3 in_clip_min;             \
+  layout(location = 5) flat in vec3 in_clip_max;
+#define RELUME_SPRITE_VARYINGS SpriteVaryings(in_position, in_box_min, in_box_size, in_clip_min, in_clip_max)
 
 #endif
