@@ -88,6 +88,28 @@ double percentile(std::vector<double> v, double p) {
 }
 double median(const std::vector<double>& v) { return percentile(v, 0.5); }
 
+// Runs every variant once to warm up, then each benchmark iteration runs all of them in an order that
+// alternates direction (ABC CBA ...), so drift in machine load hits every variant alike. Returns the
+// samples (ms) per variant.
+template <class Frame>
+std::vector<std::vector<double>> interleaved(benchmark::State& state, int variants, Frame&& frame) {
+  std::vector<std::vector<double>> samples(static_cast<size_t>(variants));
+  for (int v = 0; v < variants; ++v) frame(v);
+  int sweep = 0;
+  for (auto _ : state) {
+    double total = 0.0;
+    for (int j = 0; j < variants; ++j) {
+      int v = sweep % 2 == 0 ? j : variants - 1 - j;
+      double t = frame(v);
+      samples[size_t(v)].push_back(t);
+      total += t;
+    }
+    state.SetIterationTime(total / 1e3);
+    ++sweep;
+  }
+  return samples;
+}
+
 struct Fit {
   double slope = 0.0, intercept = 0.0, r2 = 0.0;
 };
@@ -440,20 +462,8 @@ void BM_PushMicro(benchmark::State& state) {
     return ms_since(t0);
   };
   constexpr int kVariants = 7;
-  std::vector<double> samples[kVariants];
-  for (int v = 0; v < kVariants; ++v) frame(MicroVariant(v));
-  int sweep = 0;
-  for (auto _ : state) {
-    double total = 0.0;
-    for (int j = 0; j < kVariants; ++j) {
-      int v = sweep % 2 == 0 ? j : kVariants - 1 - j;
-      double t = frame(MicroVariant(v));
-      samples[v].push_back(t);
-      total += t;
-    }
-    state.SetIterationTime(total / 1e3);
-    ++sweep;
-  }
+  const std::vector<std::vector<double>> samples =
+      interleaved(state, kVariants, [&](int v) { return frame(MicroVariant(v)); });
   const double base = median(samples[0]);
   state.counters["empty_frame_ms"] = base;
   const char* keys[] = {"", "draw_us", "draw_first_instance_us", "push16_us", "push48_us", "push48_same_us",
@@ -516,20 +526,8 @@ void BM_PushInline(benchmark::State& state) {
     return ms_since(t0);
   };
   constexpr int kVariants = 5;
-  std::vector<double> samples[kVariants];
-  for (int v = 0; v < kVariants; ++v) frame(InlineVariant(v));
-  int sweep = 0;
-  for (auto _ : state) {
-    double total = 0.0;
-    for (int j = 0; j < kVariants; ++j) {
-      int v = sweep % 2 == 0 ? j : kVariants - 1 - j;
-      double t = frame(InlineVariant(v));
-      samples[v].push_back(t);
-      total += t;
-    }
-    state.SetIterationTime(total / 1e3);
-    ++sweep;
-  }
+  const std::vector<std::vector<double>> samples =
+      interleaved(state, kVariants, [&](int v) { return frame(InlineVariant(v)); });
   const double base = median(samples[0]);
   const char* keys[] = {"empty_frame_ms", "draw_us", "draw_first_instance_us", "push_same_us", "push_flip_us"};
   state.counters[keys[0]] = base;
