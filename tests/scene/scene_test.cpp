@@ -56,6 +56,14 @@ std::string error_of(F&& f) {
   return "(no error)";
 }
 
+// `text` with its first `from` replaced by `to` (the edit must find its target).
+std::string edited(std::string text, const std::string& from, const std::string& to) {
+  std::size_t at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  if (at != std::string::npos) text.replace(at, from.size(), to);
+  return text;
+}
+
 const char* kFlatYaml =
     "\xEF\xBB\xBF%YAML 1.1\n---\nsprite:\n  verticalAngle: 30.000000\n  size:\n  - 128\n  - 96\n"
     "  offsetScale: 45.439999\n  posExtents:\n    min:\n    - -1.469694\n    - -1.469694\n    - -1.469694\n"
@@ -182,11 +190,7 @@ TEST(SeedSprite, FolderPrefersSpriteJsonOverSpriteYaml) {
 TEST(SeedSprite, ErrorsNameTheFileAndTheField) {
   TempDir tmp;
   auto broken = [&](const std::string& from, const std::string& to) {
-    std::string text = kFlatYaml;
-    std::size_t at = text.find(from);
-    EXPECT_NE(at, std::string::npos) << from;
-    text.replace(at, from.size(), to);
-    fs::path file = tmp.write("player/sprite.yaml", text);
+    fs::path file = tmp.write("player/sprite.yaml", edited(kFlatYaml, from, to));
     return error_of([&] { read_seed_sprite_yaml(file); });
   };
   std::string file = (tmp.path / "player/sprite.yaml").string();
@@ -395,11 +399,7 @@ TEST(SceneJson, OptionalSectionsTakeDefaults) {
 TEST(SceneJson, ErrorsNameTheFileAndTheJsonPath) {
   std::string base = to_json(sample_scene());
   auto broken = [&](const std::string& from, const std::string& to) {
-    std::string text = base;
-    std::size_t at = text.find(from);
-    EXPECT_NE(at, std::string::npos) << from;
-    text.replace(at, from.size(), to);
-    return error_of([&] { parse_scene_json(text, "scene.json"); });
+    return error_of([&] { parse_scene_json(edited(base, from, to), "scene.json"); });
   };
   EXPECT_EQ(broken("\"sprite\": \"player\"", "\"sprite\": \"tree\""), "scene.json: objects[1].sprite: no sprite named \"tree\"");
   EXPECT_EQ(broken("\"version\": 1", "\"version\": 2"), "scene.json: version: only version 1 is known");
@@ -449,11 +449,7 @@ TEST(SceneJson, MotionIntensityOutputAndSpecularErrorsNameTheFileAndTheJsonPath)
   // Bad shapes and keys: edits of the written text.
   std::string base = to_json(sample_scene());
   auto broken = [&](const std::string& from, const std::string& to) {
-    std::string text = base;
-    std::size_t at = text.find(from);
-    EXPECT_NE(at, std::string::npos) << from;
-    text.replace(at, from.size(), to);
-    return error_of([&] { parse_scene_json(text, "dir/scene.json"); });
+    return error_of([&] { parse_scene_json(edited(base, from, to), "dir/scene.json"); });
   };
   // JSON has no infinity; a number too large for a double is refused as the document's, naming the file.
   EXPECT_EQ(broken("\"period_s\": 7.5", "\"period_s\": 1e999").rfind(f + "(document): not JSON", 0), 0u);
