@@ -188,6 +188,11 @@ FrameStats Renderer::record(VkCommandBuffer cmd, const gpu::FrameTarget& target,
     throw std::invalid_argument("renderer: frame slot " + std::to_string(frame.frame_slot) + " >= frames in flight");
   if (!(frame.view.zoom > 0.0) || !std::isfinite(frame.view.zoom))
     throw std::invalid_argument("renderer: the view's zoom must be > 0");
+  if (target.extent.width == 0 || target.extent.height == 0)
+    throw std::invalid_argument("renderer: the target has no area (a minimised window draws no frame)");
+  if (target.color_format != VK_FORMAT_UNDEFINED && target.color_format != desc_.color_format)
+    throw std::invalid_argument("renderer: the target's format differs from RendererDesc::color_format (pipelines "
+                                "and the sRGB handling are built for the latter)");
   ensure_gbuffer(target.extent);
   Slot& slot = *slots_[frame.frame_slot];
   static const lighting::LightSet no_lights;
@@ -218,6 +223,10 @@ FrameStats Renderer::record(VkCommandBuffer cmd, const gpu::FrameTarget& target,
       throw ViewAngleMismatch(sprite.name + ": pre-rendered at a view angle of " + std::to_string(sprite.view_angle_deg) +
                               " degrees, but the view is at " + std::to_string(frame.view.angle_deg) +
                               " degrees (re-render it with --angle)");
+    if (sprite.facings.empty()) {
+      ++stats.objects_culled;
+      continue;
+    }
     const PagedFacing& f = sprite.facings[nearest_facing(sprite, object.rotation_deg)];
     if (f.empty) {
       ++stats.objects_culled;
@@ -258,8 +267,11 @@ FrameStats Renderer::record(VkCommandBuffer cmd, const gpu::FrameTarget& target,
     p.data.position = v4(rel);
     p.data.box_min = v4(sprite.box_min);
     p.data.box_size = v4(sprite.box_max - sprite.box_min);
-    p.data.clip_min = v4(clip_min);
-    p.data.clip_max = v4(clip_max);
+    // The clip box in the offset texture's own space (0..1 over the sprite's box), computed in double,
+    // so texels exactly on a clip plane are decided as the reference decides them.
+    const glm::dvec3 box_size = sprite.box_max - sprite.box_min;
+    p.data.clip_min = v4(glm::clamp((clip_min - sprite.box_min) / box_size, glm::dvec3(-1e30), glm::dvec3(1e30)));
+    p.data.clip_max = v4(glm::clamp((clip_max - sprite.box_min) / box_size, glm::dvec3(-1e30), glm::dvec3(1e30)));
     p.page = f.page;
     p.t_origin = glm::dot(rel, view_dir);
     p.opaque = f.has_opaque;
@@ -306,6 +318,10 @@ FrameStats Renderer::record(VkCommandBuffer cmd, const gpu::FrameTarget& target,
     }
     if (it->second > 0.0) threshold /= it->second;
   }
+  // Specular can add more than the diffuse bound the binning radius assumes (albedo, N.L <= 1): up to
+  // f0 (n + 8)/8 with f0 <= 1 and n <= 2^11, i.e. 257 times more. Glossy frames bin with that margin.
+  const bool specular = extended && frame.specular && any_glossy;
+  if (specular) threshold /= 1.0 + (std::exp2(11.0) + 8.0) / 8.0;
   std::vector<gpu::GpuDirectionalLight> directional;
   for (const lighting::DirectionalLight& d : lights.directional) {
     double len = glm::length(d.toward);
@@ -315,8 +331,10 @@ FrameStats Renderer::record(VkCommandBuffer cmd, const gpu::FrameTarget& target,
   uint32_t falloffs = 0;
   auto gpu_point = [&](const lighting::PointLight& l) {
     falloffs |= 1u << uint32_t(l.falloff);
+    // As the reference: a negative k means no falloff, a light of intensity <= 0 adds nothing.
+    const double intensity = l.intensity > 0.0f ? double(l.intensity) : 0.0;
     return gpu::GpuPointLight{v4(l.position - frame.view.centre, double(uint32_t(l.falloff))),
-                              v4(glm::dvec3(l.colour) * double(l.intensity)), {l.k, l.range, 0.0f, 0.0f}};
+                              v4(glm::dvec3(l.colour) * intensity), {std::max(l.k, 0.0f), l.range, 0.0f, 0.0f}};
   };
   std::vector<gpu::GpuPointLight> points;
   for (const lighting::PointLight& l : lights.point) points.push_back(gpu_point(l));
@@ -384,7 +402,7 @@ FrameStats Renderer::record(VkCommandBuffer cmd, const gpu::FrameTarget& target,
       {gpu::kSpecDirectionalCount, uint32_t(directional.size())},
       {gpu::kSpecPointLights, points.empty() ? 0u : 1u},
       {gpu::kSpecSpotLights, spots.empty() ? 0u : 1u},
-      {gpu::kSpecSpecular, extended && frame.specular && any_glossy ? 1u : 0u},
+      {gpu::kSpecSpecular, specular ? 1u : 0u},
       {gpu::kSpecToneMap, uint32_t(frame.options.tone_map)},
       {gpu::kSpecFalloffs, falloffs ? falloffs : 1u},
       {gpu::kSpecObjectsFromBuffer, from_buffer ? 1u : 0u},

@@ -109,6 +109,14 @@ SpriteId SpritePages::add(const std::string& name, const SpriteTexels& texels) {
       sprite.facings.push_back(placed);
       continue;
     }
+    // Hand-built texels (tests, tools) must have the page formats, or the copies would read past them.
+    auto fits = [&](const CpuImage& image, PixelType type) {
+      return image.width == f.width && image.height == f.height && image.channels == 4 && image.type == type &&
+             image.pixels.size() == size_t(f.width) * f.height * 4 * pixel_type_size(type);
+    };
+    if (!fits(f.color, PixelType::u8) || !fits(f.normal, PixelType::u16) || !fits(f.offset, PixelType::u16))
+      throw std::invalid_argument(texels.folder.string() + ": facing " + std::to_string(f.facing_deg) +
+                                  ": texels are not in the page formats (RGBA8 colour, RGBA16 normal and offset)");
     for (uint32_t y = 0; y < f.height; ++y)
       for (uint32_t x = 0; x < f.width; ++x) {
         uint8_t a = f.color.u8(x, y, 3);

@@ -54,7 +54,7 @@ struct Layer {
 };
 
 Layer find_layer(const sprite::SpriteMeta& meta, const sprite::View& view, const std::string& name, size_t view_index,
-                 LayerFiles& files, const std::filesystem::path& meta_file, uint32_t min_channels, bool required) {
+                 LayerFiles& files, const std::filesystem::path& meta_file, uint32_t channels, bool required) {
   auto it = view.layers.find(name);
   std::string field = "views[" + std::to_string(view_index) + "].layers." + name;
   if (it == view.layers.end()) {
@@ -66,15 +66,16 @@ Layer find_layer(const sprite::SpriteMeta& meta, const sprite::View& view, const
   // Without an atlas each view has its own file, which must be exactly the sprite's size (a larger image
   // would otherwise be silently cropped to the stated size).
   const bool own_file = !meta.texturepacker.has_value();
-  if (r.w != meta.width || r.h != meta.height || r.x + r.w > image.width || r.y + r.h > image.height ||
+  if (r.w != meta.width || r.h != meta.height || uint64_t(r.x) + r.w > image.width ||
+      uint64_t(r.y) + r.h > image.height ||
       (own_file && (image.width != meta.width || image.height != meta.height)))
     throw SpriteFormatError(meta_file, field + ".rect",
                             "does not hold a " + std::to_string(meta.width) + "x" + std::to_string(meta.height) +
                                 " image inside " + it->second.file + " (" + std::to_string(image.width) + "x" +
                                 std::to_string(image.height) + ")");
-  if (image.channels < min_channels)
+  if (image.channels != channels)
     throw SpriteFormatError(meta_file, field, it->second.file + " has " + std::to_string(image.channels) +
-                                                  " channels, the encoding needs " + std::to_string(min_channels));
+                                                  " channels, the encoding has " + std::to_string(channels));
   return {&image, r};
 }
 
@@ -136,7 +137,7 @@ SpriteTexels load_sprite_texels(const std::filesystem::path& folder) {
     Layer diffuse = find_layer(meta, view, "diffuse", vi, files, meta_file, 4, true);
     Layer normal = find_layer(meta, view, "normal", vi, files, meta_file, 3, true);
     Layer offset = find_layer(meta, view, "offset", vi, files, meta_file, offset_channels, true);
-    Layer gloss = has_gloss ? find_layer(meta, view, "gloss", vi, files, meta_file, 2, false) : Layer{};
+    Layer gloss = has_gloss ? find_layer(meta, view, "gloss", vi, files, meta_file, 3, false) : Layer{};
 
     // Sub-images as their own CpuImages, so the encoding's decoders see plain (x, y).
     auto crop = [&](const Layer& l) {

@@ -606,6 +606,26 @@ TEST_F(BadSpriteFolder, NotAPngIsRefused) {
   EXPECT_NE(error().find("flat_diffuse_0.png"), std::string::npos) << error();
 }
 
+TEST_F(RuntimeTest, NegativeFalloffAndIntensityMatchReference) {
+  // The reference reads k < 0 as no falloff and adds nothing for intensity <= 0; so must the GPU.
+  lighting::LightSet lights = ambient_only(0.1f);
+  lights.point.push_back(point({40.0, -40.0, 60.0}, Falloff::paper_linear, -0.01f, 0.0f, {0.5f, 0.5f, 0.5f}));
+  lights.point.push_back(point({-40.0, 0.0, 50.0}, Falloff::paper_squared, 1.0f));
+  lights.point.back().intensity = -1.0f;
+  expect_matches_reference(test::make_dome({}), lights, {}, "negative k and intensity");
+}
+
+TEST_F(RuntimeTest, ATargetOfAnotherFormatIsRefused) {
+  runtime::SpritePages pages(device());
+  runtime::Renderer renderer(device(), pages, {.color_format = VK_FORMAT_R8G8B8A8_UNORM});
+  gpu::OffscreenTarget target(device(), {.width = 16, .height = 16, .color_format = VK_FORMAT_R8G8B8A8_SRGB});
+  const lighting::LightSet lights = ambient_only(1.0f);
+  FrameDesc frame;
+  frame.lights = &lights;
+  EXPECT_THROW(target.render([&](VkCommandBuffer cmd, const gpu::FrameTarget& t) { renderer.record(cmd, t, frame); }),
+               std::invalid_argument);
+}
+
 // The paper's map (testMap.yaml, its sprites unchanged) with the paper demo's lights: rendered twice
 // bit for bit the same, every pixel against a CPU z-buffer + reference of the same texels, and the
 // faces turned toward the point lights brighter than those turned away.

@@ -100,8 +100,8 @@ RELUME_STRUCT(GpuSpotLight) {
   vec4 position;    /* xyz: the object origin, camera-relative world px */                              \
   vec4 box_min;     /* xyz: the sprite's offset box min (world px from the origin) */                  \
   vec4 box_size;    /* xyz: its size */                                                                 \
-  vec4 clip_min;    /* xyz: clip box min relative to the origin (huge when unclipped) */                \
-  vec4 clip_max;    /* xyz: clip box max */
+  vec4 clip_min;    /* xyz: clip box min in offset-texture space (0..1 = the box; huge: unclipped) */   \
+  vec4 clip_max;    /* xyz: clip box max, the same space */
 
 RELUME_STRUCT(SpriteObject) { RELUME_SPRITE_OBJECT_FIELDS };
 

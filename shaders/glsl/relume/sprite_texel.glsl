@@ -13,7 +13,7 @@ struct SpriteVaryings {
   vec3 position;
   vec3 box_min;
   vec3 box_size;
-  vec3 clip_min;
+  vec3 clip_min;  // in offset-texture space (0..1 over the box)
   vec3 clip_max;
 };
 
@@ -36,7 +36,7 @@ SpriteTexel fetch_sprite_texel(vec2 texel_coord, SpriteVaryings o) {
   t.normal = nn / max(length(nn), 1e-20);
   t.gloss = n.w;
   vec3 rel = o.box_min + offset.xyz * o.box_size;
-  t.inside = all(greaterThanEqual(rel, o.clip_min)) && all(lessThanEqual(rel, o.clip_max));
+  t.inside = all(greaterThanEqual(offset.xyz, o.clip_min)) && all(lessThanEqual(offset.xyz, o.clip_max));
   t.position = o.position + rel;
   t.metallic = offset.w;
   return t;
