@@ -69,6 +69,7 @@ struct RenderJob {
   uint32_t first_frame = 0;
   runtime::ObjectPath object_path = runtime::ObjectPath::push_constants;
   bool quiet = false;
+  std::filesystem::path still;  // when set, the first frame is also written here (not in the result)
 };
 std::vector<std::filesystem::path> render_frames(const gpu::Device& device, runtime::SceneRuntime& scene,
                                                  const RenderJob& job);

@@ -119,10 +119,14 @@ int run_demo(const GlobalOptions& global, const DemoOptions& options) {
 
   // 3. Headless: the first frame to --out, a short sequence of moving lights beside it.
   runtime::SceneRuntime scene(device, scene_file);
-  RenderJob still{.out = options.out, .frames = 1, .quiet = true};
-  render_frames(device, scene, still);
-  RenderJob sequence{.out = work / "frames" / "frame.png", .frames = options.sequence, .quiet = true};
-  std::vector<fs::path> frames = options.sequence ? render_frames(device, scene, sequence) : std::vector<fs::path>{};
+  // One renderer for both (its pipelines are compiled once): frame 0 is also the still.
+  std::vector<fs::path> frames;
+  if (options.sequence) {
+    frames = render_frames(device, scene, {.out = work / "frames" / "frame.png", .frames = options.sequence,
+                                           .quiet = true, .still = options.out});
+  } else {
+    render_frames(device, scene, {.out = options.out, .frames = 1, .quiet = true});
+  }
   std::printf("%s\n", options.out.string().c_str());
   std::fprintf(stderr,
                "relume demo: %zu models pre-rendered in %.1f s; scene %s (%zu objects, %zu lights); %zu frames in %s; "

@@ -35,7 +35,12 @@ std::vector<std::filesystem::path> render_frames(const gpu::Device& device, runt
     target.render([&](VkCommandBuffer cmd, const gpu::FrameTarget& t) { stats = renderer.record(cmd, t, frame); });
     total_ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     std::filesystem::path file = frame_file(job.out, job.first_frame + i, job.frames);
-    write_image_file(file, target.read_color());
+    CpuImage image = target.read_color();
+    if (i == 0 && !job.still.empty()) {
+      if (job.still.has_parent_path()) std::filesystem::create_directories(job.still.parent_path());
+      write_image_file(job.still, image);
+    }
+    write_image_file(file, image);
     written.push_back(file);
     if (!job.quiet) std::printf("%s\n", file.string().c_str());
   }
