@@ -286,7 +286,9 @@ TEST_F(RuntimeTest, ScenesFarFromTheOriginLightTheSame) {
 TEST_F(RuntimeTest, ClipBoxDiscardsTexelsOutsideIt) {
   runtime::ClipBox clip{{-100.0, -100.0, -5.0}, {100.0, 100.0, 100.0}};  // the dome's top only
   Comparison c = expect_matches_reference(test::make_dome({}), ambient_only(0.9f), {}, "clip box", glm::dvec3(0.0), clip);
-  EXPECT_LT(c.covered, 5100u);  // the unclipped dome covers ~5000 px and the clip removes its lower part
+  // The unclipped dome covers 5,024 px (the other tests); z >= -5 keeps its upper part only.
+  EXPECT_LT(c.covered, 4500u);
+  EXPECT_GT(c.covered, 3000u);
 }
 
 TEST_F(RuntimeTest, SeedTileMatchesReference) {
