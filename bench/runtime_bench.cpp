@@ -1,5 +1,5 @@
 // The runtime's whole frame with per-object data in push constants (ObjectPath::push_constants, the
-// design's path) against the instance buffer (ObjectPath::instance_buffer), and what a push costs.
+// default) against the instance buffer (ObjectPath::instance_buffer), and what a push costs.
 // docs/PERFORMANCE.md has the figures, the method, the explanation and the conclusion.
 //
 //   VK_ICD_FILENAMES=/usr/share/vulkan/icd.d/lvp_icd.x86_64.json build/bench/relume_bench_runtime

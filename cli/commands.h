@@ -21,8 +21,22 @@ class SceneRuntime;
 
 namespace relume::cli {
 
-// Exit codes shared by every subcommand.
-enum ExitCode : int { kOk = 0, kBadInput = 1, kUsage = 2, kGpuError = 3 };
+// Exit codes shared by every subcommand (README.md); cli/main.cpp maps relume::ErrorKind to them.
+enum ExitCode : int { kOk = 0, kBadInput = 1, kUsage = 2, kGpuError = 3, kIoError = 4, kInternalError = 5 };
+
+// Every message starts with "relume <command>:" (or "relume:" before a command is known).
+void set_command_name(const std::string& name);
+const std::string& command_prefix();
+// "relume <command>: warning: <text>" on stderr unless --no-warnings.
+void warn(bool no_warnings, const std::string& text);
+
+// What every command that writes files or takes long accepts.
+struct OutputFlags {
+  bool quiet = false;        // --quiet: no progress; warnings still print
+  bool no_warnings = false;  // --no-warnings
+  bool force = false;        // --force: replace an --out that Relume did not write
+};
+void add_output_flags(CLI::App& command, OutputFlags& flags);
 
 struct GlobalOptions {
   bool validation = false;
@@ -47,7 +61,9 @@ struct RenderOptions {
   uint32_t first_frame = 0;
   std::string object_path = "push";  // push | instance (per-object data path, see engine/runtime/renderer.h)
   uint32_t width = 0, height = 0;    // 0: the scene's output size
+  OutputFlags flags;
 };
+void add_render_command(CLI::App& app, RenderOptions& options);
 int run_render(const GlobalOptions& global, const RenderOptions& options);
 
 // `relume view SCENE`: the scene in a window, interactive (keys in cli/view.cpp).
@@ -56,9 +72,11 @@ struct ViewOptions {
   uint32_t width = 0, height = 0;     // 0: the scene's output size
   uint32_t frames = 0;                // close after this many frames (0 = when closed)
   std::filesystem::path screenshot;   // save the last frame shown here (needs --frames)
+  bool force = false;                 // replace a screenshot file Relume did not write
   std::string object_path = "push";   // push | instance, as `relume render`
   bool paused = false;                // start with the lights stopped at t = 0 (P toggles)
 };
+void add_view_command(CLI::App& app, ViewOptions& options);
 int run_view(const GlobalOptions& global, const ViewOptions& options);
 
 // Headless frames of a loaded scene: frame i is written to `out` when frames == 1, else to
@@ -68,7 +86,9 @@ struct RenderJob {
   uint32_t frames = 1;
   uint32_t first_frame = 0;
   runtime::ObjectPath object_path = runtime::ObjectPath::push_constants;
-  bool quiet = false;
+  bool list_files = true;         // each file written, on stdout
+  bool statistics = true;         // frame time and light statistics, on stderr
+  prerender::Progress progress;   // one step per frame written
   std::filesystem::path still;  // when set, the first frame is also written here (not in the result)
 };
 std::vector<std::filesystem::path> render_frames(const gpu::Device& device, runtime::SceneRuntime& scene,
@@ -84,7 +104,9 @@ struct DemoOptions {
   uint32_t frames = 0;                // viewer: stop after this many frames (0 = until closed)
   std::filesystem::path screenshot;   // viewer: save the last frame here
   uint32_t sequence = 24;             // headless frames written to <out dir>/demo/frames/
+  OutputFlags flags;
 };
+void add_demo_command(CLI::App& app, DemoOptions& options);
 
 int run_demo(const GlobalOptions& global, const DemoOptions& options);
 
@@ -101,7 +123,7 @@ struct PrerenderCommand {
   std::string normal_encoding = "octahedral16";
   std::string offset_encoding = "rgb16-box";
   std::string compat;
-  bool quiet = false;
+  OutputFlags flags;
 };
 void add_prerender_command(CLI::App& app, PrerenderCommand& command);
 int run_prerender(const GlobalOptions& global, PrerenderCommand& command);

@@ -7,7 +7,11 @@
 #include <cstdlib>
 #include <filesystem>
 
+#include <CLI/CLI.hpp>
+
 #include "cli/commands.h"
+#include "cli/output_guard.h"
+#include "cli/progress.h"
 #include "engine/gpu/context.h"
 #include "engine/runtime/scene_runtime.h"
 #include "engine/scene/scene.h"
@@ -93,45 +97,87 @@ bool display_present() { return std::getenv("DISPLAY") || std::getenv("WAYLAND_D
 
 }  // namespace
 
+void add_demo_command(CLI::App& app, DemoOptions& demo) {
+  CLI::App* cmd = app.add_subcommand(
+      "demo", "Generate models, pre-render them, light an isometric scene: PNG + frames, and the viewer if there is a display");
+  cmd->add_option("--out", demo.out, "PNG file to write; the models, sprites, scene and frames go to demo/ beside it")
+      ->capture_default_str();
+  cmd->add_option("--width", demo.width, "Image width in pixels")->capture_default_str()->check(CLI::Range(1, 16384));
+  cmd->add_option("--height", demo.height, "Image height in pixels")->capture_default_str()->check(CLI::Range(1, 16384));
+  cmd->add_flag("--window", demo.window, "Open the viewer afterwards even if DISPLAY is not set");
+  cmd->add_flag("--no-window", demo.no_window, "Never open the viewer (headless output only)");
+  cmd->add_option("--frames", demo.frames, "Viewer: close after this many frames (0 = when closed)");
+  cmd->add_option("--screenshot", demo.screenshot, "Viewer: save the last frame shown to this PNG");
+  cmd->add_option("--sequence", demo.sequence, "Frames of moving lights written beside the PNG (demo/frames/)")
+      ->capture_default_str();
+  add_output_flags(*cmd, demo.flags);
+}
+
 int run_demo(const GlobalOptions& global, const DemoOptions& options) {
   const fs::path work = options.out.parent_path() / "demo";
-  gpu::Instance instance({.validation = global.validation});
+  // Everything the demo writes is checked before anything is: the still, the work folder (which holds
+  // the frames) and the viewer's screenshot.
+  check_output({.path = options.out, .kind = OutputKind::image_file, .force = options.flags.force});
+  if (options.out.extension() != ".png" && options.out.extension() != ".PNG")
+    throw Error(ErrorKind::usage, "--out " + options.out.string() + ": the demo writes a PNG; name a .png file");
+  check_output({.path = work, .kind = OutputKind::demo_folder, .force = options.flags.force,
+                .option = "--out (its demo/ folder)"});
+  if (!options.screenshot.empty())
+    check_output({.path = options.screenshot, .kind = OutputKind::image_file, .force = options.flags.force,
+                  .option = "--screenshot"});
+
+  gpu::Instance instance({.validation = global.validation, .message_prefix = command_prefix()});
   gpu::Device device(instance, {.request = global.device});
   tune_allocator_for(device);
+  ProgressReporter progress(command_prefix(), !options.flags.quiet);
 
-  // 1. Models, written as glTF files and pre-rendered exactly as `relume prerender` would.
+  // 1. The scene, as a JSON file anyone can open with `relume render` / `relume view`. Written first: it
+  // marks the folder as the demo's, so a run that stops half way can be repeated.
+  const fs::path scene_file = work / "scene.json";
+  fs::create_directories(work);
+  scene::write_scene_json(demo_scene(options.width, options.height), scene_file);
+
+  // 2. Models, written as glTF files and pre-rendered exactly as `relume prerender` would.
   auto start = std::chrono::steady_clock::now();
-  const std::vector<fs::path> models = prerender::write_demo_models(work / "models");
   const std::vector<prerender::DemoModel> list = prerender::demo_model_list();
+  progress({"writing models", 0, list.size(), "models"});
+  const std::vector<fs::path> models = prerender::write_demo_models(work / "models");
+  progress({"writing models", list.size(), list.size(), "models"});
+  progress({"pre-rendering", 0, list.size(), "models"});
   for (size_t i = 0; i < list.size(); ++i) {
     const prerender::DemoModel& m = list[i];
     prerender::PrerenderOptions p = prerender::demo_prerender_options(m, models[i], work / "sprites" / m.name);
     // Tiles keep hard edges so neighbours meet without seams; props get smooth (translucent) silhouettes,
     // which the runtime's forward pass blends.
     p.supersample = m.facings > 1 ? 3 : 1;
-    prerender::prerender_sprite(device, p);
+    p.replace_file = options.flags.force;
+    for (const std::string& warning : prerender::prerender_sprite(device, p).warnings)
+      warn(options.flags.no_warnings, m.name + ": " + warning);
+    progress({"pre-rendering", i + 1, list.size(), "models"});
   }
   const double prerender_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
-  // 2. The scene, as a JSON file anyone can open with `relume render` / `relume view`.
-  const fs::path scene_file = work / "scene.json";
-  scene::write_scene_json(demo_scene(options.width, options.height), scene_file);
 
   // 3. Headless: the first frame to --out, a short sequence of moving lights beside it.
   runtime::SceneRuntime scene(device, scene_file);
   // One renderer for both (its pipelines are compiled once): frame 0 is also the still.
   std::vector<fs::path> frames;
+  RenderJob job{.out = options.out, .frames = 1, .list_files = false, .statistics = false,
+                .progress = progress.callback()};
   if (options.sequence) {
-    frames = render_frames(device, scene, {.out = work / "frames" / "frame.png", .frames = options.sequence,
-                                           .quiet = true, .still = options.out});
-  } else {
-    render_frames(device, scene, {.out = options.out, .frames = 1, .quiet = true});
+    job.out = work / "frames" / "frame.png";
+    job.frames = options.sequence;
+    job.still = options.out;
   }
+  frames = render_frames(device, scene, job);
+  if (!options.sequence) frames.clear();  // the one frame is the still itself
+  progress.finish();
   std::printf("%s\n", options.out.string().c_str());
-  std::fprintf(stderr,
-               "relume demo: %zu models pre-rendered in %.1f s; scene %s (%zu objects, %zu lights); %zu frames in %s; "
+  if (!options.flags.quiet)
+    std::fprintf(stderr,
+               "%s: %zu models pre-rendered in %.1f s; scene %s (%zu objects, %zu lights); %zu frames in %s; "
                "on %s\n",
-               models.size(), prerender_s, scene_file.string().c_str(), scene.objects().size(),
+               command_prefix().c_str(), models.size(), prerender_s, scene_file.string().c_str(), scene.objects().size(),
                scene.scene().lights.directional.size() + scene.scene().lights.point.size() +
                    scene.scene().lights.spot.size(),
                frames.size(), (work / "frames").string().c_str(), device.info().name.c_str());
@@ -144,6 +190,7 @@ int run_demo(const GlobalOptions& global, const DemoOptions& options) {
     view.scene = scene_file;
     view.frames = options.frames;
     view.screenshot = options.screenshot;
+    view.force = true;  // checked above, before anything was written
     return run_view(global, view);
   }
   return kOk;

@@ -37,7 +37,7 @@ void print_limits(const gpu::DeviceInfo& info) {
 }  // namespace
 
 int run_info(const GlobalOptions& global) {
-  gpu::Instance instance({.validation = global.validation});
+  gpu::Instance instance({.validation = global.validation, .message_prefix = command_prefix()});
   uint32_t loader = 0;
   vkEnumerateInstanceVersion(&loader);
   std::printf("Vulkan loader %s, validation %s\n", gpu::format_api_version(loader).c_str(),
@@ -51,8 +51,9 @@ int run_info(const GlobalOptions& global) {
     for (const std::string& p : c.problems) std::printf("        %s\n", p.c_str());
   }
   if (!report.choice.chosen) {
-    std::fprintf(stderr, "relume: %s\n", report.choice.reason.c_str());
-    return kGpuError;
+    std::fprintf(stderr, "%s: %s%s\n", command_prefix().c_str(), report.choice.request_unmatched ? "--device: " : "",
+                 report.choice.reason.c_str());
+    return report.choice.request_unmatched ? kUsage : kGpuError;
   }
 
   // Create the device too, so `info` proves the chosen device really works.
@@ -73,7 +74,8 @@ void tune_allocator_for(const gpu::Device& device) {
 int report_validation(const gpu::Instance& instance) {
   const gpu::ValidationCounts& counts = instance.validation_counts();
   if (counts.total() == 0) return kOk;
-  std::fprintf(stderr, "relume: %u validation errors and %u warnings\n", counts.errors.load(), counts.warnings.load());
+  std::fprintf(stderr, "%s: %u validation errors and %u warnings\n", command_prefix().c_str(), counts.errors.load(),
+               counts.warnings.load());
   return kGpuError;
 }
 

@@ -1,19 +1,52 @@
 #include <cstdio>
+#include <cstring>
 #include <exception>
+#include <filesystem>
+#include <new>
 
 #include <CLI/CLI.hpp>
 
 #include "cli/commands.h"
-#include "engine/gpu/error.h"
-#include "engine/image/cpu_image.h"
-#include "engine/scene/scene.h"
-#include "engine/sprite/sprite_meta.h"
+#include "engine/core/error.h"
+
+namespace {
+
+using namespace relume::cli;
+
+// The one mapping from what went wrong to the exit code README.md documents.
+int exit_code(relume::ErrorKind kind) {
+  switch (kind) {
+    case relume::ErrorKind::usage: return kUsage;
+    case relume::ErrorKind::input: return kBadInput;
+    case relume::ErrorKind::gpu: return kGpuError;
+    case relume::ErrorKind::io: return kIoError;
+  }
+  return kInternalError;
+}
+
+// The subcommand a command line names (its first word that is not an option or an option's value), or ""
+// when there is none. Known before parsing, so that even a parse error names the command it is about.
+std::string named_command(int argc, char** argv) {
+  for (int i = 1; i < argc; ++i) {
+    const char* arg = argv[i];
+    if (std::strcmp(arg, "--device") == 0) {  // the one global option that takes a separate value
+      ++i;
+      continue;
+    }
+    if (arg[0] == '-') continue;
+    return arg;
+  }
+  return "";
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
-  using namespace relume::cli;
   CLI::App app{"Relume: real 3D lighting for 2D games (pre-rendered sprites lit on the GPU)", "relume"};
   app.set_version_flag("--version", std::string("relume ") + RELUME_VERSION);
   app.require_subcommand(1);
+  app.footer("Exit codes: 0 ok, 1 bad input (or an output Relume will not replace), 2 usage, 3 GPU or driver "
+             "error, 4 I/O error, 5 internal error.");
 
   GlobalOptions global;
   app.add_flag("--validation", global.validation,
@@ -24,58 +57,38 @@ int main(int argc, char** argv) {
   app.add_subcommand("info", "List the Vulkan devices, the one chosen and why, its driver and limits");
 
   DemoOptions demo;
-  CLI::App* demo_cmd = app.add_subcommand(
-      "demo", "Generate models, pre-render them, light an isometric scene: PNG + frames, and the viewer if there is a display");
-  demo_cmd->add_option("--out", demo.out, "PNG file to write")->capture_default_str();
-  demo_cmd->add_option("--width", demo.width, "Image width in pixels")->capture_default_str()->check(CLI::Range(1, 16384));
-  demo_cmd->add_option("--height", demo.height, "Image height in pixels")->capture_default_str()->check(CLI::Range(1, 16384));
-  demo_cmd->add_flag("--window", demo.window, "Open the viewer afterwards even if DISPLAY is not set");
-  demo_cmd->add_flag("--no-window", demo.no_window, "Never open the viewer (headless output only)");
-  demo_cmd->add_option("--frames", demo.frames, "Viewer: close after this many frames (0 = when closed)");
-  demo_cmd->add_option("--screenshot", demo.screenshot, "Viewer: save the last frame shown to this PNG");
-  demo_cmd->add_option("--sequence", demo.sequence, "Frames of moving lights written beside the PNG (demo/frames/)")
-      ->capture_default_str();
-
+  add_demo_command(app, demo);
   RenderOptions render;
-  CLI::App* render_cmd = app.add_subcommand(
-      "render", "Render a scene (JSON, or the paper's map .yaml) headless to PNG files, on lavapipe or a GPU");
-  render_cmd->add_option("scene", render.scene, "Scene file (docs/SCENE_FORMAT.md) or the paper's testMap.yaml")
-      ->required();
-  render_cmd->add_option("--out", render.out, "PNG file; with --frames N > 1, frames go to <stem>-NNNN.png")
-      ->capture_default_str();
-  render_cmd->add_option("--frames", render.frames, "Number of frames (lights move with time = frame / fps)")
-      ->capture_default_str()->check(CLI::Range(1u, 100000u));
-  render_cmd->add_option("--first-frame", render.first_frame, "Number of the first frame")->capture_default_str();
-  render_cmd->add_option("--object-path", render.object_path,
-                         "Per-object data: push (push constants) or instance (an instance buffer)")
-      ->capture_default_str()->check(CLI::IsMember({"push", "instance"}));
-  render_cmd->add_option("--width", render.width, "Override the scene's output width")->check(CLI::Range(1, 16384));
-  render_cmd->add_option("--height", render.height, "Override the scene's output height")->check(CLI::Range(1, 16384));
-
+  add_render_command(app, render);
   ViewOptions view;
-  CLI::App* view_cmd = app.add_subcommand(
-      "view", "Show a scene in a window: pan, zoom, drag/add/remove lights, toggle features (keys: see the window)");
-  view_cmd->add_option("scene", view.scene, "Scene file (docs/SCENE_FORMAT.md) or the paper's testMap.yaml")
-      ->required();
-  view_cmd->add_option("--width", view.width, "Window width (default: the scene's output width)")
-      ->check(CLI::Range(1, 16384));
-  view_cmd->add_option("--height", view.height, "Window height (default: the scene's output height)")
-      ->check(CLI::Range(1, 16384));
-  view_cmd->add_option("--frames", view.frames, "Close after this many frames (0 = when the window is closed)")
-      ->capture_default_str();
-  view_cmd->add_option("--screenshot", view.screenshot, "Save the last frame shown to this PNG (needs --frames)");
-  view_cmd->add_option("--object-path", view.object_path, "Per-object data at start: push or instance (O toggles)")
-      ->capture_default_str()->check(CLI::IsMember({"push", "instance"}));
-  view_cmd->add_flag("--paused", view.paused, "Start with the lights stopped at t = 0 (P toggles)");
-
+  add_view_command(app, view);
   PrerenderCommand prerender;
   add_prerender_command(app, prerender);
 
+  const std::string command = named_command(argc, argv);
+  set_command_name(command);
+  bool known = command.empty();
+  for (const CLI::App* sub : app.get_subcommands({})) known |= sub->get_name() == command;
+  if (!known) {
+    std::string names;
+    for (const CLI::App* sub : app.get_subcommands({})) names += (names.empty() ? "" : ", ") + sub->get_name();
+    std::fprintf(stderr, "relume: unknown command '%s'; the commands are %s (relume --help describes them)\n",
+                 command.c_str(), names.c_str());
+    return kUsage;
+  }
+
   try {
     app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    int code = app.exit(e);
-    return code == 0 ? kOk : kUsage;
+    std::fprintf(stderr, "%s: %s (relume %s--help lists the options)\n", command_prefix().c_str(), e.what(),
+                 command.empty() ? "" : (command + " ").c_str());
+    return kUsage;
   }
 
   try {
@@ -84,33 +97,19 @@ int main(int argc, char** argv) {
     if (app.got_subcommand("prerender")) return run_prerender(global, prerender);
     if (app.got_subcommand("render")) return run_render(global, render);
     if (app.got_subcommand("view")) return run_view(global, view);
-  } catch (const relume::prerender::UsageError& e) {
-    std::fprintf(stderr, "relume: %s\n", e.what());
-    return kUsage;
-  } catch (const relume::prerender::ModelError& e) {
-    std::fprintf(stderr, "relume: %s\n", e.what());
-    return kBadInput;
-  } catch (const relume::scene::SceneFormatError& e) {
-    std::fprintf(stderr, "relume: %s\n", e.what());
-    return kBadInput;
-  } catch (const relume::sprite::SpriteFormatError& e) {
-    std::fprintf(stderr, "relume: %s\n", e.what());
-    return kBadInput;
-  } catch (const relume::runtime::ViewAngleMismatch& e) {
-    std::fprintf(stderr, "relume: %s\n", e.what());
-    return kBadInput;
+  } catch (const relume::Error& e) {
+    const bool gpu = e.kind() == relume::ErrorKind::gpu;
+    std::fprintf(stderr, "%s: %s%s\n", command_prefix().c_str(), gpu ? "GPU or driver error: " : "", e.what());
+    return exit_code(e.kind());
   } catch (const std::filesystem::filesystem_error& e) {
-    std::fprintf(stderr, "relume: %s\n", e.what());
-    return kBadInput;
-  } catch (const relume::gpu::VulkanError& e) {
-    std::fprintf(stderr, "relume: GPU error: %s\n", e.what());
-    return kGpuError;
-  } catch (const relume::ImageFileError& e) {
-    std::fprintf(stderr, "relume: %s\n", e.what());
-    return kBadInput;
+    std::fprintf(stderr, "%s: %s\n", command_prefix().c_str(), e.what());
+    return kIoError;
+  } catch (const std::bad_alloc&) {
+    std::fprintf(stderr, "%s: out of memory\n", command_prefix().c_str());
+    return kInternalError;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "relume: %s\n", e.what());
-    return kGpuError;
+    std::fprintf(stderr, "%s: internal error (please report it): %s\n", command_prefix().c_str(), e.what());
+    return kInternalError;
   }
   return kUsage;
 }

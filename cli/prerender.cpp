@@ -1,33 +1,15 @@
 #include <cstdio>
 #include <string>
 
-#include <unistd.h>
-
 #include <CLI/CLI.hpp>
 
 #include "cli/commands.h"
+#include "cli/output_guard.h"
+#include "cli/progress.h"
 #include "engine/gpu/context.h"
 #include "prerender/prerender.h"
 
 namespace relume::cli {
-
-namespace {
-
-// A one-line bar on a terminal, redrawn in place; nothing when stderr is a file or pipe.
-struct ProgressBar {
-  bool enabled = false;
-  void operator()(size_t done, size_t total) const {
-    if (!enabled || total == 0) return;
-    constexpr int kWidth = 30;
-    int filled = int(kWidth * done / total);
-    std::fprintf(stderr, "\r[%.*s%*s] %zu/%zu views", filled, "##############################", kWidth - filled, "",
-                 done > total - 1 ? total - 1 : done, total - 1);
-    if (done == total) std::fprintf(stderr, "\n");
-    std::fflush(stderr);
-  }
-};
-
-}  // namespace
 
 void add_prerender_command(CLI::App& app, PrerenderCommand& command) {
   CLI::App* sub = app.add_subcommand("prerender", "Pre-render a glTF model into a lighting-ready sprite");
@@ -71,9 +53,9 @@ void add_prerender_command(CLI::App& app, PrerenderCommand& command) {
       ->capture_default_str();
   sub->add_flag("--atlas", o.atlas, "Pack every view into one sheet per layer (+ TexturePacker JSON for the colour sheet)");
   sub->add_option("--atlas-max-size", o.atlas_max_size, "Largest sheet side in pixels")->capture_default_str();
-  sub->add_option("--compat", command.compat, "Also write the paper's own format: seed")
-      ->check(CLI::IsMember({"seed"}));
-  sub->add_flag("-q,--quiet", command.quiet, "No progress bar");
+  sub->add_option("--compat", command.compat, "Also write the paper's own format: paper (seed is an alias)")
+      ->check(CLI::IsMember({"paper", "seed"}));
+  add_output_flags(*sub, command.flags);
 }
 
 int run_prerender(const GlobalOptions& global, PrerenderCommand& command) {
@@ -83,8 +65,7 @@ int run_prerender(const GlobalOptions& global, PrerenderCommand& command) {
   unsigned w = 0, h = 0;
   char tail = 0;
   if (std::sscanf(command.size.c_str(), "%ux%u%c", &w, &h, &tail) != 2) {
-    std::fprintf(stderr, "relume prerender: --size: expected WxH, e.g. 128x96, got '%s'\n", command.size.c_str());
-    return kUsage;
+    throw Error(ErrorKind::usage, "--size: expected WxH, e.g. 128x96, got '" + command.size + "'");
   }
   o.width = w;
   o.height = h;
@@ -94,25 +75,27 @@ int run_prerender(const GlobalOptions& global, PrerenderCommand& command) {
   if (!command.texture.empty()) o.texture_override = command.texture;
   o.normal_encoding = *prerender::parse_normal_encoding(command.normal_encoding);
   std::optional<prerender::OffsetEncoding> offset = prerender::parse_offset_encoding(command.offset_encoding);
-  if (!offset) {
-    std::fprintf(stderr, "relume prerender: --offset-encoding: unknown '%s'\n", command.offset_encoding.c_str());
-    return kUsage;
-  }
+  if (!offset) throw Error(ErrorKind::usage, "--offset-encoding: unknown '" + command.offset_encoding + "'");
   o.offset_encoding = *offset;
-  if (command.compat == "seed") o.compat = prerender::Compat::seed;
+  if (command.compat == "paper" || command.compat == "seed") o.compat = prerender::Compat::seed;
   if (o.out.empty()) o.out = std::filesystem::path("out") / o.model.stem();
+  if (!o.out.has_filename()) o.out = o.out.parent_path();  // "dir/" names the folder dir
+  std::vector<std::filesystem::path> inputs = {o.model};
+  if (o.texture_override) inputs.push_back(*o.texture_override);
+  check_output({.path = o.out, .kind = OutputKind::sprite_folder, .force = command.flags.force, .inputs = inputs});
+  o.replace_file = command.flags.force;
 
-  gpu::Instance instance({.validation = global.validation});
+  gpu::Instance instance({.validation = global.validation, .message_prefix = command_prefix()});
   gpu::Device device(instance, {.request = global.device});
-  ProgressBar bar{!command.quiet && ::isatty(STDERR_FILENO)};
-  prerender::PrerenderReport report = prerender::prerender_sprite(device, o, bar);
-  if (!command.quiet)
-    for (const std::string& warning : report.warnings)
-      std::fprintf(stderr, "relume prerender: warning: %s\n", warning.c_str());
+  ProgressReporter progress(command_prefix(), !command.flags.quiet);
+  prerender::PrerenderReport report = prerender::prerender_sprite(device, o, progress.callback());
+  progress.finish();
+  for (const std::string& warning : report.warnings) warn(command.flags.no_warnings, warning);
   std::printf("%s\n", o.out.string().c_str());
-  if (!command.quiet)
-    std::fprintf(stderr, "%zu views, %zu images, %.4g px per unit, origin (%.1f, %.1f)\n", report.views,
-                 report.images_written, report.pixels_per_unit, report.origin_x, report.origin_y);
+  if (!command.flags.quiet)
+    std::fprintf(stderr, "%s: %zu views, %zu images, %.4g px per unit, origin (%.1f, %.1f)\n",
+                 command_prefix().c_str(), report.views, report.images_written, report.pixels_per_unit,
+                 report.origin_x, report.origin_y);
   const gpu::ValidationCounts& counts = instance.validation_counts();
   return counts.total() ? kGpuError : kOk;
 }

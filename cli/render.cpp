@@ -2,13 +2,45 @@
 #include <cstdio>
 #include <filesystem>
 
+#include <CLI/CLI.hpp>
+
 #include "cli/commands.h"
+#include "cli/output_guard.h"
+#include "cli/progress.h"
 #include "engine/gpu/context.h"
 #include "engine/gpu/target.h"
 #include "engine/runtime/renderer.h"
 #include "engine/runtime/scene_runtime.h"
 
 namespace relume::cli {
+
+void add_render_command(CLI::App& app, RenderOptions& render) {
+  CLI::App* cmd = app.add_subcommand(
+      "render", "Render a scene (JSON, or the paper's map .yaml) headless to PNG files, on lavapipe or a GPU");
+  cmd->add_option("scene", render.scene, "Scene file (docs/SCENE_FORMAT.md) or the paper's testMap.yaml")->required();
+  cmd->add_option("--out", render.out, "PNG file; with --frames N > 1, frames go to <stem>-NNNN.png")
+      ->capture_default_str();
+  cmd->add_option("--frames", render.frames, "Number of frames (lights move with time = frame / fps)")
+      ->capture_default_str()
+      ->check(CLI::Range(1u, 100000u));
+  cmd->add_option("--first-frame", render.first_frame, "Number of the first frame")->capture_default_str();
+  cmd->add_option("--object-path", render.object_path,
+                  "Per-object data: push (push constants) or instance (an instance buffer)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"push", "instance"}));
+  cmd->add_option("--width", render.width, "Override the scene's output width")->check(CLI::Range(1, 16384));
+  cmd->add_option("--height", render.height, "Override the scene's output height")->check(CLI::Range(1, 16384));
+  add_output_flags(*cmd, render.flags);
+}
+
+void check_frame_outputs(const std::filesystem::path& out, uint32_t first_frame, uint32_t frames, bool force,
+                         const std::vector<std::filesystem::path>& inputs) {
+  for (uint32_t i = 0; i < frames; ++i)
+    check_output({.path = frame_file(out, first_frame + i, frames), .kind = OutputKind::image_file, .force = force,
+                  .inputs = inputs});
+  if (out.extension() != ".png" && out.extension() != ".PNG")
+    throw Error(ErrorKind::usage, "--out " + out.string() + ": frames are written as PNG; name a .png file");
+}
 
 std::filesystem::path frame_file(const std::filesystem::path& out, uint32_t frame, uint32_t frames) {
   if (frames <= 1) return out;
@@ -29,6 +61,7 @@ std::vector<std::filesystem::path> render_frames(const gpu::Device& device, runt
   std::vector<std::filesystem::path> written;
   double total_ms = 0.0;
   runtime::FrameStats stats;
+  if (job.progress) job.progress({"rendering frames", 0, job.frames, "frames"});
   for (uint32_t i = 0; i < job.frames; ++i) {
     runtime::FrameDesc frame = scene.frame(job.first_frame + i);
     auto start = std::chrono::steady_clock::now();
@@ -42,14 +75,15 @@ std::vector<std::filesystem::path> render_frames(const gpu::Device& device, runt
     }
     write_image_file(file, image);
     written.push_back(file);
-    if (!job.quiet) std::printf("%s\n", file.string().c_str());
+    if (job.list_files) std::printf("%s\n", file.string().c_str());
+    if (job.progress) job.progress({"rendering frames", i + 1, job.frames, "frames"});
   }
-  if (!job.quiet)
+  if (job.statistics)
     std::fprintf(stderr,
-                 "rendered %u frame(s) of %ux%u on %s: %.2f ms per frame (record + GPU, readback excluded); "
+                 "%s: rendered %u frame(s) of %ux%u on %s: %.2f ms per frame (record + GPU, readback excluded); "
                  "%u objects drawn, %u culled, %u draws, %u page binds; lights: %u directional, %u point, %u spot, "
                  "at most %u per %d px tile (mean %.1f)\n",
-                 job.frames, width, height, device.info().name.c_str(), total_ms / std::max(1u, job.frames),
+                 command_prefix().c_str(), job.frames, width, height, device.info().name.c_str(), total_ms / std::max(1u, job.frames),
                  stats.objects_drawn, stats.objects_culled, stats.draws, stats.page_binds, stats.directional_lights,
                  stats.point_lights, stats.spot_lights, stats.max_lights_per_tile, renderer.desc().tile_size,
                  stats.mean_lights_per_tile);
@@ -57,7 +91,8 @@ std::vector<std::filesystem::path> render_frames(const gpu::Device& device, runt
 }
 
 int run_render(const GlobalOptions& global, const RenderOptions& options) {
-  gpu::Instance instance({.validation = global.validation});
+  check_frame_outputs(options.out, options.first_frame, options.frames, options.flags.force, {options.scene});
+  gpu::Instance instance({.validation = global.validation, .message_prefix = command_prefix()});
   gpu::Device device(instance, {.request = global.device});
   tune_allocator_for(device);
   runtime::SceneRuntime scene(device, options.scene);
@@ -69,7 +104,11 @@ int run_render(const GlobalOptions& global, const RenderOptions& options) {
   job.first_frame = options.first_frame;
   job.object_path = options.object_path == "instance" ? runtime::ObjectPath::instance_buffer
                                                        : runtime::ObjectPath::push_constants;
+  job.statistics = !options.flags.quiet;
+  ProgressReporter progress(command_prefix(), !options.flags.quiet && options.frames > 1);
+  job.progress = progress.callback();
   render_frames(device, scene, job);
+  progress.finish();
   return report_validation(instance);
 }
 

@@ -18,7 +18,10 @@
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
 
+#include <CLI/CLI.hpp>
+
 #include "cli/commands.h"
+#include "cli/output_guard.h"
 #include "engine/gpu/context.h"
 #include "engine/gpu/resources.h"
 #include "engine/gpu/target.h"
@@ -196,18 +199,38 @@ const char* object_path_name(runtime::ObjectPath p) {
 
 }  // namespace
 
+void add_view_command(CLI::App& app, ViewOptions& view) {
+  CLI::App* cmd = app.add_subcommand(
+      "view", "Show a scene in a window: pan, zoom, drag/add/remove lights, toggle features (keys: see the window)");
+  cmd->add_option("scene", view.scene, "Scene file (docs/SCENE_FORMAT.md) or the paper's testMap.yaml")->required();
+  cmd->add_option("--width", view.width, "Window width (default: the scene's output width)")
+      ->check(CLI::Range(1, 16384));
+  cmd->add_option("--height", view.height, "Window height (default: the scene's output height)")
+      ->check(CLI::Range(1, 16384));
+  cmd->add_option("--frames", view.frames, "Close after this many frames (0 = when the window is closed)")
+      ->capture_default_str();
+  cmd->add_option("--screenshot", view.screenshot, "Save the last frame shown to this PNG (needs --frames)");
+  cmd->add_flag("--force", view.force, "Replace --screenshot even when Relume did not write it");
+  cmd->add_option("--object-path", view.object_path, "Per-object data at start: push or instance (O toggles)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"push", "instance"}));
+  cmd->add_flag("--paused", view.paused, "Start with the lights stopped at t = 0 (P toggles)");
+}
+
 int run_view(const GlobalOptions& global, const ViewOptions& options) {
-  if (!options.screenshot.empty() && options.frames == 0) {
-    std::fprintf(stderr, "relume: view --screenshot needs --frames N (the screenshot is of frame N)\n");
-    return kUsage;
-  }
+  if (!options.screenshot.empty() && options.frames == 0)
+    throw Error(ErrorKind::usage, "--screenshot needs --frames N (the screenshot is of frame N)");
+  if (!options.screenshot.empty())
+    check_output({.path = options.screenshot, .kind = OutputKind::image_file, .force = options.force,
+                  .inputs = {options.scene}, .option = "--screenshot"});
   // Parse the scene before any window exists, so a bad file is reported as such even without a display.
   scene::Scene parsed = runtime::read_scene_file(options.scene);
   if (options.width) parsed.output.width = options.width;
   if (options.height) parsed.output.height = options.height;
 
   gpu::Instance instance({.validation = global.validation,
-                          .extensions = platform::Window::required_instance_extensions()});
+                          .extensions = platform::Window::required_instance_extensions(),
+                          .message_prefix = command_prefix()});
   platform::Window window({.title = "relume view: " + options.scene.filename().string(),
                            .width = parsed.output.width, .height = parsed.output.height});
   platform::Surface surface(instance.get(), window);
@@ -453,8 +476,8 @@ int run_view(const GlobalOptions& global, const ViewOptions& options) {
   if (!options.screenshot.empty()) {
     std::optional<CpuImage> shot = swapchain.take_capture();
     if (!shot) {
-      std::fprintf(stderr, "relume: no screenshot was captured (the window closed before frame %u, or the surface "
-                           "does not allow copies)\n", options.frames);
+      std::fprintf(stderr, "%s: no screenshot was captured (the window closed before frame %u, or the surface "
+                           "does not allow copies)\n", command_prefix().c_str(), options.frames);
       rc = kGpuError;
     } else {
       if (options.screenshot.has_parent_path()) std::filesystem::create_directories(options.screenshot.parent_path());
@@ -466,9 +489,9 @@ int run_view(const GlobalOptions& global, const ViewOptions& options) {
   double steady_s = std::chrono::duration<double>(last_present - first_present).count();
   double mean_ms = frames > 1 ? 1000.0 * steady_s / double(frames - 1) : smoothed_ms;
   std::fprintf(stderr,
-               "presented %llu frames of %ux%u on %s: mean frame time %.2f ms (%.1f fps, after the first); "
+               "%s: presented %llu frames of %ux%u on %s: mean frame time %.2f ms (%.1f fps, after the first); "
                "last frame: %u objects drawn, lights %u directional, %u point, %u spot\n",
-               (unsigned long long)swapchain.frames_presented(), swapchain.extent().width, swapchain.extent().height,
+               command_prefix().c_str(), (unsigned long long)swapchain.frames_presented(), swapchain.extent().width, swapchain.extent().height,
                device.info().name.c_str(), mean_ms, mean_ms > 0 ? 1000.0 / mean_ms : 0.0, stats.objects_drawn,
                stats.directional_lights, stats.point_lights, stats.spot_lights);
   int validation = report_validation(instance);

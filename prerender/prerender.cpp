@@ -66,8 +66,8 @@ void check_options(const PrerenderOptions& o) {
   std::set<double> distinct(o.rotations.begin(), o.rotations.end());
   if (distinct.size() != o.rotations.size()) throw UsageError("--rotations: a facing is listed twice");
   if (o.compat == Compat::seed) {
-    if (o.animation) throw UsageError("--compat seed: the paper's format has no animations");
-    if (o.atlas) throw UsageError("--compat seed: the paper's format has no atlas (one file per image)");
+    if (o.animation) throw UsageError("--compat paper: the paper's format has no animations");
+    if (o.atlas) throw UsageError("--compat paper: the paper's format has no atlas (one file per image)");
   }
 }
 
@@ -214,7 +214,7 @@ std::string view_name(const ViewPlan& view, const Model& model) {
 // Folder written next to the destination and renamed into place when complete.
 class StagingFolder {
  public:
-  explicit StagingFolder(const std::filesystem::path& out) : out_(out) {
+  StagingFolder(const std::filesystem::path& out, bool replace_file) : out_(out), replace_file_(replace_file) {
     std::filesystem::path parent = out.parent_path().empty() ? "." : out.parent_path();
     std::filesystem::create_directories(parent);
     staging_ = parent / ("." + out.filename().string() + ".partial-" + std::to_string(::getpid()));
@@ -229,13 +229,14 @@ class StagingFolder {
   void write_text(const std::string& name, const std::string& text) {
     std::ofstream file(staging_ / name, std::ios::binary);
     file << text;
-    if (!file.flush()) throw ImageFileError(out_ / name, "cannot write");
+    if (!file.flush()) throw ImageFileError(out_ / name, "cannot write", ErrorKind::io);
   }
   // Swaps the finished folder in: the old sprite (if any) disappears only once the new one is whole.
   void commit() {
     std::filesystem::path old;
     if (std::filesystem::exists(out_)) {
-      if (!std::filesystem::is_directory(out_)) throw ImageFileError(out_, "exists and is not a folder");
+      if (!replace_file_ && !std::filesystem::is_directory(out_))
+        throw ImageFileError(out_, "exists and is not a folder");
       old = out_;
       old += ".old-" + std::to_string(::getpid());
       std::filesystem::rename(out_, old);
@@ -254,6 +255,7 @@ class StagingFolder {
  private:
   std::filesystem::path out_;
   std::filesystem::path staging_;
+  bool replace_file_ = false;
   bool committed_ = false;
 };
 
@@ -339,20 +341,20 @@ PrerenderReport prerender_sprite(const gpu::Device& device, const PrerenderOptio
   }
 
   Plan plan = plan_views(*model, options);
+  if (progress) progress({"rendering", 0, plan.views.size(), "views"});
   Framing framing = choose_framing(plan, options);
 
   // Render and resolve every view; the box needs all of them before anything is encoded.
   LayerRenderer renderer(device, *model, {.width = options.width, .height = options.height,
                                           .supersample = options.supersample});
   std::vector<ViewLayers> resolved;
-  size_t total_steps = plan.views.size() + 1;
   for (const ViewPlan& view : plan.views) {
     SpriteCamera camera{.angle_deg = options.angle_deg, .facing_deg = view.facing_deg,
                         .pixels_per_unit = framing.pixels_per_unit, .width = options.width,
                         .height = options.height, .origin_x = framing.origin_x, .origin_y = framing.origin_y};
     ViewLayers samples = renderer.render(plan.poses[view.pose], camera);
     resolved.push_back(resolve_supersampled(samples, options.supersample, options.angle_deg));
-    if (progress) progress(resolved.size(), total_steps);
+    if (progress) progress({"rendering", resolved.size(), plan.views.size(), "views"});
   }
 
   OffsetSpace space{compute_tight_box(resolved), options.angle_deg, framing.origin_x, framing.origin_y};
@@ -372,7 +374,8 @@ PrerenderReport prerender_sprite(const gpu::Device& device, const PrerenderOptio
   meta.animations = plan.animations;
   for (const std::string& layer : options.layers) meta.layers[layer] = layer_info(layer, options, space);
 
-  StagingFolder staging(options.out);
+  if (progress) progress({"encoding and writing", 0, plan.views.size(), "views"});
+  StagingFolder staging(options.out, options.replace_file);
   PrerenderReport report;
   report.views = plan.views.size();
   report.pixels_per_unit = framing.pixels_per_unit;
@@ -415,14 +418,18 @@ PrerenderReport prerender_sprite(const gpu::Device& device, const PrerenderOptio
       view.layers[layer] = {file, {0, 0, options.width, options.height}};
     }
     meta.views.push_back(std::move(view));
+    if (progress) progress({"encoding and writing", i + 1, plan.views.size(), "views"});
   }
 
   if (options.atlas) {
+    const size_t sheet_count = sheets.size() * layout.pages;
     for (const auto& [layer, pages] : sheets)
       for (uint32_t p = 0; p < pages.size(); ++p) {
+        if (progress) progress({"writing sheets", report.images_written, sheet_count, "sheets"});
         write_image_file(staging.path() / sheet_name(layer, p, ".png"), pages[p]);
         ++report.images_written;
       }
+    if (progress) progress({"writing sheets", sheet_count, sheet_count, "sheets"});
     if (sheets.count("diffuse")) {
       // Engines that import TexturePacker's format read the colour sheet; other layers share its layout.
       for (uint32_t p = 0; p < layout.pages; ++p) {
@@ -448,7 +455,6 @@ PrerenderReport prerender_sprite(const gpu::Device& device, const PrerenderOptio
   }
   staging.write_text("sprite.json", sprite::to_json(meta));
   staging.commit();
-  if (progress) progress(total_steps, total_steps);
   return report;
 }
 

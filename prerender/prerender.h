@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/core/error.h"
 #include "prerender/layers/encoding.h"
 #include "prerender/model/model.h"
 
@@ -22,8 +23,8 @@ class Device;
 namespace relume::prerender {
 
 // A bad combination of options (exit code 2), as opposed to a bad model (ModelError, exit code 1).
-struct UsageError : std::runtime_error {
-  using std::runtime_error::runtime_error;
+struct UsageError : Error {
+  explicit UsageError(const std::string& message) : Error(ErrorKind::usage, message) {}
 };
 
 enum class Compat : uint8_t { none, seed };
@@ -49,6 +50,7 @@ struct PrerenderOptions {
   bool atlas = false;
   uint32_t atlas_max_size = 4096;  // sheets are the smallest power of two up to this
   Compat compat = Compat::none;
+  bool replace_file = false;  // an existing file (not a folder) at `out` is replaced too (the CLI's --force)
 };
 
 struct PrerenderReport {
@@ -59,7 +61,14 @@ struct PrerenderReport {
   std::vector<std::string> warnings;
 };
 
-using Progress = std::function<void(size_t done, size_t total)>;
+// One step of a long job: `done` of `total` `unit`s of `phase` ("rendering" 12 of 192 "views").
+struct ProgressStep {
+  const char* phase = "";
+  size_t done = 0;
+  size_t total = 0;
+  const char* unit = "";
+};
+using Progress = std::function<void(const ProgressStep&)>;
 
 // Turns "--facings N" into N evenly spaced rotations starting at 0.
 std::vector<double> evenly_spaced_facings(uint32_t count);

@@ -34,20 +34,34 @@ add_test(NAME Cli.Version COMMAND relume --version)
 set_tests_properties(Cli.Version PROPERTIES PASS_REGULAR_EXPRESSION "relume ${PROJECT_VERSION}")
 add_test(NAME Cli.Help COMMAND relume --help)
 set_tests_properties(Cli.Help PROPERTIES PASS_REGULAR_EXPRESSION "info.*demo")
-add_test(NAME Cli.UnknownOptionIsAUsageError COMMAND relume demo --no-such-option)
-set_tests_properties(Cli.UnknownOptionIsAUsageError PROPERTIES WILL_FAIL TRUE)
 add_test(NAME Cli.InfoNamesLlvmpipe COMMAND relume info)
 set_tests_properties(Cli.InfoNamesLlvmpipe PROPERTIES ENVIRONMENT "${RELUME_TEST_ENV}"
                      PASS_REGULAR_EXPRESSION "chosen: \\[[0-9]+\\] llvmpipe.*driver: llvmpipe"
                      FAIL_REGULAR_EXPRESSION "validation (error|warning)")
-add_test(NAME Cli.UnknownDeviceIsAnError COMMAND relume --device no-such-gpu info)
-set_tests_properties(Cli.UnknownDeviceIsAnError PROPERTIES ENVIRONMENT "${RELUME_TEST_ENV}" WILL_FAIL TRUE)
 # A requested but missing validation layer is an error, not a silent run without validation.
 add_test(NAME Cli.MissingValidationLayerIsAnError
          COMMAND ${CMAKE_COMMAND} -E env VK_LAYER_PATH=${CMAKE_CURRENT_BINARY_DIR}/no-layers
                  VK_ICD_FILENAMES=${LAVAPIPE_ICD} $<TARGET_FILE:relume> --validation info)
 set_tests_properties(Cli.MissingValidationLayerIsAnError PROPERTIES
-                     PASS_REGULAR_EXPRESSION "VK_ERROR_LAYER_NOT_PRESENT")
+                     PASS_REGULAR_EXPRESSION "relume info: GPU or driver error: .*VK_ERROR_LAYER_NOT_PRESENT")
+# ... and exits 3, the GPU/driver class.
+add_test(NAME Cli.MissingValidationLayerExitsWithGpuCode
+         COMMAND ${CMAKE_COMMAND} -DEXPECT_RC=3 "-DEXPECT_STDERR=^relume info: GPU or driver error"
+                 "-DCOMMAND=${CMAKE_COMMAND}|-E|env|VK_LAYER_PATH=${CMAKE_CURRENT_BINARY_DIR}/no-layers|VK_ICD_FILENAMES=${LAVAPIPE_ICD}|$<TARGET_FILE:relume>|--validation|info"
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_expect.cmake)
+
+# What a user meets: data safety (nothing of theirs is replaced without --force), one exit code per class,
+# messages that start "relume <command>:", --quiet against warnings (tests/cli_cases_test.cmake).
+foreach(case prerender_keeps_user_folder prerender_force_replaces prerender_replaces_its_own_sprite
+             prerender_refuses_dot_root_home_and_model_folder render_keeps_user_png demo_keeps_user_folder
+             oversized_facing_is_bad_input write_failure_is_an_io_error usage_errors_name_the_command
+             not_a_gltf_file_is_bad_input quiet_keeps_warnings)
+  add_test(NAME Cli.User.${case} COMMAND ${CMAKE_COMMAND} -DCASE=${case} -DRELUME=$<TARGET_FILE:relume>
+           -DMODEL=${PROJECT_SOURCE_DIR}/../shared/models/Box/glTF-Binary/Box.glb
+           -DSCENE=${PROJECT_SOURCE_DIR}/../shared/seed-assets/maps/testMap.yaml
+           -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli-user/${case} -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_cases_test.cmake)
+  set_tests_properties(Cli.User.${case} PROPERTIES ENVIRONMENT "${RELUME_TEST_ENV}")
+endforeach()
 add_test(NAME Cli.DemoWritesPng COMMAND ${CMAKE_COMMAND}
          -DRELUME=$<TARGET_FILE:relume> -DOUT=${CLI_OUT}/demo.png
          -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_demo_test.cmake)

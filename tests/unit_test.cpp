@@ -137,7 +137,7 @@ TEST(Swapchain, SurfaceFormatAndExtentChoice) {
   EXPECT_EQ(platform::choose_extent(caps, {1, 1}).width, 800u);
 }
 
-// DESIGN.md: sx = (x + y)/sqrt(2), sy = (y - x)/sqrt(2) * sin(a) + z * cos(a).
+// docs/CONVENTIONS.md: sx = (x + y)/sqrt(2), sy = (y - x)/sqrt(2) * sin(a) + z * cos(a).
 TEST(Dimetric, MatchesTheDesignFormula) {
   for (double a : {0.0, 30.0, 45.0, 60.0, 90.0}) {
     double s = std::sin(a * M_PI / 180), c = std::cos(a * M_PI / 180);

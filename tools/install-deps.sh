@@ -4,7 +4,7 @@
 set -eu
 packages="
   cmake ninja-build g++ ccache pkg-config
-  glslang-dev spirv-tools
+  glslang-dev glslang-tools spirv-tools
   libvulkan-dev mesa-vulkan-drivers vulkan-validationlayers vulkan-tools
   libglfw3-dev libglm-dev libtinygltf-dev libopenimageio-dev
   libcli11-dev nlohmann-json3-dev libyaml-cpp-dev

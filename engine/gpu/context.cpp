@@ -24,7 +24,7 @@ VKAPI_ATTR VkBool32 VKAPI_CALL on_validation_message(VkDebugUtilsMessageSeverity
   auto* counts = static_cast<ValidationCounts*>(user);
   bool error = severity & VK_DEBUG_UTILS_MESSAGE_SEVERITY_ERROR_BIT_EXT;
   (error ? counts->errors : counts->warnings)++;
-  std::fprintf(stderr, "relume: validation %s: %s\n", error ? "error" : "warning",
+  std::fprintf(stderr, "%s: validation %s: %s\n", counts->message_prefix.c_str(), error ? "error" : "warning",
                data && data->pMessage ? data->pMessage : "(no message)");
   return VK_FALSE;  // never abort the call: the count fails the run instead
 }
@@ -74,6 +74,7 @@ Instance::Instance(const InstanceDesc& desc) {
   app.pEngineName = "relume";
   app.apiVersion = kRequiredApiVersion;
 
+  counts_->message_prefix = desc.message_prefix;
   VkDebugUtilsMessengerCreateInfoEXT messenger_info{VK_STRUCTURE_TYPE_DEBUG_UTILS_MESSENGER_CREATE_INFO_EXT};
   messenger_info.messageSeverity =
       VK_DEBUG_UTILS_MESSAGE_SEVERITY_WARNING_BIT_EXT | VK_DEBUG_UTILS_MESSAGE_SEVERITY_ERROR_BIT_EXT;
@@ -244,6 +245,7 @@ Device::Device(const Instance& instance, const DeviceDesc& desc) {
     families.push_back(probe.queue_family);
   }
   report_.choice = choose_device(report_.candidates, requested_device(desc));
+  if (report_.choice.request_unmatched) throw Error(ErrorKind::usage, "--device: " + report_.choice.reason);
   if (!report_.choice.chosen)
     throw VulkanError(VK_ERROR_INITIALIZATION_FAILED, "choosing a Vulkan device: " + report_.choice.reason);
 

@@ -20,11 +20,13 @@ struct InstanceDesc {
   const char* app_name = "relume";
   bool validation = false;  // also on when RELUME_VALIDATION=1
   std::vector<const char*> extensions;  // window-system extensions from GLFW, for example
+  std::string message_prefix = "relume";  // starts each validation message ("relume render")
 };
 
 struct ValidationCounts {
   std::atomic<uint32_t> errors{0};
   std::atomic<uint32_t> warnings{0};
+  std::string message_prefix = "relume";
   uint32_t total() const { return errors + warnings; }
 };
 

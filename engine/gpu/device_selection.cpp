@@ -79,6 +79,7 @@ DeviceChoice choose_device(std::span<const DeviceCandidate> candidates, std::str
     if (matches.empty()) {
       choice.reason = "no device matches the request '" + std::string(request) + "'; devices:";
       for (const DeviceCandidate& c : candidates) choice.reason += "\n  " + describe(c);
+      choice.request_unmatched = true;
       return choice;
     }
     for (size_t i : matches) {

@@ -67,7 +67,7 @@ const char* hint(VkResult result) {
 }  // namespace
 
 VulkanError::VulkanError(VkResult result, std::string_view doing)
-    : std::runtime_error(std::string(doing) + " failed: " + vk_result_name(result) + hint(result)),
+    : Error(ErrorKind::gpu, std::string(doing) + " failed: " + vk_result_name(result) + hint(result)),
       result_(result) {}
 
 }  // namespace relume::gpu

@@ -7,11 +7,13 @@
 
 #include <vulkan/vulkan_core.h>
 
+#include "engine/core/error.h"
+
 namespace relume::gpu {
 
 const char* vk_result_name(VkResult result);
 
-class VulkanError : public std::runtime_error {
+class VulkanError : public Error {
  public:
   VulkanError(VkResult result, std::string_view doing);
   VkResult result() const { return result_; }

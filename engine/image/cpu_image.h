@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "engine/core/error.h"
+
 namespace relume {
 
 enum class PixelType : uint8_t { u8, u16, f32 };
@@ -30,19 +32,27 @@ struct CpuImage {
   uint8_t u8(uint32_t x, uint32_t y, uint32_t c) const { return uint8_t(pixel(x, y)[c]); }
 };
 
-// File errors name the file and what was wrong with it.
-class ImageFileError : public std::runtime_error {
+// File errors name the file and what was wrong with it: bad data is input, a failed write is I/O.
+class ImageFileError : public Error {
  public:
-  ImageFileError(const std::filesystem::path& path, const std::string& problem)
-      : std::runtime_error(path.string() + ": " + problem) {}
+  ImageFileError(const std::filesystem::path& path, const std::string& problem, ErrorKind kind = ErrorKind::input)
+      : Error(kind, path.string() + ": " + problem) {}
 };
 
 // Writes PNG (8 or 16 bit) or EXR (float) chosen by the extension, through a temporary file and a
 // rename, so a failure never leaves a half-written image behind.
 void write_image_file(const std::filesystem::path& path, const CpuImage& image);
 
+// Every image Relume writes says so in its "Software" text chunk (no version: output stays identical
+// across releases), which is how an --out file is known to be Relume's to overwrite.
+inline constexpr const char* kWriterTag = "Relume";
+
+// True when `path` is a PNG whose "Software" chunk is kWriterTag; false for anything else, unreadable
+// files included (never throws).
+bool is_png_written_by_relume(const std::filesystem::path& path);
+
 // Reads a PNG after checking its signature and size, with OpenImageIO's PNG reader only (no fallback
-// to other readers, see NOTES.md).
+// to other readers, see docs/MEASURED.md).
 struct ReadLimits {
   uint32_t max_dimension = 16384;
 };

@@ -60,20 +60,34 @@ void write_image_file(const std::filesystem::path& path, const CpuImage& image) 
   spec.attribute("oiio:ColorSpace", "");
   // Our alpha is straight (unassociated): without this the PNG writer divides colour by alpha.
   spec.attribute("oiio:UnassociatedAlpha", 1);
-  if (!out->open(temp_name, spec)) throw ImageFileError(path, "cannot open for writing: " + out->geterror());
+  spec.attribute("Software", kWriterTag);
+  if (!out->open(temp_name, spec)) throw ImageFileError(path, "cannot open for writing: " + out->geterror(), ErrorKind::io);
   bool ok = out->write_image(oiio_type(image.type), image.pixels.data());
   ok = out->close() && ok;
   if (!ok) {
     std::error_code ignored;
     std::filesystem::remove(temp, ignored);
-    throw ImageFileError(path, "writing failed: " + out->geterror());
+    throw ImageFileError(path, "writing failed: " + out->geterror(), ErrorKind::io);
   }
   std::error_code ec;
   std::filesystem::rename(temp, path, ec);
   if (ec) {
     std::filesystem::remove(temp, ec);
-    throw ImageFileError(path, "cannot move the finished file into place: " + ec.message());
+    throw ImageFileError(path, "cannot move the finished file into place: " + ec.message(), ErrorKind::io);
   }
+}
+
+bool is_png_written_by_relume(const std::filesystem::path& path) {
+  std::ifstream file(path, std::ios::binary);
+  std::array<unsigned char, 8> signature{};
+  file.read(reinterpret_cast<char*>(signature.data()), signature.size());
+  static constexpr std::array<unsigned char, 8> kPng = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+  if (!file || signature != kPng) return false;
+  file.close();
+  std::unique_ptr<OIIO::ImageInput> in = OIIO::ImageInput::create("png");
+  OIIO::ImageSpec spec;
+  if (!in || !in->open(path.string(), spec)) return false;  // the header alone: no pixels are decoded
+  return spec.get_string_attribute("Software") == kWriterTag;
 }
 
 CpuImage read_png_file(const std::filesystem::path& path, const ReadLimits& limits) {
@@ -106,7 +120,7 @@ CpuImage read_png_file(const std::filesystem::path& path, const ReadLimits& limi
 
 CpuImage decode_image_memory(std::span<const std::byte> bytes, const std::string& label, const ReadLimits& limits) {
   // Readers are picked by us from the magic bytes, never by OpenImageIO's sniffing; no fallback to the
-  // other readers (several have open CVEs in 2.4, see NOTES.md).
+  // other readers (several have open CVEs in 2.4, see docs/MEASURED.md).
   static const bool no_fallback = OIIO::attribute("try_all_readers", 0);
   (void)no_fallback;
   static constexpr std::array<unsigned char, 8> kPng = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};

@@ -1,6 +1,6 @@
 // The lights a scene holds, as plain data. The model they feed is docs/LIGHTING.md; the CPU reference
 // (reference.h) and the tile binning (light_binning.h) read them, the GPU path will upload them.
-// World space as in DESIGN.md: X, Y on the ground, Z up, one unit = one screen pixel at zoom 1.
+// World space (docs/CONVENTIONS.md): X, Y on the ground, Z up, one unit = one screen pixel at zoom 1.
 // Positions are double so scenes far from the origin can be made camera-relative without losing
 // precision; colours are per-channel floats in linear units (what the GPU receives).
 #pragma once
@@ -67,7 +67,8 @@ double attenuation(const PointLight& light, double distance);
 // for the windowed inverse square the analytic unwindowed root bounds it and bisection finds the root.
 double influence_radius(const PointLight& light, double threshold);
 
-// Half of one 8-bit step: a contribution below it never changes a rounded 8-bit output (NOTES.md).
+// Half of one 8-bit step: a contribution below it cannot change a rounded 8-bit output on its own
+// (docs/MEASURED.md).
 inline constexpr double kDefaultThreshold = 1.0 / 510.0;
 
 }  // namespace relume::lighting

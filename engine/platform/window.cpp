@@ -24,7 +24,7 @@ int g_windows = 0;
 
 void acquire_glfw() {
   if (g_windows == 0 && !glfwInit())
-    throw std::runtime_error("initialising GLFW failed (is a display available? set DISPLAY or run under Xvfb): " +
+    throw Error(ErrorKind::gpu, "initialising GLFW failed (is a display available? set DISPLAY or run under Xvfb): " +
                              glfw_error());
   ++g_windows;
 }
@@ -43,7 +43,7 @@ std::vector<const char*> Window::required_instance_extensions() {
   bool supported = glfwVulkanSupported();
   std::string error = glfw_error();
   release_glfw();
-  if (!supported || !names) throw std::runtime_error("GLFW finds no Vulkan window-system support: " + error);
+  if (!supported || !names) throw Error(ErrorKind::gpu, "GLFW finds no Vulkan window-system support: " + error);
   return extensions;  // GLFW's strings are static, valid after terminate
 }
 
@@ -55,7 +55,7 @@ Window::Window(const WindowDesc& desc) {
   if (!window_) {
     std::string error = glfw_error();
     release_glfw();
-    throw std::runtime_error("creating a " + std::to_string(desc.width) + "x" + std::to_string(desc.height) +
+    throw Error(ErrorKind::gpu, "creating a " + std::to_string(desc.width) + "x" + std::to_string(desc.height) +
                              " window failed: " + error);
   }
   glfwSetWindowUserPointer(window_, this);

@@ -16,6 +16,7 @@
 #include <glm/vec3.hpp>
 #include <vulkan/vulkan_core.h>
 
+#include "engine/core/error.h"
 #include "engine/gpu/handle.h"
 #include "engine/gpu/pipeline.h"
 #include "engine/gpu/resources.h"
@@ -27,9 +28,9 @@
 
 namespace relume::runtime {
 
-// How per-object data reaches the sprite shaders. The design's path is push constants; NOTES.md found
-// them slow on lavapipe 22.3, so an instance-buffer path (objects[gl_InstanceIndex]) sits beside it and
-// bench/ measures both.
+// How per-object data reaches the sprite shaders: push constants (the default) or a storage buffer read
+// as objects[gl_InstanceIndex]. Both stay: with the object read in the vertex stage only, the two are
+// within 7% on lavapipe as the CLI runs it, and the buffer suits GPU culling later (docs/PERFORMANCE.md).
 enum class ObjectPath { push_constants, instance_buffer };
 
 struct RendererDesc {
@@ -81,8 +82,8 @@ struct FrameStats {
 };
 
 // A sprite drawn at another view angle than the frame's: an error, never a wrong image.
-struct ViewAngleMismatch : std::runtime_error {
-  using std::runtime_error::runtime_error;
+struct ViewAngleMismatch : Error {
+  explicit ViewAngleMismatch(const std::string& message) : Error(ErrorKind::input, message) {}
 };
 
 class Renderer {

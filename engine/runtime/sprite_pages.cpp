@@ -125,9 +125,9 @@ SpriteId SpritePages::add(const std::string& name, const SpriteTexels& texels) {
       }
     atlas::BinaryTreePacker probe({size_, size_, padding_});
     if (!probe.fits_empty_page(f.width, f.height))
-      throw std::invalid_argument(texels.folder.string() + ": a facing of " + std::to_string(f.width) + "x" +
-                                  std::to_string(f.height) + " texels does not fit a " + std::to_string(size_) +
-                                  " px sprite page");
+      throw Error(ErrorKind::input, texels.folder.string() + ": a facing of " + std::to_string(f.width) + "x" +
+                                      std::to_string(f.height) + " texels does not fit a " + std::to_string(size_) +
+                                      " px sprite page (pre-render it smaller, or use fewer supersampled pixels)");
     std::optional<atlas::Rect> rect;
     uint32_t page = 0;
     for (; page < pages_.size() && !rect; ++page) rect = pages_[page]->packer.insert(f.width, f.height);

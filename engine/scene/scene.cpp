@@ -161,7 +161,7 @@ std::string to_json(const Scene& s) {
 void write_scene_json(const Scene& scene, const std::filesystem::path& file) {
   std::ofstream out(file, std::ios::binary | std::ios::trunc);
   out << to_json(scene);
-  if (!out) throw std::runtime_error(file.string() + ": cannot be written");
+  if (!out) throw Error(ErrorKind::io, file.string() + ": cannot be written");
 }
 
 // ---- reading -------------------------------------------------------------------------------------

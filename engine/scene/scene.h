@@ -1,5 +1,5 @@
 // The JSON scene format (docs/SCENE_FORMAT.md): what `relume render` / `relume view` draw. Sprites,
-// objects, lights, view and output size, all in world pixels (DESIGN.md conventions), positions in
+// objects, lights, view and output size, all in world pixels (docs/CONVENTIONS.md), positions in
 // double precision so scenes far from the origin (10^6 px) keep every bit.
 //
 // The light structs here are deliberately plain; engine/lighting/ owns the runtime's light types and
@@ -15,6 +15,7 @@
 
 #include <glm/vec3.hpp>
 
+#include "engine/core/error.h"
 #include "engine/lighting/lights.h"
 #include "engine/scene/seed_map.h"
 
@@ -24,9 +25,9 @@ inline constexpr int kSceneFormatVersion = 1;
 inline constexpr const char* kSceneFormatName = "relume-scene";
 
 // "<file>: <json path>: <problem>", e.g. `scene.json: objects[3].sprite: no sprite named "tree"`.
-struct SceneFormatError : std::runtime_error {
+struct SceneFormatError : Error {
   SceneFormatError(const std::filesystem::path& file, const std::string& path, const std::string& problem)
-      : std::runtime_error(file.string() + ": " + path + ": " + problem) {}
+      : Error(ErrorKind::input, file.string() + ": " + path + ": " + problem) {}
 };
 
 struct SceneView {

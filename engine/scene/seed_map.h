@@ -13,8 +13,8 @@
 
 namespace relume::scene {
 
-// World size of one map cell, derived from the paper's tile geometry at view angle 30 (DESIGN.md's
-// dimetric formulas). A flat tile's top face is a square of side s on the ground; projected,
+// World size of one map cell, derived from the paper's tile geometry at view angle 30 (dimetric
+// formulas: docs/CONVENTIONS.md). A flat tile's top face is a square of side s on the ground; projected,
 //   width  = (s/2 + s/2)/sqrt(2) * 2          = sqrt(2) s
 //   height = sqrt(2) s * sin(30 deg)           = s/sqrt(2)
 // and the paper's top face is 128 x 64 px, so s = 128/sqrt(2) = 64 sqrt(2) = 90.51 world px (both

@@ -74,7 +74,7 @@ sprite::SpriteMeta parse_seed_sprite_yaml(const std::string& text, const std::fi
       throw SpriteFormatError(file, "sprite.size[" + std::to_string(i) + "]", "expected a whole number of pixels >= 1");
     (i == 0 ? meta.width : meta.height) = uint32_t(v);
   }
-  // The paper's sprites put the object origin at the image centre (DESIGN.md, "Conventions").
+  // The paper's sprites put the object origin at the image centre (docs/CONVENTIONS.md, "Pixels").
   meta.origin = {meta.width / 2.0, meta.height / 2.0};
 
   meta.pixels_per_unit = r.number(r.at(spr, "offsetScale", "sprite"), "sprite.offsetScale");

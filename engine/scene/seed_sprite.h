@@ -1,5 +1,5 @@
 // The paper's own sprite format (`sprite.yaml`, written by the original pre-renderer, see
-// ../shared/seed-assets/README.md), loaded unchanged into the runtime's sprite description
+// docs/SCENE_FORMAT.md), loaded unchanged into the runtime's sprite description
 // (sprite::SpriteMeta, the same struct our sprite.json fills), so the rest of the runtime never
 // needs to know which format a sprite came from.
 #pragma once

@@ -11,14 +11,16 @@
 #include <string>
 #include <vector>
 
+#include "engine/core/error.h"
+
 namespace relume::sprite {
 
 inline constexpr int kFormatVersion = 1;
 inline constexpr const char* kFormatName = "relume-sprite";
 
-struct SpriteFormatError : std::runtime_error {
+struct SpriteFormatError : Error {
   SpriteFormatError(const std::filesystem::path& file, const std::string& field, const std::string& problem)
-      : std::runtime_error(file.string() + ": " + field + ": " + problem) {}
+      : Error(ErrorKind::input, file.string() + ": " + field + ": " + problem) {}
 };
 
 struct PixelRect {

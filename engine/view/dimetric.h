@@ -1,5 +1,5 @@
-// The dimetric view of DESIGN.md, the one transform the pre-renderer's camera and the runtime's
-// projection share so that sprites line up pixel for pixel with the 3D positions they store.
+// The dimetric view of docs/CONVENTIONS.md, the one transform the pre-renderer's camera and the
+// runtime's projection share so that sprites line up pixel for pixel with the 3D positions they store.
 // World: X, Y on the ground, Z up, one unit = one screen pixel at zoom 1. Angle a: 0 = side view,
 // 30 = classic RTS, 90 = top-down.
 #pragma once

@@ -36,7 +36,7 @@ enum class NormalEncoding {
   octahedral16,  // octahedral (u, v) as 16-bit snorm in R, G; B = 0; RGB16
 };
 inline constexpr NormalEncoding kDefaultNormalEncoding = NormalEncoding::octahedral16;
-inline constexpr NormalEncoding kCompatNormalEncoding = NormalEncoding::rgb8;  // --compat seed
+inline constexpr NormalEncoding kCompatNormalEncoding = NormalEncoding::rgb8;  // --compat paper
 
 // Uncovered texels (normal.w == 0) are all-zero bytes; coverage comes from the diffuse alpha.
 CpuImage encode_normals(const FloatImage& normal, NormalEncoding encoding);
@@ -76,7 +76,7 @@ enum class OffsetEncoding {
   depth16,    // one channel: t (toward the camera) in the box's t-range, codes 1..65535; 0 = background
 };
 inline constexpr OffsetEncoding kDefaultOffsetEncoding = OffsetEncoding::rgb16_box;
-inline constexpr OffsetEncoding kCompatOffsetEncoding = OffsetEncoding::rgb8_box;  // --compat seed
+inline constexpr OffsetEncoding kCompatOffsetEncoding = OffsetEncoding::rgb8_box;  // --compat paper
 
 // World pixels relative to the sprite origin.
 struct Box {

@@ -1,5 +1,5 @@
 // load_gltf(): file access confined to the model's folder, the GLB container, a pre-pass over the
-// JSON for what tinygltf 2.7 would trip over before we can validate (NOTES.md), the tinygltf parse,
+// JSON for what tinygltf 2.7 would trip over before we can validate (docs/MEASURED.md), the tinygltf parse,
 // validation, decoding, and the images (decoded by engine/image, never by tinygltf).
 #include <algorithm>
 #include <cstring>
@@ -224,9 +224,9 @@ const Json& json_array(const Json& root, const char* key) {
 // file URIs (tinygltf would follow "../", absolute paths and the working directory), and image
 // bufferView ranges (tinygltf forms a pointer into the buffer without checking them).
 void pre_pass(const Json& root, const ModelFiles& files, const Container& container, Context& ctx) {
-  if (!root.is_object()) ctx.fail("", "the JSON root is not an object");
+  if (!root.is_object()) ctx.fail("", "not a glTF file: the JSON root is not an object");
   auto asset = root.find("asset");
-  if (asset == root.end() || !asset->is_object()) ctx.fail("asset", "missing");
+  if (asset == root.end() || !asset->is_object()) ctx.fail("asset", "missing: not a glTF file");
   auto version = asset->find("version");
   if (version == asset->end() || !version->is_string() || version->get<std::string>().rfind("2.", 0) != 0)
     ctx.fail("asset.version", (version != asset->end() ? version->dump() : "missing") + ": only glTF 2.x is supported");
@@ -329,8 +329,12 @@ Json parse_json(std::string_view text, const Context& ctx) {
   };
   try {
     return Json::parse(text.begin(), text.end(), limit_depth);
+  } catch (const Json::parse_error& e) {
+    // The library's own text names its internals; the user needs to know what the file is not.
+    ctx.fail("", "not a glTF file: neither a GLB container nor valid JSON (syntax error at byte " +
+                     std::to_string(e.byte) + ")");
   } catch (const Json::exception& e) {
-    ctx.fail("", std::string("invalid JSON: ") + e.what());
+    ctx.fail("", std::string("not a glTF file: invalid JSON (") + e.what() + ")");
   }
 }
 

@@ -15,16 +15,17 @@
 #include <glm/vec3.hpp>
 #include <glm/vec4.hpp>
 
+#include "engine/core/error.h"
 #include "engine/image/cpu_image.h"
 
 namespace relume::prerender {
 
 // A bad model: names the file and the glTF path of what is wrong, e.g.
 // "Duck.glb: meshes[2].primitives[0].attributes.NORMAL: accessor 7 reads past the end of bufferView 3".
-class ModelError : public std::runtime_error {
+class ModelError : public Error {
  public:
   ModelError(const std::filesystem::path& file, const std::string& gltf_path, const std::string& problem)
-      : std::runtime_error(file.filename().string() + ": " + (gltf_path.empty() ? "" : gltf_path + ": ") + problem) {}
+      : Error(ErrorKind::input, file.filename().string() + ": " + (gltf_path.empty() ? "" : gltf_path + ": ") + problem) {}
 };
 
 enum class UpAxis : uint8_t { y, z };  // glTF's +Y up (the standard), or +Z up (the seed's tile models)

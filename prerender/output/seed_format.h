@@ -1,10 +1,10 @@
-// The paper's own sprite format (kiith-sa/awesome2D, see shared/seed-assets/README.md): a folder with
+// The paper's own sprite format (kiith-sa/awesome2D, see docs/SCENE_FORMAT.md): a folder with
 // sprite.yaml and per-facing PNG layers <model>_<layer>_<zRotation>.png. Written so that sprites we
 // pre-render load in the original demo and in tools built for the seed assets.
 //
 // Output is byte-for-byte what the original pre-renderer wrote (checked against the seed files):
-// UTF-8 byte-order mark, `%YAML 1.1`, `---`, block sequences (not the flow `[128, 96]` that the
-// README's summary shows), layers in the order diffuse, normal, offset, and every real number
+// UTF-8 byte-order mark, `%YAML 1.1`, `---`, block sequences (not the flow `[128, 96]` of the
+// summary in docs/SCENE_FORMAT.md), layers in the order diffuse, normal, offset, and every real number
 // rounded to float (the original's type) and printed with printf's %f (six decimals), so 45.44
 // reads back as 45.439999.
 #pragma once

@@ -407,7 +407,7 @@ std::vector<std::filesystem::path> write_demo_models(const std::filesystem::path
     std::string text = demo_model_gltf(model);
     std::ofstream file(path, std::ios::binary | std::ios::trunc);
     file.write(text.data(), std::streamsize(text.size()));
-    if (!file.flush()) throw std::runtime_error(path.string() + ": cannot write");
+    if (!file.flush()) throw Error(ErrorKind::io, path.string() + ": cannot write");
     written.push_back(path);
   }
   return written;

@@ -372,7 +372,7 @@ TEST(Normals, MeasuredErrorIsWithinTheDocumentedBound) {
     EXPECT_GT(stats.max_deg, 0.9 * bound) << to_string(e);
   }
   // The precise octahedral rounding is what makes the bounds above smaller than the plain rounding's
-  // (which reproduces NOTES.md: 0.952 and 0.0037 deg).
+  // (which reproduces docs/MEASURED.md: 0.952 and 0.0037 deg).
   AngleErrorStats nearest8 = measure_angle_error(
       [](const glm::dvec3& n) { return octahedral_decode(octahedral_encode(n, 8, false), 8); }, 200000);
   EXPECT_GT(nearest8.max_deg, normal_max_angle_error_deg(NormalEncoding::octahedral8));

@@ -174,7 +174,7 @@ TEST(Extended, ViewDirectionIsTheDimetricCameraAxis) {
     EXPECT_NEAR(p.y, 0.0, 1e-15);
     EXPECT_NEAR(relume::view::toward_camera(a, v), 1.0, 1e-15);
   }
-  // 30 degrees: looking from +X/-Y down at 30 degrees (DESIGN.md).
+  // 30 degrees: looking from +X/-Y down at 30 degrees (docs/CONVENTIONS.md).
   double c = std::cos(M_PI / 6.0) / std::sqrt(2.0);
   expect_near3(view_direction(30.0), {c, -c, 0.5}, 1e-15);
 }
@@ -316,7 +316,7 @@ TEST(InfluenceRadius, RoundTripsToTheThreshold) {
       EXPECT_LT(double(p.intensity) * attenuation(p, r * (1.0 + 1e-6)), threshold);
     }
   }
-  // NOTES.md: paper linear, k = 0.01, I = 1: 50,900 px; unwindowed inverse square: ~226 px.
+  // docs/MEASURED.md: paper linear, k = 0.01, I = 1: 50,900 px; unwindowed inverse square: ~226 px.
   EXPECT_NEAR(influence_radius(point({}, Falloff::paper_linear, 0.01f), kDefaultThreshold),
               509.0 / double(0.01f), 1e-6);
   EXPECT_NEAR(influence_radius(point({}, Falloff::inverse_square, 0.01f), kDefaultThreshold), 225.6, 0.1);

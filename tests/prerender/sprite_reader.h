@@ -38,7 +38,7 @@ struct DecodedSprite {
 
 // Reads sprite.json and every view's diffuse, normal and offset layers (atlas rects cropped).
 DecodedSprite read_relume_sprite(const std::filesystem::path& folder, sprite::SpriteMeta* meta_out = nullptr);
-// Reads the paper's sprite.yaml the way its runtime decoded it (seed-assets/README.md).
+// Reads the paper's sprite.yaml the way its runtime decoded it (docs/SCENE_FORMAT.md).
 DecodedSprite read_seed_sprite(const std::filesystem::path& folder);
 
 }  // namespace relume::test

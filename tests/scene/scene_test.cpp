@@ -147,7 +147,8 @@ TEST(SeedSprite, FlatTilePixelDecodesToItsTopFace) {
     std::optional<glm::dvec3> p = decode_offset(meta, offset, x, y);
     ASSERT_TRUE(p);
     EXPECT_NEAR(p->z, top, code);
-    // DESIGN.md: the pixel (c, r) holds the point whose projection is (c + 0.5 - w/2, h/2 - r - 0.5).
+    // docs/CONVENTIONS.md: the pixel (c, r) holds the point whose projection is
+    // (c + 0.5 - w/2, h/2 - r - 0.5).
     glm::dvec2 s = view::project(meta.view_angle_deg, *p);
     EXPECT_NEAR(meta.origin[0] + s.x, x + 0.5, 1.0);
     EXPECT_NEAR(meta.origin[1] - s.y, y + 0.5, 1.0);

@@ -93,7 +93,7 @@ RELUME_STRUCT(GpuSpotLight) {
   vec4 cone;       // x: cos(inner); y: 1 if inner <= outer (hard edge), zw: 0
 };
 
-// Per-object data: a push-constant block (the design's path) or one element of the object buffer.
+// Per-object data: a push-constant block (the default) or one element of the object buffer.
 #define RELUME_SPRITE_OBJECT_FIELDS                                                                     \
   vec4 screen_rect; /* x0, y0, x1, y1: the quad in screen px (clipped to the clip box's projection) */  \
   vec4 texel_rect;  /* u0, v0, u1, v1: page texel coordinates at the quad's corners */                  \

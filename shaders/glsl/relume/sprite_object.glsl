@@ -1,4 +1,4 @@
-// One object's data in the sprite vertex shader: push constants (the design's path) or the object
+// One object's data in the sprite vertex shader: push constants (the default) or the object
 // buffer, chosen by a specialization constant. Only the vertex stage reads it; the fragment stage gets
 // what it needs as flat varyings, so the push range is vertex-only: on lavapipe a push that includes the
 // fragment stage re-uploads llvmpipe's whole fragment state per draw (docs/PERFORMANCE.md).
