@@ -73,8 +73,8 @@ int run_prerender(const GlobalOptions& global, PrerenderCommand& command) {
   o.fit = !o.pixels_per_unit;
   if (!command.animation.empty()) o.animation = command.animation;
   if (!command.texture.empty()) o.texture_override = command.texture;
-  o.normal_encoding = *prerender::parse_normal_encoding(command.normal_encoding);
-  std::optional<prerender::OffsetEncoding> offset = prerender::parse_offset_encoding(command.offset_encoding);
+  o.normal_encoding = *sprite::parse_normal_encoding(command.normal_encoding);
+  std::optional<sprite::OffsetEncoding> offset = sprite::parse_offset_encoding(command.offset_encoding);
   if (!offset) throw Error(ErrorKind::usage, "--offset-encoding: unknown '" + command.offset_encoding + "'");
   o.offset_encoding = *offset;
   if (command.compat == "paper" || command.compat == "seed") o.compat = prerender::Compat::seed;

@@ -1,4 +1,14 @@
-# The one Vulkan backend: offline layer rendering (prerender/) and runtime lighting both use it.
+# Libraries, lowest first; each links only what is below it (tests/CMakeLists.txt checks the includes).
+#   relume_image     CPU images and PNG/EXR files (OpenImageIO), no Vulkan
+#   relume_lighting  lights, the double-precision reference, light binning (pure CPU)
+#   relume_sprite    the sprite format: sprite.json, the paper's sprite.yaml, every layer codec (pure CPU)
+#   relume_scene     scene input: the JSON scene format, the paper's map (pure CPU)
+#   relume_engine    the one Vulkan backend: offline layer rendering (prerender/) and the runtime use it
+#   relume_runtime   sprite pages on the GPU and the lit frame
+add_library(relume_image image/image_io.cpp)
+target_include_directories(relume_image PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(relume_image PUBLIC glm::glm PRIVATE PkgConfig::OpenImageIO relume_warnings)
+
 add_library(relume_engine
   atlas/binary_tree_packer.cpp
   gpu/error.cpp
@@ -7,17 +17,16 @@ add_library(relume_engine
   gpu/resources.cpp
   gpu/pipeline.cpp
   gpu/target.cpp
-  image/image_io.cpp
   platform/window.cpp
   platform/swapchain.cpp
   demo/test_pattern.cpp
-  overlay/text_overlay.cpp
-  sprite/sprite_meta.cpp)
+  overlay/text_overlay.cpp)
 # view/dimetric.h is header-only: the projection shared by prerender/ and the runtime.
 target_include_directories(relume_engine PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(relume_engine
-  PUBLIC Vulkan::Vulkan relume_shaders relume_gpu_interface glm::glm
-  PRIVATE glfw PkgConfig::OpenImageIO nlohmann_json::nlohmann_json relume_warnings)
+  PUBLIC Vulkan::Vulkan relume_shaders relume_gpu_interface relume_image glm::glm
+  PRIVATE glfw relume_warnings)
 add_subdirectory(lighting)
+add_subdirectory(sprite)
 add_subdirectory(scene)
 add_subdirectory(runtime)

@@ -3,14 +3,13 @@ add_library(relume_prerender
   camera.cpp
   layers/layer_renderer.cpp
   layers/resolve.cpp
-  layers/encoding.cpp
+  layers/tight_box.cpp
   output/texturepacker_json.cpp
-  output/seed_format.cpp
   procedural/demo_models.cpp
   prerender.cpp)
 target_include_directories(relume_prerender PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(relume_prerender PRIVATE RELUME_VERSION="${PROJECT_VERSION}")
-target_link_libraries(relume_prerender PUBLIC relume_engine relume_shaders glm::glm PRIVATE nlohmann_json::nlohmann_json relume_warnings)
+target_link_libraries(relume_prerender PUBLIC relume_engine relume_sprite relume_shaders glm::glm PRIVATE nlohmann_json::nlohmann_json relume_warnings)
 
 # glTF loading (model/, interface in model/model.h): a library of its own so tools and tests can load
 # models without the layer renderer. tinygltf's implementation is compiled here (tinygltf_impl.cpp)
@@ -25,5 +24,5 @@ add_library(relume_model
 target_include_directories(relume_model PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(relume_model PRIVATE TINYGLTF_NO_STB_IMAGE TINYGLTF_NO_STB_IMAGE_WRITE
                            TINYGLTF_NO_EXTERNAL_IMAGE TINYGLTF_USE_CPP14)
-target_link_libraries(relume_model PUBLIC relume_engine glm::glm PRIVATE nlohmann_json::nlohmann_json relume_warnings)
+target_link_libraries(relume_model PUBLIC relume_image glm::glm PRIVATE nlohmann_json::nlohmann_json relume_warnings)
 target_link_libraries(relume_prerender PUBLIC relume_model)

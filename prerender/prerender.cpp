@@ -18,10 +18,13 @@
 #include "prerender/camera.h"
 #include "prerender/layers/layer_renderer.h"
 #include "prerender/layers/resolve.h"
-#include "prerender/output/seed_format.h"
+#include "engine/sprite/paper_sprite.h"
 #include "prerender/output/texturepacker_json.h"
 
 namespace relume::prerender {
+
+// The sprite format's codecs and writers (engine/sprite) are what this file drives.
+using namespace relume::sprite;
 
 std::vector<double> evenly_spaced_facings(uint32_t count) {
   std::vector<double> facings;
@@ -408,9 +411,9 @@ PrerenderReport prerender_sprite(const gpu::Device& device, const PrerenderOptio
         continue;
       }
       std::string file = options.compat == Compat::seed
-                             ? seed_layer_file_name(seed_name, layer == "diffuse" ? SeedLayer::diffuse
-                                                               : layer == "normal" ? SeedLayer::normal
-                                                                                   : SeedLayer::offset,
+                             ? paper_layer_file_name(seed_name, layer == "diffuse" ? PaperLayer::diffuse
+                                                               : layer == "normal" ? PaperLayer::normal
+                                                                                   : PaperLayer::offset,
                                                     plan_view.facing_deg)
                              : layer + "_" + view_name(plan_view, *model) + ".png";
       write_image_file(staging.path() / file, image);
@@ -449,9 +452,9 @@ PrerenderReport prerender_sprite(const gpu::Device& device, const PrerenderOptio
   }
 
   if (options.compat == Compat::seed) {
-    SeedSprite seed{seed_name, options.angle_deg, options.width, options.height, framing.pixels_per_unit,
+    PaperSprite seed{seed_name, options.angle_deg, options.width, options.height, framing.pixels_per_unit,
                     space.box.min / framing.pixels_per_unit, space.box.max / framing.pixels_per_unit, options.rotations};
-    staging.write_text("sprite.yaml", seed_sprite_yaml(seed));
+    staging.write_text("sprite.yaml", paper_sprite_yaml(seed));
   }
   staging.write_text("sprite.json", sprite::to_json(meta));
   staging.commit();

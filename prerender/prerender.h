@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "engine/core/error.h"
-#include "prerender/layers/encoding.h"
+#include "engine/sprite/encoding.h"
 #include "prerender/model/model.h"
 
 namespace relume::gpu {
@@ -45,8 +45,8 @@ struct PrerenderOptions {
   uint32_t supersample = 1;
   std::optional<std::filesystem::path> texture_override;  // replaces every base-colour texture
   std::vector<std::string> layers = {"diffuse", "normal", "offset", "gloss"};  // and "depth"
-  NormalEncoding normal_encoding = NormalEncoding::octahedral16;
-  OffsetEncoding offset_encoding = OffsetEncoding::rgb16_box;
+  sprite::NormalEncoding normal_encoding = sprite::NormalEncoding::octahedral16;
+  sprite::OffsetEncoding offset_encoding = sprite::OffsetEncoding::rgb16_box;
   bool atlas = false;
   uint32_t atlas_max_size = 4096;  // sheets are the smallest power of two up to this
   Compat compat = Compat::none;

@@ -50,6 +50,16 @@ add_test(NAME Cli.MissingValidationLayerExitsWithGpuCode
                  "-DCOMMAND=${CMAKE_COMMAND}|-E|env|VK_LAYER_PATH=${CMAKE_CURRENT_BINARY_DIR}/no-layers|VK_ICD_FILENAMES=${LAVAPIPE_ICD}|$<TARGET_FILE:relume>|--validation|info"
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_expect.cmake)
 
+# Lower layers never include higher ones (engine/ never includes prerender/ or cli/; the pure-CPU
+# libraries include no Vulkan, window or glTF code); the bad tree shows the check can fail.
+add_test(NAME Layering.LowerLayersNeverIncludeHigherOnes
+         COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/layering/layering_test.cmake)
+add_test(NAME Layering.ABrokenRuleIsReported
+         COMMAND ${CMAKE_COMMAND} -DROOT=${CMAKE_CURRENT_SOURCE_DIR}/layering/bad
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/layering/layering_test.cmake)
+set_tests_properties(Layering.ABrokenRuleIsReported PROPERTIES
+                     PASS_REGULAR_EXPRESSION "engine/sprite/bad.h includes prerender/prerender.h.*engine/sprite/bad.h includes engine/gpu/context.h")
+
 # What a user meets: data safety (nothing of theirs is replaced without --force), one exit code per class,
 # messages that start "relume <command>:", --quiet against warnings (tests/cli_cases_test.cmake).
 foreach(case prerender_keeps_user_folder prerender_force_replaces prerender_replaces_its_own_sprite

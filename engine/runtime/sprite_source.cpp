@@ -7,9 +7,9 @@
 
 #include <glm/geometric.hpp>
 
-#include "engine/scene/seed_sprite.h"
+#include "engine/sprite/paper_sprite.h"
 #include "engine/sprite/sprite_meta.h"
-#include "prerender/layers/encoding.h"
+#include "engine/sprite/encoding.h"
 
 namespace relume::runtime {
 
@@ -82,7 +82,7 @@ Layer find_layer(const sprite::SpriteMeta& meta, const sprite::View& view, const
 }  // namespace
 
 SpriteTexels load_sprite_texels(const std::filesystem::path& folder) {
-  const sprite::SpriteMeta meta = scene::read_sprite_folder(folder);
+  const sprite::SpriteMeta meta = sprite::read_sprite_folder(folder);
   const std::filesystem::path meta_file =
       std::filesystem::exists(folder / "sprite.json") ? folder / "sprite.json" : folder / "sprite.yaml";
 
@@ -99,10 +99,10 @@ SpriteTexels load_sprite_texels(const std::filesystem::path& folder) {
     throw SpriteFormatError(meta_file, "layers.diffuse.encoding", "unknown encoding '" + diffuse_info->encoding + "'");
   const std::string normal_name = layer_info("normal", true)->encoding;
   const std::string offset_name = layer_info("offset", true)->encoding;
-  const auto normal_encoding = prerender::parse_normal_encoding(normal_name);
+  const auto normal_encoding = sprite::parse_normal_encoding(normal_name);
   if (!normal_encoding)
     throw SpriteFormatError(meta_file, "layers.normal.encoding", "unknown encoding '" + normal_name + "'");
-  const auto offset_encoding = prerender::parse_offset_encoding(offset_name);
+  const auto offset_encoding = sprite::parse_offset_encoding(offset_name);
   if (!offset_encoding)
     throw SpriteFormatError(meta_file, "layers.offset.encoding", "unknown encoding '" + offset_name + "'");
   const bool has_gloss = layer_info("gloss", false) != nullptr;
@@ -121,7 +121,7 @@ SpriteTexels load_sprite_texels(const std::filesystem::path& folder) {
       throw SpriteFormatError(meta_file, "box", "is empty on axis " + std::to_string(a));
   const glm::dvec3 box_size = out.box_max - out.box_min;
 
-  prerender::OffsetSpace space;
+  sprite::OffsetSpace space;
   space.box = {out.box_min, out.box_max};
   space.view_angle_deg = meta.view_angle_deg;
   space.origin_x = meta.origin[0];
@@ -133,7 +133,7 @@ SpriteTexels load_sprite_texels(const std::filesystem::path& folder) {
   for (size_t vi = 0; vi < meta.views.size(); ++vi) {
     const sprite::View& view = meta.views[vi];
     if (any_rest ? view.animation.has_value() : view.frame != 0) continue;
-    const uint32_t offset_channels = *offset_encoding == prerender::OffsetEncoding::depth16 ? 1 : 3;
+    const uint32_t offset_channels = *offset_encoding == sprite::OffsetEncoding::depth16 ? 1 : 3;
     Layer diffuse = find_layer(meta, view, "diffuse", vi, files, meta_file, 4, true);
     Layer normal = find_layer(meta, view, "normal", vi, files, meta_file, 3, true);
     Layer offset = find_layer(meta, view, "offset", vi, files, meta_file, offset_channels, true);
@@ -158,7 +158,7 @@ SpriteTexels load_sprite_texels(const std::filesystem::path& folder) {
     for (uint32_t y = 0; y < meta.height; ++y)
       for (uint32_t x = 0; x < meta.width; ++x) {
         if (d.u8(x, y, 3) == 0) continue;
-        auto p = prerender::decode_offset(*offset_encoding, o, space, x, y);
+        auto p = sprite::decode_offset(*offset_encoding, o, space, x, y);
         if (!p) continue;
         positions[size_t(y) * meta.width + x] = p;
         x0 = std::min(x0, x), y0 = std::min(y0, y), x1 = std::max(x1, x + 1), y1 = std::max(y1, y + 1);
@@ -176,16 +176,16 @@ SpriteTexels load_sprite_texels(const std::filesystem::path& folder) {
         const auto& p = positions[size_t(sy) * meta.width + sx];
         if (!p) continue;
         std::copy_n(d.pixel(sx, sy), 4, f.color.pixel(x, y));
-        glm::dvec3 nn = glm::dvec3(prerender::decode_normal(*normal_encoding, n, sx, sy));
+        glm::dvec3 nn = glm::dvec3(sprite::decode_normal(*normal_encoding, n, sx, sy));
         // The paper's rgb8 codes map to 16 bits exactly (code * 257); other encodings decode first.
-        if (*normal_encoding == prerender::NormalEncoding::rgb8)
+        if (*normal_encoding == sprite::NormalEncoding::rgb8)
           nn = {channel(n, sx, sy, 0) * 2.0 - 1.0, channel(n, sx, sy, 1) * 2.0 - 1.0, channel(n, sx, sy, 2) * 2.0 - 1.0};
         double gl = 0.0, metal = 0.0;
         if (g) gl = channel(*g, sx, sy, 0), metal = channel(*g, sx, sy, 1);
         if (gl > 0.0) out.glossy = true;
         put_u16(f.normal, x, y, nn.x * 0.5 + 0.5, nn.y * 0.5 + 0.5, nn.z * 0.5 + 0.5, gl);
         glm::dvec3 t = (*p - out.box_min) / box_size;
-        if (*offset_encoding != prerender::OffsetEncoding::depth16)
+        if (*offset_encoding != sprite::OffsetEncoding::depth16)
           t = {channel(o, sx, sy, 0), channel(o, sx, sy, 1), channel(o, sx, sy, 2)};  // exact, no round trip
         put_u16(f.offset, x, y, t.x, t.y, t.z, metal);
       }

@@ -1,23 +1,12 @@
 // What the GPU layer passes produce for one view (facing x animation frame), before encoding.
 #pragma once
 
-#include <cstdint>
-#include <vector>
+#include <span>
 
-#include <glm/vec4.hpp>
+#include "engine/image/float_image.h"
+#include "engine/sprite/encoding.h"
 
 namespace relume::prerender {
-
-// Float RGBA image, rows top to bottom.
-struct FloatImage {
-  uint32_t width = 0;
-  uint32_t height = 0;
-  std::vector<glm::vec4> texels;
-
-  static FloatImage make(uint32_t w, uint32_t h) { return {w, h, std::vector<glm::vec4>(size_t(w) * h, glm::vec4(0.0f))}; }
-  glm::vec4& at(uint32_t x, uint32_t y) { return texels[size_t(y) * width + x]; }
-  const glm::vec4& at(uint32_t x, uint32_t y) const { return texels[size_t(y) * width + x]; }
-};
 
 // One view's layers. A pixel (or sample) is covered when position.w > 0; uncovered texels are all 0.
 struct ViewLayers {
@@ -26,5 +15,10 @@ struct ViewLayers {
   FloatImage position;  // xyz world pixels relative to the sprite origin, w = 1 where covered
   FloatImage material;  // x = gloss (1 - roughness), y = metallic, z = 0, w = 1 where covered
 };
+
+// Tight axis-aligned box of every covered position (position.w > 0) of every view of one sprite,
+// grown by sprite::kBoxPadding on each side so that max > min on every axis (a flat model has zero
+// thickness) and covered points lie strictly inside. No covered position at all: [-0.5, 0.5]^3.
+sprite::Box compute_tight_box(std::span<const ViewLayers> views);
 
 }  // namespace relume::prerender

@@ -11,15 +11,15 @@
 #include <nlohmann/json.hpp>
 #include <yaml-cpp/yaml.h>
 
-#include "prerender/output/seed_format.h"
+#include "engine/sprite/paper_sprite.h"
 #include "prerender/output/texturepacker_json.h"
 
 namespace {
 
 namespace fs = std::filesystem;
 using relume::prerender::AtlasFrame;
-using relume::prerender::SeedLayer;
-using relume::prerender::SeedSprite;
+using relume::sprite::PaperLayer;
+using relume::sprite::PaperSprite;
 using relume::prerender::SheetMeta;
 
 const fs::path kSeed = RELUME_SEED_ASSETS;
@@ -118,9 +118,9 @@ YAML::Node parse_seed_yaml(const std::string& text) {
   return YAML::Load(text.substr(text.starts_with(kBom) ? 3 : 0));
 }
 
-// The SeedSprite a seed sprite.yaml describes; the model name is the prefix of its diffuse PNG.
-SeedSprite seed_sprite_from(const YAML::Node& y) {
-  SeedSprite s;
+// The PaperSprite a seed sprite.yaml describes; the model name is the prefix of its diffuse PNG.
+PaperSprite seed_sprite_from(const YAML::Node& y) {
+  PaperSprite s;
   const YAML::Node sp = y["sprite"];
   s.vertical_angle = sp["verticalAngle"].as<double>();
   s.width = sp["size"][0].as<uint32_t>();
@@ -162,7 +162,7 @@ TEST(SeedFormat, FlatTileIsByteIdenticalToTheSeed) {
   const std::string original = read_file(file);
   ASSERT_FALSE(original.empty()) << file;
   const YAML::Node parsed = parse_seed_yaml(original);
-  const SeedSprite s = seed_sprite_from(parsed);
+  const PaperSprite s = seed_sprite_from(parsed);
   // The values the file holds (README: view angle 30, 128x96, 45.44 px per unit, facing 0).
   EXPECT_EQ(s.model_name, "flat");
   EXPECT_EQ(s.vertical_angle, 30.0);
@@ -172,13 +172,13 @@ TEST(SeedFormat, FlatTileIsByteIdenticalToTheSeed) {
   EXPECT_NEAR(s.pos_max.x, 1.469694, 1e-9);
   EXPECT_EQ(s.z_rotations, std::vector<double>{0.0});
 
-  const std::string ours = relume::prerender::seed_sprite_yaml(s);
+  const std::string ours = relume::sprite::paper_sprite_yaml(s);
   EXPECT_EQ(ours, original);
   expect_same_yaml(parse_seed_yaml(ours), parsed, "");
 
   // Written from the design values rather than the file's rounded ones: the same text.
-  SeedSprite design{"flat", 30, 128, 96, 45.44, glm::dvec3(-1.469694), glm::dvec3(1.469694), {0}};
-  EXPECT_EQ(relume::prerender::seed_sprite_yaml(design), original);
+  PaperSprite design{"flat", 30, 128, 96, 45.44, glm::dvec3(-1.469694), glm::dvec3(1.469694), {0}};
+  EXPECT_EQ(relume::sprite::paper_sprite_yaml(design), original);
 }
 
 TEST(SeedFormat, EverySeedSpriteRoundTrips) {
@@ -190,8 +190,8 @@ TEST(SeedFormat, EverySeedSpriteRoundTrips) {
     ++files;
     const std::string original = read_file(entry.path());
     const YAML::Node parsed = parse_seed_yaml(original);
-    const SeedSprite s = seed_sprite_from(parsed);
-    const std::string ours = relume::prerender::seed_sprite_yaml(s);
+    const PaperSprite s = seed_sprite_from(parsed);
+    const std::string ours = relume::sprite::paper_sprite_yaml(s);
     expect_same_yaml(parse_seed_yaml(ours), parsed, entry.path().string());
     identical += ours == original;
     // The PNGs it names exist under exactly those names.
@@ -207,37 +207,37 @@ TEST(SeedFormat, EverySeedSpriteRoundTrips) {
 
 TEST(SeedFormat, PlayerHas36Facings) {
   const YAML::Node parsed = parse_seed_yaml(read_file(kSeed / "sprites/player/sprite.yaml"));
-  const SeedSprite s = seed_sprite_from(parsed);
+  const PaperSprite s = seed_sprite_from(parsed);
   EXPECT_EQ(s.model_name, "testModel");
   ASSERT_EQ(s.z_rotations.size(), 36u);
-  const YAML::Node ours = parse_seed_yaml(relume::prerender::seed_sprite_yaml(s));
+  const YAML::Node ours = parse_seed_yaml(relume::sprite::paper_sprite_yaml(s));
   EXPECT_EQ(ours["images"][1]["zRotation"].as<std::string>(), "10.000000");
   EXPECT_EQ(ours["images"][1]["layers"]["diffuse"].as<std::string>(), "testModel_diffuse_10.png");
   EXPECT_EQ(ours["images"][35]["layers"]["offset"].as<std::string>(), "testModel_offset_350.png");
 }
 
 TEST(SeedFormat, LayerFileNames) {
-  using relume::prerender::seed_layer_file_name;
-  EXPECT_EQ(seed_layer_file_name("flat", SeedLayer::diffuse, 0), "flat_diffuse_0.png");
-  EXPECT_EQ(seed_layer_file_name("testModel", SeedLayer::diffuse, 10), "testModel_diffuse_10.png");
-  EXPECT_EQ(seed_layer_file_name("testModel", SeedLayer::normal, 350), "testModel_normal_350.png");
-  EXPECT_EQ(seed_layer_file_name("spacestation-03-sw", SeedLayer::offset, 0), "spacestation-03-sw_offset_0.png");
+  using relume::sprite::paper_layer_file_name;
+  EXPECT_EQ(paper_layer_file_name("flat", PaperLayer::diffuse, 0), "flat_diffuse_0.png");
+  EXPECT_EQ(paper_layer_file_name("testModel", PaperLayer::diffuse, 10), "testModel_diffuse_10.png");
+  EXPECT_EQ(paper_layer_file_name("testModel", PaperLayer::normal, 350), "testModel_normal_350.png");
+  EXPECT_EQ(paper_layer_file_name("spacestation-03-sw", PaperLayer::offset, 0), "spacestation-03-sw_offset_0.png");
   // Non-integer rotations as the original's D "%s" of a float (= %g): shortest of 6 significant digits.
-  EXPECT_EQ(seed_layer_file_name("m", SeedLayer::diffuse, 22.5), "m_diffuse_22.5.png");
-  EXPECT_EQ(seed_layer_file_name("m", SeedLayer::diffuse, 360.0 / 7), "m_diffuse_51.4286.png");
-  EXPECT_EQ(seed_layer_file_name("m", SeedLayer::diffuse, -0.0), "m_diffuse_0.png");
-  EXPECT_EQ(seed_layer_file_name("m", SeedLayer::diffuse, -45), "m_diffuse_-45.png");
-  EXPECT_THROW(seed_layer_file_name("", SeedLayer::diffuse, 0), std::invalid_argument);
-  EXPECT_THROW(seed_layer_file_name("a/b", SeedLayer::diffuse, 0), std::invalid_argument);
-  EXPECT_THROW(seed_layer_file_name("-a", SeedLayer::diffuse, 0), std::invalid_argument);
-  EXPECT_THROW(seed_layer_file_name("a b", SeedLayer::diffuse, 0), std::invalid_argument);
-  EXPECT_THROW(seed_layer_file_name("m", SeedLayer::diffuse, INFINITY), std::invalid_argument);
-  EXPECT_THROW(seed_layer_file_name("m", SeedLayer::diffuse, 1e39), std::invalid_argument);  // beyond float
+  EXPECT_EQ(paper_layer_file_name("m", PaperLayer::diffuse, 22.5), "m_diffuse_22.5.png");
+  EXPECT_EQ(paper_layer_file_name("m", PaperLayer::diffuse, 360.0 / 7), "m_diffuse_51.4286.png");
+  EXPECT_EQ(paper_layer_file_name("m", PaperLayer::diffuse, -0.0), "m_diffuse_0.png");
+  EXPECT_EQ(paper_layer_file_name("m", PaperLayer::diffuse, -45), "m_diffuse_-45.png");
+  EXPECT_THROW(paper_layer_file_name("", PaperLayer::diffuse, 0), std::invalid_argument);
+  EXPECT_THROW(paper_layer_file_name("a/b", PaperLayer::diffuse, 0), std::invalid_argument);
+  EXPECT_THROW(paper_layer_file_name("-a", PaperLayer::diffuse, 0), std::invalid_argument);
+  EXPECT_THROW(paper_layer_file_name("a b", PaperLayer::diffuse, 0), std::invalid_argument);
+  EXPECT_THROW(paper_layer_file_name("m", PaperLayer::diffuse, INFINITY), std::invalid_argument);
+  EXPECT_THROW(paper_layer_file_name("m", PaperLayer::diffuse, 1e39), std::invalid_argument);  // beyond float
 }
 
 TEST(SeedFormat, OutputParsesWithTheValuesGiven) {
-  SeedSprite s{"ship.v2", 35, 256, 192, 12.5, {-3, -2, -1}, {4, 5, 6.25}, {0, 22.5, 45, 67.5}};
-  const std::string text = relume::prerender::seed_sprite_yaml(s);
+  PaperSprite s{"ship.v2", 35, 256, 192, 12.5, {-3, -2, -1}, {4, 5, 6.25}, {0, 22.5, 45, 67.5}};
+  const std::string text = relume::sprite::paper_sprite_yaml(s);
   EXPECT_EQ(text.substr(0, 17), std::string(kBom) + "%YAML 1.1\n---\n");
   const YAML::Node y = parse_seed_yaml(text);
   EXPECT_EQ(y["sprite"]["verticalAngle"].as<double>(), 35.0);
@@ -254,21 +254,21 @@ TEST(SeedFormat, OutputParsesWithTheValuesGiven) {
 }
 
 TEST(SeedFormat, RejectsBadInput) {
-  using relume::prerender::seed_sprite_yaml;
-  const SeedSprite ok{"m", 30, 128, 96, 45.44, glm::dvec3(-1), glm::dvec3(1), {0}};
-  EXPECT_NO_THROW(seed_sprite_yaml(ok));
+  using relume::sprite::paper_sprite_yaml;
+  const PaperSprite ok{"m", 30, 128, 96, 45.44, glm::dvec3(-1), glm::dvec3(1), {0}};
+  EXPECT_NO_THROW(paper_sprite_yaml(ok));
   auto with = [&](auto edit) {
-    SeedSprite s = ok;
+    PaperSprite s = ok;
     edit(s);
     return s;
   };
-  EXPECT_THROW(seed_sprite_yaml(with([](SeedSprite& s) { s.width = 0; })), std::invalid_argument);
-  EXPECT_THROW(seed_sprite_yaml(with([](SeedSprite& s) { s.z_rotations.clear(); })), std::invalid_argument);
-  EXPECT_THROW(seed_sprite_yaml(with([](SeedSprite& s) { s.z_rotations = {10, 10.0000001}; })), std::invalid_argument);
-  EXPECT_THROW(seed_sprite_yaml(with([](SeedSprite& s) { s.pos_min.y = 2; })), std::invalid_argument);
-  EXPECT_THROW(seed_sprite_yaml(with([](SeedSprite& s) { s.pos_max.z = std::nan(""); })), std::invalid_argument);
-  EXPECT_THROW(seed_sprite_yaml(with([](SeedSprite& s) { s.offset_scale = INFINITY; })), std::invalid_argument);
-  EXPECT_THROW(seed_sprite_yaml(with([](SeedSprite& s) { s.model_name = "a: b"; })), std::invalid_argument);
+  EXPECT_THROW(paper_sprite_yaml(with([](PaperSprite& s) { s.width = 0; })), std::invalid_argument);
+  EXPECT_THROW(paper_sprite_yaml(with([](PaperSprite& s) { s.z_rotations.clear(); })), std::invalid_argument);
+  EXPECT_THROW(paper_sprite_yaml(with([](PaperSprite& s) { s.z_rotations = {10, 10.0000001}; })), std::invalid_argument);
+  EXPECT_THROW(paper_sprite_yaml(with([](PaperSprite& s) { s.pos_min.y = 2; })), std::invalid_argument);
+  EXPECT_THROW(paper_sprite_yaml(with([](PaperSprite& s) { s.pos_max.z = std::nan(""); })), std::invalid_argument);
+  EXPECT_THROW(paper_sprite_yaml(with([](PaperSprite& s) { s.offset_scale = INFINITY; })), std::invalid_argument);
+  EXPECT_THROW(paper_sprite_yaml(with([](PaperSprite& s) { s.model_name = "a: b"; })), std::invalid_argument);
 }
 
 }  // namespace

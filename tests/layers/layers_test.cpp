@@ -18,12 +18,14 @@
 #include "engine/image/cpu_image.h"
 #include "engine/view/dimetric.h"
 #include "prerender/camera.h"
-#include "prerender/layers/encoding.h"
+#include "engine/sprite/encoding.h"
 #include "prerender/layers/layer_images.h"
 #include "prerender/layers/resolve.h"
 
 namespace relume::prerender {
 namespace {
+
+using namespace relume::sprite;
 
 // Same numbers on every machine: raw mt19937_64 bits, no std:: distributions.
 struct Rng {

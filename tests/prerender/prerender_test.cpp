@@ -62,8 +62,8 @@ double angle_between_deg(const glm::dvec3& a, const glm::dvec3& b) {
 struct Config {
   double angle;
   uint32_t supersample;
-  prerender::NormalEncoding normals;
-  prerender::OffsetEncoding offsets;
+  sprite::NormalEncoding normals;
+  sprite::OffsetEncoding offsets;
 };
 
 class EveryModel : public GpuTest, public ::testing::WithParamInterface<std::string> {};
@@ -106,8 +106,8 @@ size_t check_sprite(const sprite::SpriteMeta& meta, const DecodedSprite& sprite)
 
 TEST_P(EveryModel, EightFacingsAtAngles30And90WithAndWithoutSupersampling) {
   size_t covered_total = 0;
-  using N = prerender::NormalEncoding;
-  using O = prerender::OffsetEncoding;
+  using N = sprite::NormalEncoding;
+  using O = sprite::OffsetEncoding;
   // Every encoding is exercised on every model: the defaults, the paper's, and the others.
   for (Config config : {Config{30, 1, N::octahedral16, O::rgb16_box}, Config{90, 1, N::rgb8, O::rgb8_box},
                         Config{30, 4, N::rgb16, O::depth16}, Config{90, 4, N::octahedral8, O::rgb16_box}}) {

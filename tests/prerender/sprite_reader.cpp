@@ -33,10 +33,10 @@ double channel(const CpuImage& image, uint32_t x, uint32_t y, uint32_t c) {
 
 DecodedSprite read_relume_sprite(const std::filesystem::path& folder, sprite::SpriteMeta* meta_out) {
   sprite::SpriteMeta meta = sprite::read_sprite_json(folder / "sprite.json");
-  auto normal_encoding = prerender::parse_normal_encoding(meta.layers.at("normal").encoding);
-  auto offset_encoding = prerender::parse_offset_encoding(meta.layers.at("offset").encoding);
+  auto normal_encoding = sprite::parse_normal_encoding(meta.layers.at("normal").encoding);
+  auto offset_encoding = sprite::parse_offset_encoding(meta.layers.at("offset").encoding);
   if (!normal_encoding || !offset_encoding) throw std::runtime_error("unknown encodings in " + folder.string());
-  prerender::OffsetSpace space{{{meta.box_min[0], meta.box_min[1], meta.box_min[2]},
+  sprite::OffsetSpace space{{{meta.box_min[0], meta.box_min[1], meta.box_min[2]},
                                 {meta.box_max[0], meta.box_max[1], meta.box_max[2]}},
                                meta.view_angle_deg, meta.origin[0], meta.origin[1]};
   DecodedSprite out;
@@ -55,13 +55,13 @@ DecodedSprite read_relume_sprite(const std::filesystem::path& folder, sprite::Sp
     for (uint32_t y = 0; y < meta.height; ++y)
       for (uint32_t x = 0; x < meta.width; ++x) {
         DecodedPixel p;
-        glm::vec4 d = prerender::decode_diffuse(diffuse, x, y);
+        glm::vec4 d = sprite::decode_diffuse(diffuse, x, y);
         p.alpha = d.w;
         p.covered = d.w > 0.0f;
         p.diffuse = glm::vec3(d);
-        p.normal = prerender::decode_normal(*normal_encoding, normal, x, y);
+        p.normal = sprite::decode_normal(*normal_encoding, normal, x, y);
         p.raw_normal = glm::dvec3(channel(normal, x, y, 0), channel(normal, x, y, 1), channel(normal, x, y, 2)) * 2.0 - 1.0;
-        p.position = prerender::decode_offset(*offset_encoding, offset, space, x, y);
+        p.position = sprite::decode_offset(*offset_encoding, offset, space, x, y);
         decoded.pixels.push_back(p);
       }
     out.views.push_back(std::move(decoded));

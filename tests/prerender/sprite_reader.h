@@ -9,7 +9,7 @@
 #include <glm/vec3.hpp>
 
 #include "engine/sprite/sprite_meta.h"
-#include "prerender/layers/encoding.h"
+#include "engine/sprite/encoding.h"
 
 namespace relume::test {
 

@@ -16,12 +16,13 @@
 #include "engine/scene/scene.h"
 #include "engine/scene/scene_lights.h"
 #include "engine/scene/seed_map.h"
-#include "engine/scene/seed_sprite.h"
+#include "engine/sprite/paper_sprite.h"
 #include "engine/view/dimetric.h"
 
 namespace fs = std::filesystem;
 using namespace relume;
 using namespace relume::scene;
+using namespace relume::sprite;
 
 namespace {
 
@@ -83,11 +84,11 @@ std::optional<glm::dvec3> decode_offset(const sprite::SpriteMeta& meta, const Cp
 
 // ---- seed sprites ---------------------------------------------------------------------------------
 
-TEST(SeedSprite, EverySeedSpriteLoadsWithItsFacingsAndSizes) {
+TEST(PaperSprite, EverySeedSpriteLoadsWithItsFacingsAndSizes) {
   std::map<std::string, sprite::SpriteMeta> loaded;
   for (const auto& entry : fs::recursive_directory_iterator(kSeed / "sprites"))
     if (entry.path().filename() == "sprite.yaml")
-      loaded[fs::relative(entry.path().parent_path(), kSeed).generic_string()] = read_seed_sprite_yaml(entry.path());
+      loaded[fs::relative(entry.path().parent_path(), kSeed).generic_string()] = read_paper_sprite_yaml(entry.path());
   ASSERT_GE(loaded.size(), 30u);
   ASSERT_TRUE(loaded.count("sprites/player"));
   ASSERT_TRUE(loaded.count("sprites/lights/point"));
@@ -127,15 +128,15 @@ TEST(SeedSprite, EverySeedSpriteLoadsWithItsFacingsAndSizes) {
   EXPECT_NEAR(light.pixels_per_unit, 11.36, 1e-5);
 }
 
-TEST(SeedSprite, ByteOrderMarkAndYamlDirectiveAreAccepted) {
-  sprite::SpriteMeta with = parse_seed_sprite_yaml(kFlatYaml, "flat/sprite.yaml");
-  sprite::SpriteMeta without = parse_seed_sprite_yaml(std::string(kFlatYaml).substr(3 + 10), "flat/sprite.yaml");
+TEST(PaperSprite, ByteOrderMarkAndYamlDirectiveAreAccepted) {
+  sprite::SpriteMeta with = parse_paper_sprite_yaml(kFlatYaml, "flat/sprite.yaml");
+  sprite::SpriteMeta without = parse_paper_sprite_yaml(std::string(kFlatYaml).substr(3 + 10), "flat/sprite.yaml");
   EXPECT_EQ(to_json(with), to_json(without));
   EXPECT_EQ(with.views.at(0).layers.at("offset").file, "flat_offset_0.png");
   EXPECT_NEAR(with.box_max[1], 45.439999 * 1.469694, 1e-12);
 }
 
-TEST(SeedSprite, FlatTilePixelDecodesToItsTopFace) {
+TEST(PaperSprite, FlatTilePixelDecodesToItsTopFace) {
   fs::path folder = kSeed / "sprites/tiles/grass01/flat";
   sprite::SpriteMeta meta = read_sprite_folder(folder);
   CpuImage offset = read_png_file(folder / meta.views.at(0).layers.at("offset").file);
@@ -156,7 +157,7 @@ TEST(SeedSprite, FlatTilePixelDecodesToItsTopFace) {
   EXPECT_FALSE(decode_offset(meta, offset, 0, 0));  // a corner of the quad is background
 }
 
-TEST(SeedSprite, AdjacentFlatTilesTopFacesMeetWithoutGaps) {
+TEST(PaperSprite, AdjacentFlatTilesTopFacesMeetWithoutGaps) {
   // The decoded top face reaches at least half a cell from the origin along X and Y (within one pixel of
   // sampling and encoding), so tiles one cell apart touch or overlap.
   fs::path folder = kSeed / "sprites/tiles/grass01/flat";
@@ -176,11 +177,11 @@ TEST(SeedSprite, AdjacentFlatTilesTopFacesMeetWithoutGaps) {
   }
 }
 
-TEST(SeedSprite, FolderPrefersSpriteJsonOverSpriteYaml) {
+TEST(PaperSprite, FolderPrefersSpriteJsonOverSpriteYaml) {
   TempDir tmp;
   tmp.write("s/sprite.yaml", kFlatYaml);
   EXPECT_EQ(read_sprite_folder(tmp.path / "s").generator, "awesome2D pre-renderer (sprite.yaml)");
-  sprite::SpriteMeta ours = parse_seed_sprite_yaml(kFlatYaml, "x");
+  sprite::SpriteMeta ours = parse_paper_sprite_yaml(kFlatYaml, "x");
   ours.generator = "relume 0.1.0";
   tmp.write("s/sprite.json", sprite::to_json(ours));
   EXPECT_EQ(read_sprite_folder(tmp.path / "s").generator, "relume 0.1.0");
@@ -188,11 +189,11 @@ TEST(SeedSprite, FolderPrefersSpriteJsonOverSpriteYaml) {
             std::string::npos);
 }
 
-TEST(SeedSprite, ErrorsNameTheFileAndTheField) {
+TEST(PaperSprite, ErrorsNameTheFileAndTheField) {
   TempDir tmp;
   auto broken = [&](const std::string& from, const std::string& to) {
     fs::path file = tmp.write("player/sprite.yaml", edited(kFlatYaml, from, to));
-    return error_of([&] { read_seed_sprite_yaml(file); });
+    return error_of([&] { read_paper_sprite_yaml(file); });
   };
   std::string file = (tmp.path / "player/sprite.yaml").string();
   EXPECT_EQ(broken("  size:\n  - 128\n  - 96\n", ""), file + ": sprite.size: missing");
@@ -206,7 +207,7 @@ TEST(SeedSprite, ErrorsNameTheFileAndTheField) {
   std::string not_yaml = broken("images:\n", "images: [\n");
   EXPECT_EQ(not_yaml.rfind(file + ": line ", 0), 0u) << not_yaml;
   EXPECT_NE(not_yaml.find("not YAML"), std::string::npos) << not_yaml;
-  EXPECT_EQ(error_of([&] { read_seed_sprite_yaml(tmp.path / "none.yaml"); }),
+  EXPECT_EQ(error_of([&] { read_paper_sprite_yaml(tmp.path / "none.yaml"); }),
             (tmp.path / "none.yaml").string() + ": (file): cannot be opened");
 }
 

@@ -1,4 +1,4 @@
-#include "prerender/layers/encoding.h"
+#include "engine/sprite/encoding.h"
 
 #include <algorithm>
 #include <cmath>
@@ -14,7 +14,7 @@
 
 #include "engine/view/dimetric.h"
 
-namespace relume::prerender {
+namespace relume::sprite {
 
 namespace {
 
@@ -262,21 +262,6 @@ AngleErrorStats measure_normal_error(NormalEncoding encoding, size_t count, uint
 
 // ---- offsets -------------------------------------------------------------------------------------
 
-Box compute_tight_box(std::span<const ViewLayers> views) {
-  glm::dvec3 lo(std::numeric_limits<double>::infinity()), hi(-std::numeric_limits<double>::infinity());
-  bool any = false;
-  for (const ViewLayers& view : views) {
-    for (const glm::vec4& p : view.position.texels) {
-      if (!(p.w > 0.0f)) continue;
-      lo = glm::min(lo, glm::dvec3(p));
-      hi = glm::max(hi, glm::dvec3(p));
-      any = true;
-    }
-  }
-  if (!any) return {glm::dvec3(-kBoxPadding), glm::dvec3(kBoxPadding)};
-  return {lo - kBoxPadding, hi + kBoxPadding};
-}
-
 DepthRange depth_range(const Box& box, double view_angle_deg) {
   glm::dvec3 toward = toward_camera_axis(view_angle_deg);
   // t is linear: its extremes over the box are at corners, picked per axis by the sign of the row.
@@ -436,4 +421,4 @@ std::optional<OffsetEncoding> parse_offset_encoding(std::string_view name) {
   return std::nullopt;
 }
 
-}  // namespace relume::prerender
+}  // namespace relume::sprite

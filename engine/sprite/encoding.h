@@ -1,5 +1,5 @@
-// Layer encodings: resolved float layers (layer_images.h) <-> the integer images that become the
-// sprite's PNG files, with measured error bounds the sprite metadata can state. Every layout, decode
+// Layer encodings: resolved float layers (engine/image/float_image.h) <-> the integer images that
+// become the sprite's PNG files, with measured error bounds the sprite metadata can state. Every layout, decode
 // formula and bound is written out in docs/ENCODINGS.md; keep the two in step.
 #pragma once
 
@@ -16,9 +16,9 @@
 #include <glm/vec4.hpp>
 
 #include "engine/image/cpu_image.h"
-#include "prerender/layers/layer_images.h"
+#include "engine/image/float_image.h"
 
-namespace relume::prerender {
+namespace relume::sprite {
 
 // ---- diffuse: sRGB8 RGBA, straight alpha ---------------------------------------------------------
 // rgb = round(255 * srgb(linear)) with the exact IEC 61966-2-1 transfer function, alpha = round(255*a)
@@ -83,11 +83,7 @@ struct Box {
   glm::dvec3 min{0.0};
   glm::dvec3 max{0.0};
 };
-inline constexpr double kBoxPadding = 0.5;  // px added on every side of every axis
-// Tight axis-aligned box of every covered position (position.w > 0) of every view of one sprite,
-// grown by kBoxPadding on each side so that max > min on every axis (a flat model has zero thickness)
-// and covered points lie strictly inside. No covered position at all: [-0.5, 0.5]^3.
-Box compute_tight_box(std::span<const ViewLayers> views);
+inline constexpr double kBoxPadding = 0.5;  // px the pre-renderer's tight box adds on every side of every axis
 
 // What a decoder needs besides the texels; all of it is in the sprite metadata.
 struct OffsetSpace {
@@ -141,4 +137,4 @@ std::string_view to_string(OffsetEncoding encoding);
 std::optional<NormalEncoding> parse_normal_encoding(std::string_view name);
 std::optional<OffsetEncoding> parse_offset_encoding(std::string_view name);
 
-}  // namespace relume::prerender
+}  // namespace relume::sprite

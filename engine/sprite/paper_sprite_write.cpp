@@ -1,14 +1,14 @@
-#include "prerender/output/seed_format.h"
+#include "engine/sprite/paper_sprite.h"
 
 #include <cmath>
 #include <cstdio>
 #include <set>
 #include <stdexcept>
 
-namespace relume::prerender {
+namespace relume::sprite {
 namespace {
 
-[[noreturn]] void fail(const std::string& what) { throw std::invalid_argument("seed sprite: " + what); }
+[[noreturn]] void fail(const std::string& what) { throw std::invalid_argument("paper sprite: " + what); }
 
 // The original stored every real as a 32-bit float; rounding first reproduces its digits exactly.
 float as_float(double v, const char* what) {
@@ -37,27 +37,27 @@ void check_model_name(std::string_view name) {
 
 }  // namespace
 
-std::string_view seed_layer_key(SeedLayer layer) {
+std::string_view paper_layer_key(PaperLayer layer) {
   switch (layer) {
-    case SeedLayer::diffuse: return "diffuse";
-    case SeedLayer::normal: return "normal";
-    case SeedLayer::offset: return "offset";
+    case PaperLayer::diffuse: return "diffuse";
+    case PaperLayer::normal: return "normal";
+    case PaperLayer::offset: return "offset";
   }
   fail("unknown layer");
 }
 
-std::string seed_layer_file_name(std::string_view model_name, SeedLayer layer, double z_rotation) {
+std::string paper_layer_file_name(std::string_view model_name, PaperLayer layer, double z_rotation) {
   check_model_name(model_name);
   std::string name(model_name);
   name += '_';
-  name += seed_layer_key(layer);
+  name += paper_layer_key(layer);
   name += '_';
   name += printf_real("%g", z_rotation, "zRotation");
   name += ".png";
   return name;
 }
 
-std::string seed_sprite_yaml(const SeedSprite& s) {
+std::string paper_sprite_yaml(const PaperSprite& s) {
   check_model_name(s.model_name);
   if (s.width == 0 || s.height == 0) fail("size must be non-zero");
   if (s.z_rotations.empty()) fail("no zRotation: a sprite needs at least one image");
@@ -84,15 +84,15 @@ std::string seed_sprite_yaml(const SeedSprite& s) {
   for (double z : s.z_rotations) {
     y += "- zRotation: " + real(z, "zRotation") + "\n";
     y += "  layers:\n";
-    for (SeedLayer layer : {SeedLayer::diffuse, SeedLayer::normal, SeedLayer::offset}) {
-      std::string file = seed_layer_file_name(s.model_name, layer, z);
+    for (PaperLayer layer : {PaperLayer::diffuse, PaperLayer::normal, PaperLayer::offset}) {
+      std::string file = paper_layer_file_name(s.model_name, layer, z);
       if (!files.insert(file).second) fail("two zRotations share the file name " + file);
       y += "    ";
-      y += seed_layer_key(layer);
+      y += paper_layer_key(layer);
       y += ": " + file + "\n";
     }
   }
   return y;
 }
 
-}  // namespace relume::prerender
+}  // namespace relume::sprite

@@ -1,4 +1,4 @@
-#include "engine/scene/seed_sprite.h"
+#include "engine/sprite/paper_sprite.h"
 
 #include <cmath>
 #include <fstream>
@@ -6,9 +6,7 @@
 
 #include <yaml-cpp/yaml.h>
 
-namespace relume::scene {
-
-using sprite::SpriteFormatError;
+namespace relume::sprite {
 
 namespace {
 
@@ -46,7 +44,7 @@ struct YamlReader {
 
 }  // namespace
 
-sprite::SpriteMeta parse_seed_sprite_yaml(const std::string& text, const std::filesystem::path& file) {
+SpriteMeta parse_paper_sprite_yaml(const std::string& text, const std::filesystem::path& file) {
   YAML::Node root;
   try {
     root = YAML::Load(text);
@@ -58,7 +56,7 @@ sprite::SpriteMeta parse_seed_sprite_yaml(const std::string& text, const std::fi
   YamlReader r{file};
 
   YAML::Node spr = r.at(root, "sprite", "");
-  sprite::SpriteMeta meta;
+  SpriteMeta meta;
   meta.generator = "awesome2D pre-renderer (sprite.yaml)";
   meta.source = file.parent_path().filename().string();
   meta.up_axis = "z";  // the paper's models are Z up; the field only documents how they were rendered
@@ -107,7 +105,7 @@ sprite::SpriteMeta parse_seed_sprite_yaml(const std::string& text, const std::fi
   for (std::size_t i = 0; i < images.size(); ++i) {
     std::string path = "images[" + std::to_string(i) + "]";
     const YAML::Node& image = images[i];
-    sprite::View view;
+    View view;
     view.facing_deg = r.number(r.at(image, "zRotation", path), path + ".zRotation");
     YAML::Node layers = r.at(image, "layers", path);
     for (const char* layer : {"diffuse", "normal", "offset"}) {
@@ -119,18 +117,18 @@ sprite::SpriteMeta parse_seed_sprite_yaml(const std::string& text, const std::fi
   return meta;
 }
 
-sprite::SpriteMeta read_seed_sprite_yaml(const std::filesystem::path& file) {
+SpriteMeta read_paper_sprite_yaml(const std::filesystem::path& file) {
   std::ifstream in(file, std::ios::binary);
   if (!in) throw SpriteFormatError(file, "(file)", "cannot be opened");
   std::ostringstream text;
   text << in.rdbuf();
-  return parse_seed_sprite_yaml(text.str(), file);
+  return parse_paper_sprite_yaml(text.str(), file);
 }
 
-sprite::SpriteMeta read_sprite_folder(const std::filesystem::path& folder) {
-  if (std::filesystem::exists(folder / "sprite.json")) return sprite::read_sprite_json(folder / "sprite.json");
-  if (std::filesystem::exists(folder / "sprite.yaml")) return read_seed_sprite_yaml(folder / "sprite.yaml");
+SpriteMeta read_sprite_folder(const std::filesystem::path& folder) {
+  if (std::filesystem::exists(folder / "sprite.json")) return read_sprite_json(folder / "sprite.json");
+  if (std::filesystem::exists(folder / "sprite.yaml")) return read_paper_sprite_yaml(folder / "sprite.yaml");
   throw SpriteFormatError(folder, "(folder)", "holds neither sprite.json nor sprite.yaml");
 }
 
-}  // namespace relume::scene
+}  // namespace relume::sprite
