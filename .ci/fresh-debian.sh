@@ -126,7 +126,7 @@ if in_root "dpkg -s $removed_package" >/dev/null 2>&1; then
   exit 1
 fi
 say "negative control: without $removed_package the configure fails, as it must ($(($(date +%s) - start)) s)"
-tail -n 3 "$root/tmp/control.log" >&2
+grep -m1 -A3 "CMake Error" "$root/tmp/control.log" >&2 || tail -n 3 "$root/tmp/control.log" >&2
 
 # 2. README command 1, verbatim, in the same root (the rest of the list installs on top).
 say "README command 1: $command1"

@@ -6,6 +6,7 @@
 #include <glm/geometric.hpp>
 
 #include "engine/view/dimetric.h"
+#include "relume/shading.h"
 
 namespace relume::lighting {
 
@@ -40,7 +41,7 @@ double spot_factor(const SpotLight& spot, const glm::dvec3& to_light_unit) {
   return t * t * (3.0 - 2.0 * t);  // smoothstep: no visible ring at either edge
 }
 
-double shininess(double gloss) { return std::exp2(1.0 + 10.0 * saturate(gloss)); }
+double shininess(double gloss) { return shading::shininess_of_gloss(saturate(gloss)); }
 
 double tone_map(ToneMap op, double x) {
   x = std::max(0.0, x);
@@ -48,22 +49,16 @@ double tone_map(ToneMap op, double x) {
     case ToneMap::clamp:
       return saturate(x);
     case ToneMap::reinhard:
-      return x / (1.0 + x);
+      return shading::tone_map_reinhard(x);
     case ToneMap::aces_fitted:
-      return saturate(x * (2.51 * x + 0.03) / (x * (2.43 * x + 0.59) + 0.14));
+      return saturate(shading::tone_map_aces_fitted(x));
   }
   return saturate(x);
 }
 
-double srgb_encode(double x) {
-  x = saturate(x);
-  return x <= 0.0031308 ? 12.92 * x : 1.055 * std::pow(x, 1.0 / 2.4) - 0.055;
-}
+double srgb_encode(double x) { return shading::srgb_from_linear(saturate(x)); }
 
-double srgb_decode(double x) {
-  x = saturate(x);
-  return x <= 0.04045 ? x / 12.92 : std::pow((x + 0.055) / 1.055, 2.4);
-}
+double srgb_decode(double x) { return shading::linear_from_srgb(saturate(x)); }
 
 double display_slope(const Options& options) {
   if (options.mode == Mode::paper) return 1.0;

@@ -4,4 +4,4 @@
 add_library(relume_sprite sprite_meta.cpp encoding.cpp paper_sprite_read.cpp paper_sprite_write.cpp)
 target_include_directories(relume_sprite PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(relume_sprite PUBLIC relume_image glm::glm
-                      PRIVATE nlohmann_json::nlohmann_json yaml-cpp relume_warnings)
+                      PRIVATE relume_gpu_interface nlohmann_json::nlohmann_json yaml-cpp relume_warnings)

@@ -13,6 +13,7 @@
 #include <glm/matrix.hpp>
 
 #include "engine/view/dimetric.h"
+#include "relume/shading.h"
 
 namespace relume::sprite {
 
@@ -118,13 +119,11 @@ uint32_t box_max_code(OffsetEncoding encoding) { return encoding == OffsetEncodi
 uint8_t linear_to_srgb8(double linear) {
   if (!(linear > 0.0)) return 0;
   if (linear >= 1.0) return 255;
-  double s = linear <= 0.0031308 ? 12.92 * linear : 1.055 * std::pow(linear, 1.0 / 2.4) - 0.055;
-  return uint8_t(quantize(s, kMax8));
+  return uint8_t(quantize(shading::srgb_from_linear(linear), kMax8));
 }
 
 double srgb8_to_linear(uint8_t code) {
-  double s = code / 255.0;
-  return s <= 0.04045 ? s / 12.92 : std::pow((s + 0.055) / 1.055, 2.4);
+  return shading::linear_from_srgb(code / 255.0);
 }
 
 CpuImage encode_diffuse(const FloatImage& albedo) {

@@ -1,6 +1,7 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
 #include "relume/push/text_overlay.h"
+#include "relume/shading.h"
 
 // The colour arrives sRGB-encoded; an _SRGB target re-encodes what we write, so decode first and the
 // stored bytes are the same on UNORM and SRGB targets.
@@ -11,9 +12,7 @@ layout(location = 1) flat in ivec2 in_origin;
 layout(location = 2) flat in uint in_is_box;
 layout(location = 0) out vec4 out_color;
 
-vec3 srgb_to_linear(vec3 c) {
-  return mix(c / 12.92, pow((c + 0.055) / 1.055, vec3(2.4)), greaterThan(c, vec3(0.04045)));
-}
+vec3 srgb_to_linear(vec3 c) { return vec3(linear_from_srgb(c.r), linear_from_srgb(c.g), linear_from_srgb(c.b)); }
 
 void main() {
   if (in_is_box != 0u) {

@@ -211,7 +211,7 @@ TEST(Extended, SpecularPeaksAtTheMirrorOfTheRealViewDirection) {
   const glm::dvec3 v = view_direction(o.view_angle_deg);
   Surface s;
   s.normal = glm::normalize(glm::dvec3(0.3, 0.1, 1.0));
-  s.gloss = 1.0;  // shininess 2048: the N.L factor shifts the peak by far less than the probes below
+  s.gloss = 1.0;  // shininess 2048 (shading::kShininessMax): the N.L factor shifts the peak by far less than the probes below
   const glm::dvec3 n = s.normal;
   const glm::dvec3 mirror = 2.0 * glm::dot(n, v) * n - v;
   auto spec = [&](glm::dvec3 toward) {

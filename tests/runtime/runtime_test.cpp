@@ -23,6 +23,7 @@
 #include "engine/scene/scene_lights.h"
 #include "engine/runtime/sprite_pages.h"
 #include "engine/runtime/sprite_source.h"
+#include "relume/runtime.h"
 #include "tests/gpu_fixture.h"
 #include "tests/runtime/synthetic_sprites.h"
 
@@ -93,8 +94,8 @@ class RuntimeTest : public test::GpuTest {
         s.gloss = frame.specular ? t.gloss : 0.0;
         s.metallic = t.metallic;
         glm::dvec3 d = lighting::shade(s, *frame.lights, options).display;
-        out[size_t(py) * w + px] = t.alpha >= 0.998 ? d : t.alpha * d + (1.0 - t.alpha) * background;
-        (*covered)[size_t(py) * w + px] = t.alpha >= 0.998 ? 1 : 2;
+        out[size_t(py) * w + px] = t.alpha >= gpu::kOpaqueAlpha ? d : t.alpha * d + (1.0 - t.alpha) * background;
+        (*covered)[size_t(py) * w + px] = t.alpha >= gpu::kOpaqueAlpha ? 1 : 2;
       }
     return out;
   }
@@ -692,7 +693,7 @@ TEST_F(RuntimeTest, PaperMapMatchesReferenceAndIsStable) {
       ++covered;
       std::sort(list.begin(), list.end(), [](const Layer& p, const Layer& q) { return p.t > q.t; });
       size_t base = 0;
-      while (base < list.size() && list[base].texel.alpha < 0.998) ++base;
+      while (base < list.size() && list[base].texel.alpha < gpu::kOpaqueAlpha) ++base;
       // Two opaque surfaces within float rounding of each other, or translucent ones stacked: the
       // result depends on rounding or draw order, not on the model.
       bool tie = base + 1 < list.size() && list[base].t - list[base + 1].t < 0.01;

@@ -3,22 +3,19 @@
 #ifndef RELUME_LIGHTING_GLSL
 #define RELUME_LIGHTING_GLSL
 #include "relume/frame.glsl"
+#include "relume/shading.h"
 
-float srgb_encode(float x) {
-  x = clamp(x, 0.0, 1.0);
-  return x <= 0.0031308 ? 12.92 * x : 1.055 * pow(x, 1.0 / 2.4) - 0.055;
-}
+float srgb_encode(float x) { return srgb_from_linear(clamp(x, 0.0, 1.0)); }
 vec3 srgb_encode(vec3 c) { return vec3(srgb_encode(c.r), srgb_encode(c.g), srgb_encode(c.b)); }
-float srgb_decode(float x) {
-  x = clamp(x, 0.0, 1.0);
-  return x <= 0.04045 ? x / 12.92 : pow((x + 0.055) / 1.055, 2.4);
-}
+float srgb_decode(float x) { return linear_from_srgb(clamp(x, 0.0, 1.0)); }
 vec3 srgb_decode(vec3 c) { return vec3(srgb_decode(c.r), srgb_decode(c.g), srgb_decode(c.b)); }
 
 vec3 tone_map(vec3 x) {
   x = max(x, vec3(0.0));
-  if (spec_tone_map == 1u) return x / (1.0 + x);
-  if (spec_tone_map == 2u) return clamp(x * (2.51 * x + 0.03) / (x * (2.43 * x + 0.59) + 0.14), 0.0, 1.0);
+  if (spec_tone_map == kToneMapReinhard)
+    return vec3(tone_map_reinhard(x.r), tone_map_reinhard(x.g), tone_map_reinhard(x.b));
+  if (spec_tone_map == kToneMapAcesFitted)
+    return clamp(vec3(tone_map_aces_fitted(x.r), tone_map_aces_fitted(x.g), tone_map_aces_fitted(x.b)), 0.0, 1.0);
   return clamp(x, 0.0, 1.0);
 }
 
@@ -98,7 +95,7 @@ vec3 shade(ShadeInput surface, vec2 pixel) {
   s.diffuse_colour = md * (1.0 - metallic);
   s.f0 = mix(vec3(0.04), md, metallic);
   s.v = frame.view_dir.xyz;
-  s.n_spec = exp2(1.0 + 10.0 * clamp(surface.gloss, 0.0, 1.0));
+  s.n_spec = shininess_of_gloss(clamp(surface.gloss, 0.0, 1.0));
   s.spec_norm = (s.n_spec + 8.0) / 8.0;
   s.sum = vec3(0.0);
 

@@ -47,12 +47,17 @@ RELUME_CONSTANT(uint, kSpecDirectionalCount, 1); // directional lights (a loop b
 RELUME_CONSTANT(uint, kSpecPointLights, 2);      // 1 if any point light: the per-tile point loop exists
 RELUME_CONSTANT(uint, kSpecSpotLights, 3);       // 1 if any spot light
 RELUME_CONSTANT(uint, kSpecSpecular, 4);         // 1 if some sprite is glossy (extended mode only)
-RELUME_CONSTANT(uint, kSpecToneMap, 5);          // 0 clamp, 1 Reinhard, 2 ACES fitted
+RELUME_CONSTANT(uint, kSpecToneMap, 5);          // a kToneMap* code
 RELUME_CONSTANT(uint, kSpecFalloffs, 6);         // bit mask of the falloffs in use (1 << Falloff)
 RELUME_CONSTANT(uint, kSpecObjectsFromBuffer, 7);// 1: per-object data from kBindingObjects[gl_InstanceIndex]
 RELUME_CONSTANT(uint, kSpecTargetSrgb, 8);       // 1: the output target encodes sRGB itself
 
-// Falloff codes (engine/lighting/lights.h order).
+// Tone-map codes (lighting::ToneMap order; engine/runtime/interface_checks.cpp checks it).
+RELUME_CONSTANT(uint, kToneMapClamp, 0);
+RELUME_CONSTANT(uint, kToneMapReinhard, 1);
+RELUME_CONSTANT(uint, kToneMapAcesFitted, 2);
+
+// Falloff codes (lighting::Falloff order; engine/runtime/interface_checks.cpp checks it).
 RELUME_CONSTANT(uint, kFalloffPaperLinear, 0);
 RELUME_CONSTANT(uint, kFalloffPaperSquared, 1);
 RELUME_CONSTANT(uint, kFalloffInverseSquare, 2);
