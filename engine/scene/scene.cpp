@@ -12,6 +12,7 @@
 #include <glm/vec2.hpp>
 #include <nlohmann/json.hpp>
 
+#include "engine/core/json_reader.h"
 #include "engine/view/dimetric.h"
 
 namespace relume::scene {
@@ -168,87 +169,12 @@ void write_scene_json(const Scene& scene, const std::filesystem::path& file) {
 
 namespace {
 
-// Every access names the JSON path of what is missing or malformed.
-struct Reader {
-  const std::filesystem::path& file;
-
-  [[noreturn]] void fail(const std::string& path, const std::string& problem) const {
-    throw SceneFormatError(file, path, problem);
-  }
-  void object(const Json& j, const std::string& path, std::initializer_list<const char*> allowed) const {
-    if (!j.is_object()) fail(path, "expected an object");
-    for (const auto& item : j.items())
-      if (std::find_if(allowed.begin(), allowed.end(), [&](const char* a) { return item.key() == a; }) == allowed.end())
-        fail(join(path, item.key()), "unknown key");
-  }
-  static std::string join(const std::string& path, const std::string& key) { return path.empty() ? key : path + "." + key; }
-  const Json& at(const Json& j, const char* key, const std::string& path) const {
-    auto it = j.find(key);
-    if (it == j.end()) fail(join(path, key), "missing");
-    return *it;
-  }
-  const Json* optional(const Json& j, const char* key) const {
-    auto it = j.find(key);
-    return it == j.end() ? nullptr : &*it;
-  }
-  double number(const Json& j, const std::string& path) const {
-    if (!j.is_number()) fail(path, "expected a number");
-    double v = j.get<double>();
-    if (!std::isfinite(v)) fail(path, "not a finite number");
-    return v;
-  }
-  double positive(const Json& j, const std::string& path) const {
-    double v = number(j, path);
-    if (!(v > 0.0)) fail(path, "expected a number > 0");
-    return v;
-  }
-  double non_negative(const Json& j, const std::string& path) const {
-    double v = number(j, path);
-    if (v < 0.0) fail(path, "expected a number >= 0");
-    return v;
-  }
-  bool boolean(const Json& j, const std::string& path) const {
-    if (!j.is_boolean()) fail(path, "expected true or false");
-    return j.get<bool>();
-  }
-  uint32_t size(const Json& j, const std::string& path) const {
-    if (!j.is_number_unsigned() || j.get<uint64_t>() < 1 || j.get<uint64_t>() > 65536)
-      fail(path, "expected a whole number in [1, 65536]");
-    return uint32_t(j.get<uint64_t>());
-  }
-  std::string text(const Json& j, const std::string& path) const {
-    if (!j.is_string() || j.get<std::string>().empty()) fail(path, "expected a non-empty string");
-    return j.get<std::string>();
-  }
-  glm::dvec3 vec3(const Json& j, const std::string& path) const {
-    if (!j.is_array() || j.size() != 3) fail(path, "expected [x, y, z]");
-    return {number(j[0], path + "[0]"), number(j[1], path + "[1]"), number(j[2], path + "[2]")};
-  }
-  glm::dvec3 color(const Json& j, const std::string& path) const {
-    if (!j.is_array() || j.size() != 3) fail(path, "expected [r, g, b]");
-    glm::dvec3 c{number(j[0], path + "[0]"), number(j[1], path + "[1]"), number(j[2], path + "[2]")};
-    if (c.r < 0.0 || c.g < 0.0 || c.b < 0.0) fail(path, "colours are not negative");
-    return c;
-  }
-  glm::dvec3 direction(const Json& j, const std::string& path) const {
-    glm::dvec3 d = vec3(j, path);
-    if (d.x == 0.0 && d.y == 0.0 && d.z == 0.0) fail(path, "a direction cannot be zero");
-    return d;
-  }
-  const Json& array(const Json& j, const char* key, const std::string& path) const {
-    const Json& a = at(j, key, path);
-    if (!a.is_array()) fail(join(path, key), "expected an array");
-    return a;
-  }
+// The generic field reader, plus the scene's own compound fields.
+struct Reader : JsonReader<SceneFormatError> {
+  using JsonReader::choice;
   template <typename E>
   E choice(const Json& j, const std::string& path, std::initializer_list<E> values) const {
-    std::string name = j.is_string() ? j.get<std::string>() : std::string();
-    std::string names;
-    for (E v : values) {
-      if (name == to_string(v)) return v;
-      names += std::string(names.empty() ? "" : ", ") + "\"" + to_string(v) + "\"";
-    }
-    fail(path, "expected one of " + names);
+    return choice(j, path, values, [](E v) { return to_string(v); });
   }
 
   void attenuation(const Json& j, const std::string& path, Falloff& falloff, double& k, std::optional<double>& range) const {
