@@ -30,7 +30,7 @@ namespace fs = std::filesystem;
 scene::Scene demo_scene(uint32_t width, uint32_t height) {
   scene::Scene s;
   s.output = {width, height, {0.015, 0.02, 0.04}, 12.0};
-  s.lighting = {scene::LightingModel::extended, 1.1, scene::Tonemap::aces, true};
+  s.lighting = {scene::LightingModel::extended, 1.1, scene::ToneMap::aces_fitted, true};
   for (const prerender::DemoModel& m : prerender::demo_model_list()) s.sprites.push_back({m.name, "sprites/" + m.name});
 
   const double cell = scene::kSeedCellWorld, level = scene::kSeedTileHeightWorld, top = scene::kSeedTileTopWorld;

@@ -334,7 +334,7 @@ int run_view(const GlobalOptions& global, const ViewOptions& options) {
                                                                                       : scene::LightingModel::paper;
           break;
         case GLFW_KEY_T:
-          if (press) scene.lighting.tonemap = scene::Tonemap((int(scene.lighting.tonemap) + 1) % 3);
+          if (press) scene.lighting.tonemap = lighting::ToneMap((int(scene.lighting.tonemap) + 1) % 3);
           break;
         case GLFW_KEY_G:
           if (press) scene.lighting.specular = !scene.lighting.specular;

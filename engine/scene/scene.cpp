@@ -69,11 +69,11 @@ glm::dvec3 spin_direction(const glm::dvec3& d, const LightSpin& spin, double tim
 }
 
 const char* to_string(LightingModel model) { return model == LightingModel::paper ? "paper" : "extended"; }
-const char* to_string(Tonemap tonemap) {
+const char* to_string(ToneMap tonemap) {
   switch (tonemap) {
-    case Tonemap::none: return "none";
-    case Tonemap::reinhard: return "reinhard";
-    case Tonemap::aces: return "aces";
+    case ToneMap::clamp: return "none";
+    case ToneMap::reinhard: return "reinhard";
+    case ToneMap::aces_fitted: return "aces";
   }
   return "?";
 }
@@ -343,7 +343,7 @@ Scene parse_scene_json(const std::string& text, const std::filesystem::path& fil
       s.lighting.model = r.choice(*m, "lighting.model", {LightingModel::paper, LightingModel::extended});
     if (const Json* e = r.optional(*lj, "exposure")) s.lighting.exposure = r.positive(*e, "lighting.exposure");
     if (const Json* t = r.optional(*lj, "tonemap"))
-      s.lighting.tonemap = r.choice(*t, "lighting.tonemap", {Tonemap::none, Tonemap::reinhard, Tonemap::aces});
+      s.lighting.tonemap = r.choice(*t, "lighting.tonemap", {ToneMap::clamp, ToneMap::reinhard, ToneMap::aces_fitted});
     if (const Json* sp = r.optional(*lj, "specular")) s.lighting.specular = r.boolean(*sp, "lighting.specular");
   }
   return s;

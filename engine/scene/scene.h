@@ -17,6 +17,7 @@
 
 #include "engine/core/error.h"
 #include "engine/lighting/lights.h"
+#include "engine/lighting/reference.h"
 #include "engine/scene/seed_map.h"
 
 namespace relume::scene {
@@ -127,12 +128,14 @@ struct SceneLights {
 };
 
 enum class LightingModel { paper, extended };  // paper: the paper's model exactly; extended: linear, HDR, ...
-enum class Tonemap { none, reinhard, aces };
+// The scene's tone map is the lighting model's; the scene format spells them "none" (clamp), "reinhard"
+// and "aces" (aces_fitted).
+using ToneMap = lighting::ToneMap;
 
 struct SceneLighting {
   LightingModel model = LightingModel::paper;
   double exposure = 1.0;
-  Tonemap tonemap = Tonemap::none;
+  ToneMap tonemap = ToneMap::clamp;
   bool specular = true;  // extended model only: Blinn-Phong for sprites with a gloss layer (no effect in paper)
   bool operator==(const SceneLighting&) const = default;
 };
@@ -168,7 +171,7 @@ glm::dvec3 spin_direction(const glm::dvec3& direction, const LightSpin& spin, do
 
 const char* to_string(Falloff falloff);
 const char* to_string(LightingModel model);
-const char* to_string(Tonemap tonemap);
+const char* to_string(ToneMap tonemap);
 
 // How the paper's map becomes a scene.
 struct SeedSceneOptions {

@@ -51,11 +51,7 @@ lighting::Options lighting_options(const Scene& scene) {
   o.mode = scene.lighting.model == LightingModel::paper ? lighting::Mode::paper : lighting::Mode::extended;
   o.view_angle_deg = scene.view.angle_deg;
   o.exposure = scene.lighting.exposure;
-  switch (scene.lighting.tonemap) {
-    case Tonemap::none: o.tone_map = lighting::ToneMap::clamp; break;
-    case Tonemap::reinhard: o.tone_map = lighting::ToneMap::reinhard; break;
-    case Tonemap::aces: o.tone_map = lighting::ToneMap::aces_fitted; break;
-  }
+  o.tone_map = scene.lighting.tonemap;
   return o;
 }
 

@@ -328,7 +328,7 @@ Scene sample_scene() {
   LightOrbit spot_orbit{{0.0, 0.0, 250.0}, 0.0, 1e-3, -90.0};
   s.lights.spot.push_back({orbit_position(spot_orbit, 0.0), {1.0, -1.0, -1.0}, {0.5, 0.5, 0.5}, Falloff::inverse_square, 2e-4,
                            600.0, 0.0, 10.0, 0.0, spot_orbit});
-  s.lighting = {LightingModel::extended, 1.5, Tonemap::aces, false};
+  s.lighting = {LightingModel::extended, 1.5, ToneMap::aces_fitted, false};
   return s;
 }
 
@@ -674,14 +674,14 @@ TEST(SceneLights, OptionsSpecularAndFrameTimes) {
   EXPECT_EQ(o.tone_map, lighting::ToneMap::clamp);
   EXPECT_FALSE(specular_enabled(s));  // the paper's model has no specular, whatever the flag says
   s.view.angle_deg = 45.0;
-  s.lighting = {LightingModel::extended, 2.5, Tonemap::reinhard, true};
+  s.lighting = {LightingModel::extended, 2.5, ToneMap::reinhard, true};
   o = lighting_options(s);
   EXPECT_EQ(o.mode, lighting::Mode::extended);
   EXPECT_EQ(o.view_angle_deg, 45.0);
   EXPECT_EQ(o.exposure, 2.5);
   EXPECT_EQ(o.tone_map, lighting::ToneMap::reinhard);
   EXPECT_TRUE(specular_enabled(s));
-  s.lighting.tonemap = Tonemap::aces;
+  s.lighting.tonemap = ToneMap::aces_fitted;
   EXPECT_EQ(lighting_options(s).tone_map, lighting::ToneMap::aces_fitted);
   s.lighting.specular = false;
   EXPECT_FALSE(specular_enabled(s));
