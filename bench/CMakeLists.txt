@@ -11,3 +11,7 @@ target_compile_definitions(relume_bench_prerender PRIVATE RELUME_SHARED_DIR="${P
 add_executable(relume_bench_runtime runtime_bench.cpp)
 target_link_libraries(relume_bench_runtime PRIVATE relume_runtime relume_engine benchmark::benchmark relume_warnings)
 target_compile_definitions(relume_bench_runtime PRIVATE RELUME_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
+
+# The CPU side of a frame: per-tile light lists.
+add_executable(relume_bench_lighting lighting_bench.cpp)
+target_link_libraries(relume_bench_lighting PRIVATE relume_lighting benchmark::benchmark relume_warnings)

@@ -1,6 +1,5 @@
 // The lighting reference against hand-computed values, and the tile binning against brute force.
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <random>
@@ -466,7 +465,8 @@ TEST(Binning, SpotLightsBinnedByTheirSphere) {
   EXPECT_EQ(lists.tile(0, 0).size(), 0u);
 }
 
-TEST(Binning, ThousandsOfLightsFastAndDeterministic) {
+// Its speed is measured in bench/lighting_bench.cpp, never asserted here.
+TEST(Binning, ThousandsOfLightsDeterministic) {
   View v;
   v.width = 1920;
   v.height = 1080;
@@ -481,26 +481,20 @@ TEST(Binning, ThousandsOfLightsFastAndDeterministic) {
     lights.push_back(p);
   }
   TileLists first = bin_point_lights(lights, v, 16);  // warm-up, and the reference for determinism
-  const int runs = 10;
-  TileLists reused;  // a frame loop reuses one TileLists: no allocation after the first frame
-  bin_point_lights(lights, v, reused, 16);
-  auto t0 = std::chrono::steady_clock::now();
-  for (int i = 0; i < runs; ++i) bin_point_lights(lights, v, reused, 16);
-  double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count() / runs;
+  TileLists reused;  // a frame loop reuses one TileLists
+  for (int i = 0; i < 3; ++i) bin_point_lights(lights, v, reused, 16);
   EXPECT_EQ(reused.offsets, first.offsets);
   EXPECT_EQ(reused.indices, first.indices);
   TileLists fresh = bin_point_lights(lights, v, 16);
   EXPECT_EQ(fresh.offsets, first.offsets);
   EXPECT_EQ(fresh.indices, first.indices);
   BinStats st = stats(first);
-  std::printf("binning: %zu lights, %d x %d = %d tiles of 16 px, %.3f ms per frame; lights per tile: max %u, "
-              "mean %.2f, %zu entries\n",
-              lights.size(), first.tiles_x, first.tiles_y, first.tiles_x * first.tiles_y, ms,
-              st.max_per_tile, st.mean_per_tile, st.total);
+  std::printf("binning: %zu lights, %d x %d = %d tiles of 16 px; lights per tile: max %u, mean %.2f, %zu entries\n",
+              lights.size(), first.tiles_x, first.tiles_y, first.tiles_x * first.tiles_y, st.max_per_tile,
+              st.mean_per_tile, st.total);
   EXPECT_EQ(first.tiles_x * first.tiles_y, 120 * 68);
   EXPECT_GT(st.mean_per_tile, 1.0);
   EXPECT_LT(st.mean_per_tile, 1000.0);
-  EXPECT_LT(ms, 100.0);  // generous: a frame budget, even under sanitizers
   for (int t = 0; t + 1 < int(first.offsets.size()); ++t)
     ASSERT_TRUE(std::is_sorted(first.indices.begin() + first.offsets[size_t(t)],
                                first.indices.begin() + first.offsets[size_t(t) + 1]));
