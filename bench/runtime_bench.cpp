@@ -14,7 +14,7 @@
 //       the recording (CPU) time alone, objects, draws and page binds. Scenes: "map" = the paper's
 //       testMap.yaml, "many" = its tiles repeated over 17 x 38 cells, three per stack, which covers
 //       1920x1080 (1024x768 shows part of it). Lights: the paper's 4 directional + 8 point and
-//       2 + 6 (scene_from_seed_map), and none (ambient only) to split the lighting's share out.
+//       2 + 6 (scene_from_paper_map), and none (ambient only) to split the lighting's share out.
 //   Slope/<kind>  frame time against object count (0..2048, on 1024x768, ambient only): the least-
 //       squares slope per object for each path, so the fixed costs (lighting pass, clears) cancel.
 //       Kinds: full (whole tiles), tiny (each object clipped to a ~3 px box: no raster work, only the
@@ -57,7 +57,7 @@
 #include "engine/runtime/scene_runtime.h"
 #include "engine/runtime/set_layouts.h"
 #include "engine/scene/scene.h"
-#include "engine/scene/seed_map.h"
+#include "engine/scene/paper_map.h"
 #include "relume/push/text_overlay.h"
 #include "relume/push/textured_quad.h"
 #include "relume_shaders/text_overlay_frag.h"
@@ -133,16 +133,16 @@ Fit least_squares(const std::vector<double>& x, const std::vector<double>& y) {
 
 std::filesystem::path map_file() { return std::filesystem::path(RELUME_SHARED_DIR) / "seed-assets/maps/testMap.yaml"; }
 
-const scene::SeedMap& paper_map() {
-  static const scene::SeedMap map = scene::read_seed_map_yaml(map_file());
+const scene::PaperMap& paper_map() {
+  static const scene::PaperMap map = scene::read_paper_map_yaml(map_file());
   return map;
 }
 
 // The paper's tiles repeated over cols x rows cells, `levels` tiles in every stack: level 0 and up
 // follow the map's own stack where it has one, other levels take the bottom tile of another cell.
-scene::SeedMap repeated_map(uint32_t cols, uint32_t rows, uint32_t levels) {
-  const scene::SeedMap& base = paper_map();
-  scene::SeedMap m;
+scene::PaperMap repeated_map(uint32_t cols, uint32_t rows, uint32_t levels) {
+  const scene::PaperMap& base = paper_map();
+  scene::PaperMap m;
   m.width = cols;
   m.height = rows;
   m.tiles = base.tiles;
@@ -159,25 +159,25 @@ scene::SeedMap repeated_map(uint32_t cols, uint32_t rows, uint32_t levels) {
   for (uint32_t r = rows; r-- > 0;)  // the paper's draw order: farthest row first
     for (uint32_t c = 0; c < cols; ++c)
       for (uint32_t l = 0; l < m.cells[r][c].size(); ++l)
-        m.placed.push_back({m.cells[r][c][l], c, r, l, scene::seed_cell_position(c, r, l)});
+        m.placed.push_back({m.cells[r][c][l], c, r, l, scene::paper_cell_position(c, r, l)});
   return m;
 }
 
 // 17 x 38 cells of 128 x 32 px steps cover 1920x1080 (plus the stacks' rise); 1024x768 shows part.
-const scene::SeedMap& many_map() {
-  static const scene::SeedMap map = repeated_map(17, 38, 3);
+const scene::PaperMap& many_map() {
+  static const scene::PaperMap map = repeated_map(17, 38, 3);
   return map;
 }
 
 enum class SceneKind { map, many };
-const scene::SeedMap& seed_of(SceneKind k) { return k == SceneKind::map ? paper_map() : many_map(); }
+const scene::PaperMap& seed_of(SceneKind k) { return k == SceneKind::map ? paper_map() : many_map(); }
 
 scene::Scene scene_for(SceneKind kind, uint32_t directional, uint32_t point) {
-  scene::SeedSceneOptions options;
+  scene::PaperSceneOptions options;
   options.seed_assets = "..";  // sprite paths relative to maps/, as runtime::read_scene_file does
   options.directional_lights = directional;
   options.point_lights = point;
-  return scene::scene_from_seed_map(seed_of(kind), options);
+  return scene::scene_from_paper_map(seed_of(kind), options);
 }
 
 runtime::SceneRuntime& scene_runtime(SceneKind kind) {

@@ -15,7 +15,7 @@
 #include "engine/gpu/context.h"
 #include "engine/runtime/scene_runtime.h"
 #include "engine/scene/scene.h"
-#include "engine/scene/seed_map.h"
+#include "engine/scene/paper_map.h"
 #include "engine/view/dimetric.h"
 #include "prerender/procedural/demo_models.h"
 
@@ -25,7 +25,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// The demo's map, laid out on the world grid of map cells (engine/scene/seed_map.h): every cell whose
+// The demo's map, laid out on the world grid of map cells (engine/scene/paper_map.h): every cell whose
 // projection falls on the screen gets a ground tile; a raised plateau with ramps down one side; props.
 scene::Scene demo_scene(uint32_t width, uint32_t height) {
   scene::Scene s;
@@ -33,7 +33,7 @@ scene::Scene demo_scene(uint32_t width, uint32_t height) {
   s.lighting = {scene::LightingModel::extended, 1.1, scene::ToneMap::aces_fitted, true};
   for (const prerender::DemoModel& m : prerender::demo_model_list()) s.sprites.push_back({m.name, "sprites/" + m.name});
 
-  const double cell = scene::kSeedCellWorld, level = scene::kSeedTileHeightWorld, top = scene::kSeedTileTopWorld;
+  const double cell = scene::kPaperCellWorld, level = scene::kPaperTileHeightWorld, top = scene::kPaperTileTopWorld;
   auto at = [&](int x, int y, int l) { return glm::dvec3(x * cell, y * cell, l * level); };
   // Cells projecting inside the screen (plus a margin), at zoom 1 around the origin.
   const double half_w = width / 2.0 + 128.0, half_h = height / 2.0 + 96.0;

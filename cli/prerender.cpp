@@ -77,7 +77,7 @@ int run_prerender(const GlobalOptions& global, PrerenderCommand& command) {
   std::optional<sprite::OffsetEncoding> offset = sprite::parse_offset_encoding(command.offset_encoding);
   if (!offset) throw Error(ErrorKind::usage, "--offset-encoding: unknown '" + command.offset_encoding + "'");
   o.offset_encoding = *offset;
-  if (command.compat == "paper" || command.compat == "seed") o.compat = prerender::Compat::seed;
+  if (command.compat == "paper" || command.compat == "seed") o.compat = prerender::Compat::paper;
   if (o.out.empty()) o.out = std::filesystem::path("out") / o.model.stem();
   if (!o.out.has_filename()) o.out = o.out.parent_path();  // "dir/" names the folder dir
   std::vector<std::filesystem::path> inputs = {o.model};

@@ -68,7 +68,7 @@ void check_options(const PrerenderOptions& o) {
       throw UsageError("--layers: unknown layer '" + layer + "' (known: diffuse, normal, offset, depth, gloss)");
   std::set<double> distinct(o.rotations.begin(), o.rotations.end());
   if (distinct.size() != o.rotations.size()) throw UsageError("--rotations: a facing is listed twice");
-  if (o.compat == Compat::seed) {
+  if (o.compat == Compat::paper) {
     if (o.animation) throw UsageError("--compat paper: the paper's format has no animations");
     if (o.atlas) throw UsageError("--compat paper: the paper's format has no atlas (one file per image)");
   }
@@ -326,7 +326,7 @@ std::string sheet_name(const std::string& base, uint32_t page, const char* exten
 
 PrerenderReport prerender_sprite(const gpu::Device& device, const PrerenderOptions& input, const Progress& progress) {
   PrerenderOptions options = input;
-  if (options.compat == Compat::seed) {
+  if (options.compat == Compat::paper) {
     // The paper's runtime reads exactly these: 8-bit rgb normals and box offsets, three layers.
     options.normal_encoding = kCompatNormalEncoding;
     options.offset_encoding = kCompatOffsetEncoding;
@@ -386,7 +386,7 @@ PrerenderReport prerender_sprite(const gpu::Device& device, const PrerenderOptio
   report.origin_y = framing.origin_y;
   report.warnings = model->warnings();
 
-  std::string seed_name = safe_name(options.model.stem().string());
+  std::string paper_name = safe_name(options.model.stem().string());
   AtlasLayout layout;
   if (options.atlas) layout = layout_atlas(plan.views.size(), options);
   std::map<std::string, std::vector<CpuImage>> sheets;  // layer -> pages
@@ -410,8 +410,8 @@ PrerenderReport prerender_sprite(const gpu::Device& device, const PrerenderOptio
                               {place.rect.x, place.rect.y, place.rect.w, place.rect.h}};
         continue;
       }
-      std::string file = options.compat == Compat::seed
-                             ? paper_layer_file_name(seed_name, layer == "diffuse" ? PaperLayer::diffuse
+      std::string file = options.compat == Compat::paper
+                             ? paper_layer_file_name(paper_name, layer == "diffuse" ? PaperLayer::diffuse
                                                                : layer == "normal" ? PaperLayer::normal
                                                                                    : PaperLayer::offset,
                                                     plan_view.facing_deg)
@@ -451,8 +451,8 @@ PrerenderReport prerender_sprite(const gpu::Device& device, const PrerenderOptio
     }
   }
 
-  if (options.compat == Compat::seed) {
-    PaperSprite seed{seed_name, options.angle_deg, options.width, options.height, framing.pixels_per_unit,
+  if (options.compat == Compat::paper) {
+    PaperSprite seed{paper_name, options.angle_deg, options.width, options.height, framing.pixels_per_unit,
                     space.box.min / framing.pixels_per_unit, space.box.max / framing.pixels_per_unit, options.rotations};
     staging.write_text("sprite.yaml", paper_sprite_yaml(seed));
   }

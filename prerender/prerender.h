@@ -27,7 +27,7 @@ struct UsageError : Error {
   explicit UsageError(const std::string& message) : Error(ErrorKind::usage, message) {}
 };
 
-enum class Compat : uint8_t { none, seed };
+enum class Compat : uint8_t { none, paper };  // paper: also write the paper's sprite.yaml format
 
 struct PrerenderOptions {
   std::filesystem::path model;

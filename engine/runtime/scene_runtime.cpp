@@ -8,17 +8,17 @@
 
 #include "engine/lighting/reference.h"
 #include "engine/scene/scene_lights.h"
-#include "engine/scene/seed_map.h"
+#include "engine/scene/paper_map.h"
 
 namespace relume::runtime {
 
 scene::Scene read_scene_file(const std::filesystem::path& file) {
   std::string ext = file.extension().string();
   if (ext == ".yaml" || ext == ".yml") {
-    scene::SeedMap map = scene::read_seed_map_yaml(file);
-    scene::SeedSceneOptions options;
+    scene::PaperMap map = scene::read_paper_map_yaml(file);
+    scene::PaperSceneOptions options;
     options.seed_assets = "..";  // maps/testMap.yaml: tile paths are relative to seed-assets/
-    return scene::scene_from_seed_map(map, options);
+    return scene::scene_from_paper_map(map, options);
   }
   return scene::read_scene_json(file);
 }

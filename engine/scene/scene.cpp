@@ -371,14 +371,14 @@ glm::dvec3 rgb(uint32_t hex) {
 
 }  // namespace
 
-Scene scene_from_seed_map(const SeedMap& map, const SeedSceneOptions& options) {
+Scene scene_from_paper_map(const PaperMap& map, const PaperSceneOptions& options) {
   Scene s;
   s.output = options.output;
   s.view.angle_deg = 30.0;  // the paper's tiles are rendered at 30 degrees only
   for (const std::string& tile : map.tiles)
     s.sprites.push_back({tile, (std::filesystem::path(options.seed_assets) / tile).generic_string()});
 
-  const SeedMapGeometry& g = options.geometry;
+  const PaperMapGeometry& g = options.geometry;
   for (const PlacedTile& t : map.placed) {
     SceneObject o{map.tiles.at(t.sprite), t.position, 0.0, std::nullopt};
     if (options.cell_clip_boxes) {
@@ -395,7 +395,7 @@ Scene scene_from_seed_map(const SeedMap& map, const SeedSceneOptions& options) {
     glm::dvec2 lo{1e300}, hi{-1e300};
     for (uint32_t r = 0; r < map.height; ++r)
       for (uint32_t c = 0; c < map.width; ++c) {
-        glm::dvec2 p = view::project(s.view.angle_deg, seed_cell_position(c, r, 0, g));
+        glm::dvec2 p = view::project(s.view.angle_deg, paper_cell_position(c, r, 0, g));
         lo = glm::min(lo, p);
         hi = glm::max(hi, p);
       }

@@ -18,7 +18,7 @@
 #include "engine/core/error.h"
 #include "engine/lighting/lights.h"
 #include "engine/lighting/reference.h"
-#include "engine/scene/seed_map.h"
+#include "engine/scene/paper_map.h"
 
 namespace relume::scene {
 
@@ -174,7 +174,7 @@ const char* to_string(LightingModel model);
 const char* to_string(ToneMap tonemap);
 
 // How the paper's map becomes a scene.
-struct SeedSceneOptions {
+struct PaperSceneOptions {
   // Path from the folder the scene file will live in to the seed-assets folder (the map's tile paths
   // are relative to seed-assets, scene sprite paths to the scene file).
   std::string seed_assets = "../shared/seed-assets";
@@ -187,11 +187,11 @@ struct SeedSceneOptions {
   uint32_t point_lights = 2;
   // Clip each tile to its cell-level box grown by 4 px, as the paper's renderer did for every tile.
   bool cell_clip_boxes = false;
-  SeedMapGeometry geometry;  // must be what the map was read with
+  PaperMapGeometry geometry;  // must be what the map was read with
 };
 
 // One sprite per map tile type (named by its folder, e.g. "sprites/tiles/grass01/flat"), one object per
 // placed tile (in the paper's draw order), the view centred on the map at 30 degrees, zoom 1.
-Scene scene_from_seed_map(const SeedMap& map, const SeedSceneOptions& options = {});
+Scene scene_from_paper_map(const PaperMap& map, const PaperSceneOptions& options = {});
 
 }  // namespace relume::scene

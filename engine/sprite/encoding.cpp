@@ -231,8 +231,8 @@ double normal_max_angle_error_deg(NormalEncoding encoding) {
 }
 
 AngleErrorStats measure_angle_error(const std::function<glm::dvec3(const glm::dvec3&)>& round_trip, size_t count,
-                                    uint64_t seed) {
-  std::mt19937_64 rng(seed);
+                                    uint64_t rng_seed) {
+  std::mt19937_64 rng(rng_seed);
   auto unit_interval = [&rng] { return double(rng() >> 11) * 0x1p-53; };  // [0, 1), 53 bits
   AngleErrorStats stats;
   stats.count = count;
@@ -253,10 +253,10 @@ AngleErrorStats measure_angle_error(const std::function<glm::dvec3(const glm::dv
   return stats;
 }
 
-AngleErrorStats measure_normal_error(NormalEncoding encoding, size_t count, uint64_t seed) {
+AngleErrorStats measure_normal_error(NormalEncoding encoding, size_t count, uint64_t rng_seed) {
   return measure_angle_error(
       [encoding](const glm::dvec3& n) { return decode_normal_code(encoding, encode_normal_code(encoding, n)); },
-      count, seed);
+      count, rng_seed);
 }
 
 // ---- offsets -------------------------------------------------------------------------------------

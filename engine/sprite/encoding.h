@@ -62,12 +62,12 @@ struct AngleErrorStats {
   double max_deg = 0.0;
   size_t count = 0;
 };
-inline constexpr uint64_t kErrorMeasureSeed = 0x52454c554d45ull;  // "RELUME"
+inline constexpr uint64_t kErrorMeasureRngSeed = 0x52454c554d45ull;  // "RELUME"
 // Angle between n and round_trip(n) over `count` unit vectors uniform on the sphere, from a
-// std::mt19937_64 with `seed` (the same vectors on every machine: no std:: distributions).
+// std::mt19937_64 with `rng_seed` (the same vectors on every machine: no std:: distributions).
 AngleErrorStats measure_angle_error(const std::function<glm::dvec3(const glm::dvec3&)>& round_trip, size_t count,
-                                    uint64_t seed = kErrorMeasureSeed);
-AngleErrorStats measure_normal_error(NormalEncoding encoding, size_t count, uint64_t seed = kErrorMeasureSeed);
+                                    uint64_t rng_seed = kErrorMeasureRngSeed);
+AngleErrorStats measure_normal_error(NormalEncoding encoding, size_t count, uint64_t rng_seed = kErrorMeasureRngSeed);
 
 // ---- offsets (positions) ---------------------------------------------------------------------------
 enum class OffsetEncoding {

@@ -4,7 +4,7 @@
 //
 // Tiles (Z up, like the seed's tile models; origin at the tile's centre):
 //   x, y in [-1, 1], z in [-0.4, 0.4] model units; at 45.44 px per unit that is the paper's map cell
-//   (64 sqrt(2) world px, engine/scene/seed_map.h) and one stack level (36.352 px). Closed solids:
+//   (64 sqrt(2) world px, engine/scene/paper_map.h) and one stack level (36.352 px). Closed solids:
 //   grass on the upward faces, earth on the others.
 //   tile-flat       a 2 x 2 x 0.8 slab
 //   tile-slope-ne   a ramp from the top (z 0.4) at y = -1 down to the bottom (z -0.4) at y = +1:

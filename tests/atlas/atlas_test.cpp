@@ -171,9 +171,9 @@ TEST(BinaryTreePacker, FollowsThePapersSplitRule) {
 
 // --- pack_all ---
 
-std::vector<Size> mixed_sprite_sizes(size_t n, uint64_t seed) {
+std::vector<Size> mixed_sprite_sizes(size_t n, uint64_t rng_seed) {
   // Sprite-like: widths 16..256, heights 16..256, so pages are crowded with real variety.
-  Rng rng{seed};
+  Rng rng{rng_seed};
   std::vector<Size> sizes(n);
   for (Size& s : sizes) s = {rng.next(16, 256), rng.next(16, 256)};
   return sizes;
@@ -211,7 +211,7 @@ TEST(PackAll, MixedSizesOverSeveralPages) {
   // bounds. Sorting by area instead gives within +-1 point; unsorted input loses 4-7 points.
   struct Case {
     size_t count;
-    uint64_t seed;
+    uint64_t rng_seed;
     uint32_t page, padding;
     double lower_bound;  // the measured figure, truncated
   };
@@ -223,7 +223,7 @@ TEST(PackAll, MixedSizesOverSeveralPages) {
   };
   for (const Case& c : cases) {
     SCOPED_TRACE(testing::Message() << c.count << " sizes on " << c.page << " padding " << c.padding);
-    const std::vector<Size> sizes = mixed_sprite_sizes(c.count, c.seed);
+    const std::vector<Size> sizes = mixed_sprite_sizes(c.count, c.rng_seed);
     const PackerDesc d{c.page, c.page, c.padding};
     const std::vector<PagePlacement> placements = relume::atlas::pack_all(sizes, d);
     expect_valid_pages(placements, sizes, d);

@@ -157,7 +157,7 @@ void expect_same_yaml(const YAML::Node& a, const YAML::Node& b, const std::strin
   }
 }
 
-TEST(SeedFormat, FlatTileIsByteIdenticalToTheSeed) {
+TEST(PaperFormat, FlatTileIsByteIdenticalToTheSeed) {
   const fs::path file = kSeed / "sprites/tiles/grass01/flat/sprite.yaml";
   const std::string original = read_file(file);
   ASSERT_FALSE(original.empty()) << file;
@@ -181,7 +181,7 @@ TEST(SeedFormat, FlatTileIsByteIdenticalToTheSeed) {
   EXPECT_EQ(relume::sprite::paper_sprite_yaml(design), original);
 }
 
-TEST(SeedFormat, EverySeedSpriteRoundTrips) {
+TEST(PaperFormat, EverySeedSpriteRoundTrips) {
   // 30 of the 31 files list layers diffuse, normal, offset (as we do); player/ lists normal first
   // (the original wrote a hash map): equal after parsing, and byte-equal for the others.
   int files = 0, identical = 0;
@@ -205,7 +205,7 @@ TEST(SeedFormat, EverySeedSpriteRoundTrips) {
   EXPECT_EQ(identical, 30);
 }
 
-TEST(SeedFormat, PlayerHas36Facings) {
+TEST(PaperFormat, PlayerHas36Facings) {
   const YAML::Node parsed = parse_seed_yaml(read_file(kSeed / "sprites/player/sprite.yaml"));
   const PaperSprite s = seed_sprite_from(parsed);
   EXPECT_EQ(s.model_name, "testModel");
@@ -216,7 +216,7 @@ TEST(SeedFormat, PlayerHas36Facings) {
   EXPECT_EQ(ours["images"][35]["layers"]["offset"].as<std::string>(), "testModel_offset_350.png");
 }
 
-TEST(SeedFormat, LayerFileNames) {
+TEST(PaperFormat, LayerFileNames) {
   using relume::sprite::paper_layer_file_name;
   EXPECT_EQ(paper_layer_file_name("flat", PaperLayer::diffuse, 0), "flat_diffuse_0.png");
   EXPECT_EQ(paper_layer_file_name("testModel", PaperLayer::diffuse, 10), "testModel_diffuse_10.png");
@@ -235,7 +235,7 @@ TEST(SeedFormat, LayerFileNames) {
   EXPECT_THROW(paper_layer_file_name("m", PaperLayer::diffuse, 1e39), std::invalid_argument);  // beyond float
 }
 
-TEST(SeedFormat, OutputParsesWithTheValuesGiven) {
+TEST(PaperFormat, OutputParsesWithTheValuesGiven) {
   PaperSprite s{"ship.v2", 35, 256, 192, 12.5, {-3, -2, -1}, {4, 5, 6.25}, {0, 22.5, 45, 67.5}};
   const std::string text = relume::sprite::paper_sprite_yaml(s);
   EXPECT_EQ(text.substr(0, 17), std::string(kBom) + "%YAML 1.1\n---\n");
@@ -253,7 +253,7 @@ TEST(SeedFormat, OutputParsesWithTheValuesGiven) {
   EXPECT_EQ(y["images"][3]["layers"]["offset"].as<std::string>(), "ship.v2_offset_67.5.png");
 }
 
-TEST(SeedFormat, RejectsBadInput) {
+TEST(PaperFormat, RejectsBadInput) {
   using relume::sprite::paper_sprite_yaml;
   const PaperSprite ok{"m", 30, 128, 96, 45.44, glm::dvec3(-1), glm::dvec3(1), {0}};
   EXPECT_NO_THROW(paper_sprite_yaml(ok));

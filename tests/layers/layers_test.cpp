@@ -30,7 +30,7 @@ using namespace relume::sprite;
 // Same numbers on every machine: raw mt19937_64 bits, no std:: distributions.
 struct Rng {
   std::mt19937_64 engine;
-  explicit Rng(uint64_t seed) : engine(seed) {}
+  explicit Rng(uint64_t rng_seed) : engine(rng_seed) {}
   double uniform(double lo = 0.0, double hi = 1.0) { return lo + (hi - lo) * double(engine() >> 11) * 0x1p-53; }
   uint32_t below(uint32_t n) { return uint32_t(engine() % n); }
   glm::dvec3 unit() {

@@ -172,9 +172,9 @@ TEST_F(PrerenderTest, BoxFacing90IsFacing0Rotated) {
 }
 
 // The paper's own tiles, pre-rendered again from its tile models, must match its sprites.
-class SeedTiles : public GpuTest, public ::testing::WithParamInterface<std::string> {};
+class PaperTiles : public GpuTest, public ::testing::WithParamInterface<std::string> {};
 
-TEST_P(SeedTiles, ReproduceThePapersSprites) {
+TEST_P(PaperTiles, ReproduceThePapersSprites) {
   std::string name = GetParam();
   DecodedSprite paper = read_seed_sprite(kSeed / "sprites/tiles/grass01" / name);
   ASSERT_EQ(paper.views.size(), 1u);
@@ -230,7 +230,7 @@ std::vector<std::string> seed_tiles() {
   return names;
 }
 
-INSTANTIATE_TEST_SUITE_P(Grass01, SeedTiles, ::testing::ValuesIn(seed_tiles()),
+INSTANTIATE_TEST_SUITE_P(Grass01, PaperTiles, ::testing::ValuesIn(seed_tiles()),
                          [](const ::testing::TestParamInfo<std::string>& param) {
                            std::string name = param.param;
                            std::replace(name.begin(), name.end(), '-', '_');
@@ -303,7 +303,7 @@ TEST_F(PrerenderTest, SeedCompatWritesThePapersFormat) {
   options.height = 96;
   options.pixels_per_unit = 45.44;
   options.rotations = {0, 90};
-  options.compat = prerender::Compat::seed;
+  options.compat = prerender::Compat::paper;
   options.out = scratch("compat");
   prerender::prerender_sprite(device(), options);
   EXPECT_TRUE(fs::exists(options.out / "flat_diffuse_0.png"));

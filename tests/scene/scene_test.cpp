@@ -15,7 +15,7 @@
 #include "engine/image/cpu_image.h"
 #include "engine/scene/scene.h"
 #include "engine/scene/scene_lights.h"
-#include "engine/scene/seed_map.h"
+#include "engine/scene/paper_map.h"
 #include "engine/sprite/paper_sprite.h"
 #include "engine/view/dimetric.h"
 
@@ -141,7 +141,7 @@ TEST(PaperSprite, FlatTilePixelDecodesToItsTopFace) {
   sprite::SpriteMeta meta = read_sprite_folder(folder);
   CpuImage offset = read_png_file(folder / meta.views.at(0).layers.at("offset").file);
   ASSERT_EQ(offset.width, meta.width);
-  double top = kSeedTileTopWorld;  // 0.4 model units * 45.44
+  double top = kPaperTileTopWorld;  // 0.4 model units * 45.44
   double code = (meta.box_max[2] - meta.box_min[2]) / 255.0;
   for (auto [x, y] : {std::pair{64u, 40u}, std::pair{40u, 40u}, std::pair{90u, 30u}}) {
     SCOPED_TRACE(std::to_string(x) + "," + std::to_string(y));
@@ -166,13 +166,13 @@ TEST(PaperSprite, AdjacentFlatTilesTopFacesMeetWithoutGaps) {
   glm::dvec2 lo{1e9}, hi{-1e9};
   for (uint32_t y = 0; y < offset.height; ++y)
     for (uint32_t x = 0; x < offset.width; ++x)
-      if (auto p = decode_offset(meta, offset, x, y); p && std::abs(p->z - kSeedTileTopWorld) < 1.0) {
+      if (auto p = decode_offset(meta, offset, x, y); p && std::abs(p->z - kPaperTileTopWorld) < 1.0) {
         lo = glm::min(lo, glm::dvec2(*p));
         hi = glm::max(hi, glm::dvec2(*p));
       }
   for (int a = 0; a < 2; ++a) {
-    EXPECT_LE(lo[a], -kSeedCellWorld / 2.0 + 1.0) << a;
-    EXPECT_GE(hi[a], kSeedCellWorld / 2.0 - 1.0) << a;
+    EXPECT_LE(lo[a], -kPaperCellWorld / 2.0 + 1.0) << a;
+    EXPECT_GE(hi[a], kPaperCellWorld / 2.0 - 1.0) << a;
     EXPECT_LE(hi[a] - lo[a], 2.0 * 45.44 + 1.0) << a;  // and no larger than the model
   }
 }
@@ -213,8 +213,8 @@ TEST(PaperSprite, ErrorsNameTheFileAndTheField) {
 
 // ---- the paper's map --------------------------------------------------------------------------------
 
-TEST(SeedMap, TestMapLoadsWithItsStacks) {
-  SeedMap map = read_seed_map_yaml(kSeed / "maps/testMap.yaml");
+TEST(PaperMap, TestMapLoadsWithItsStacks) {
+  PaperMap map = read_paper_map_yaml(kSeed / "maps/testMap.yaml");
   EXPECT_EQ(map.width, 6u);
   EXPECT_EQ(map.height, 12u);
   ASSERT_EQ(map.tiles.size(), 11u);
@@ -239,9 +239,9 @@ TEST(SeedMap, TestMapLoadsWithItsStacks) {
     }
 }
 
-TEST(SeedMap, StaggeredLayoutSteps64By32ScreenPixels) {
-  SeedMap map = read_seed_map_yaml(kSeed / "maps/testMap.yaml");
-  auto screen = [](uint32_t c, uint32_t r, uint32_t l = 0) { return view::project(30.0, seed_cell_position(c, r, l)); };
+TEST(PaperMap, StaggeredLayoutSteps64By32ScreenPixels) {
+  PaperMap map = read_paper_map_yaml(kSeed / "maps/testMap.yaml");
+  auto screen = [](uint32_t c, uint32_t r, uint32_t l = 0) { return view::project(30.0, paper_cell_position(c, r, l)); };
   for (uint32_t r = 0; r < map.height; ++r)
     for (uint32_t c = 0; c < map.width; ++c) {
       glm::dvec2 s = screen(c, r);
@@ -254,16 +254,16 @@ TEST(SeedMap, StaggeredLayoutSteps64By32ScreenPixels) {
           glm::dvec2 d = screen(right, r + 1) - s;
           EXPECT_NEAR(d.x, 64.0, 1e-9);
           EXPECT_NEAR(d.y, 32.0, 1e-9);
-          glm::dvec3 w = seed_cell_position(right, r + 1, 0) - seed_cell_position(c, r, 0);
+          glm::dvec3 w = paper_cell_position(right, r + 1, 0) - paper_cell_position(c, r, 0);
           EXPECT_NEAR(w.x, 0.0, 1e-9);
-          EXPECT_NEAR(w.y, kSeedCellWorld, 1e-9);
+          EXPECT_NEAR(w.y, kPaperCellWorld, 1e-9);
         }
         if (right >= 1 && right - 1 < map.width) {
           glm::dvec2 d = screen(right - 1, r + 1) - s;
           EXPECT_NEAR(d.x, -64.0, 1e-9);
           EXPECT_NEAR(d.y, 32.0, 1e-9);
-          glm::dvec3 w = seed_cell_position(right - 1, r + 1, 0) - seed_cell_position(c, r, 0);
-          EXPECT_NEAR(w.x, -kSeedCellWorld, 1e-9);
+          glm::dvec3 w = paper_cell_position(right - 1, r + 1, 0) - paper_cell_position(c, r, 0);
+          EXPECT_NEAR(w.x, -kPaperCellWorld, 1e-9);
           EXPECT_NEAR(w.y, 0.0, 1e-9);
         }
       }
@@ -284,24 +284,24 @@ TEST(SeedMap, StaggeredLayoutSteps64By32ScreenPixels) {
       EXPECT_EQ(b.row + 1, a.row);
       EXPECT_LT(sb.y, sa.y);
     }
-    EXPECT_EQ(b.position, seed_cell_position(b.column, b.row, b.level));
+    EXPECT_EQ(b.position, paper_cell_position(b.column, b.row, b.level));
   }
 }
 
-TEST(SeedMap, ErrorsNameTheFileAndTheField) {
+TEST(PaperMap, ErrorsNameTheFileAndTheField) {
   std::string good = "meta:\n  formatVersion: 0\n  width: 2\n  height: 1\ntiles:\n  - a\nrows:\n  - - [0]\n    - [0, 0]\n";
-  EXPECT_EQ(parse_seed_map_yaml(good, "m.yaml").placed.size(), 3u);
-  EXPECT_EQ(error_of([&] { parse_seed_map_yaml("meta:\n  width: 2\n  height: 1\ntiles: [a]\nrows: [[[0], [0, 1]]]\n", "m.yaml"); }),
+  EXPECT_EQ(parse_paper_map_yaml(good, "m.yaml").placed.size(), 3u);
+  EXPECT_EQ(error_of([&] { parse_paper_map_yaml("meta:\n  width: 2\n  height: 1\ntiles: [a]\nrows: [[[0], [0, 1]]]\n", "m.yaml"); }),
             "m.yaml: rows[0][1][1]: out of range [0, 0]");
-  EXPECT_EQ(error_of([&] { parse_seed_map_yaml("meta:\n  width: 2\n  height: 2\ntiles: [a]\nrows: [[[0], [0]]]\n", "m.yaml"); }),
+  EXPECT_EQ(error_of([&] { parse_paper_map_yaml("meta:\n  width: 2\n  height: 2\ntiles: [a]\nrows: [[[0], [0]]]\n", "m.yaml"); }),
             "m.yaml: rows: has 1 rows, meta.height says 2");
-  EXPECT_EQ(error_of([&] { parse_seed_map_yaml("meta:\n  width: two\n", "m.yaml"); }),
+  EXPECT_EQ(error_of([&] { parse_paper_map_yaml("meta:\n  width: two\n", "m.yaml"); }),
             "m.yaml: meta.width: expected a whole number, got 'two'");
-  EXPECT_EQ(error_of([&] { parse_seed_map_yaml("meta:\n  width: 1\n  height: 1\ntiles: [a]\nrows: [[[x]]]\n", "m.yaml"); }),
+  EXPECT_EQ(error_of([&] { parse_paper_map_yaml("meta:\n  width: 1\n  height: 1\ntiles: [a]\nrows: [[[x]]]\n", "m.yaml"); }),
             "m.yaml: rows[0][0][0]: expected a whole number, got 'x'");
-  EXPECT_EQ(error_of([&] { parse_seed_map_yaml("meta: {width: 1, height: 1}\nrows: []\n", "m.yaml"); }),
+  EXPECT_EQ(error_of([&] { parse_paper_map_yaml("meta: {width: 1, height: 1}\nrows: []\n", "m.yaml"); }),
             "m.yaml: tiles: expected a list of sprite folders");
-  EXPECT_NE(error_of([&] { parse_seed_map_yaml("meta: [\n", "m.yaml"); }).find("m.yaml: line "), std::string::npos);
+  EXPECT_NE(error_of([&] { parse_paper_map_yaml("meta: [\n", "m.yaml"); }).find("m.yaml: line "), std::string::npos);
 }
 
 // ---- the JSON scene format ----------------------------------------------------------------------------
@@ -508,13 +508,13 @@ TEST(SceneJson, PositionPrecisionHoldsAtAMillionPixels) {
 }
 
 TEST(SceneJson, ThePapersMapBecomesAScene) {
-  SeedMap map = read_seed_map_yaml(kSeed / "maps/testMap.yaml");
-  SeedSceneOptions options;
+  PaperMap map = read_paper_map_yaml(kSeed / "maps/testMap.yaml");
+  PaperSceneOptions options;
   options.seed_assets = kSeed.string();
   options.point_lights = 8;
   options.directional_lights = 4;
   options.cell_clip_boxes = true;
-  Scene s = scene_from_seed_map(map, options);
+  Scene s = scene_from_paper_map(map, options);
   ASSERT_EQ(s.sprites.size(), map.tiles.size());
   ASSERT_EQ(s.objects.size(), map.placed.size());
   EXPECT_EQ(s.lights.directional.size(), 4u);
@@ -557,7 +557,7 @@ TEST(SceneJson, ThePapersMapBecomesAScene) {
   EXPECT_NEAR(c.y, 32.0 * 11 / 2.0, 1e-9);
   EXPECT_EQ(parse_scene_json(to_json(s), "s.json"), s);
   // The default relative path is from a scene beside the repository checkout (main/) to ../shared.
-  EXPECT_EQ(scene_from_seed_map(map).sprites[0].path, "../shared/seed-assets/sprites/tiles/grass01/flat");
+  EXPECT_EQ(scene_from_paper_map(map).sprites[0].path, "../shared/seed-assets/sprites/tiles/grass01/flat");
 }
 
 // ---- the scene's lights as engine/lighting types ------------------------------------------------------

@@ -22,29 +22,29 @@ namespace relume::scene {
 // 45.44 px per unit) is 90.88 px wide: 0.37 px (0.4%) more than the cell, so neighbouring tiles
 // overlap by that much instead of leaving gaps, and every tile lands on whole screen pixels (steps of
 // exactly 64 x 32 px), as in the paper's renderer. (The original runtime used 89 px, a larger overlap.)
-inline const double kSeedCellWorld = 64.0 * std::sqrt(2.0);
+inline const double kPaperCellWorld = 64.0 * std::sqrt(2.0);
 // Vertical step of one stack level: the tile model's height, z in [-0.4, 0.4] model units, so
 // 0.8 * 45.44 = 36.352 world px (31.48 screen px at 30 degrees): stacked tiles meet exactly, the bottom
 // face of level n+1 on the top face of level n. (The paper's tiles reserve 32 screen px = 36.95 world px
 // for it; that would open a 0.6 px gap.)
-inline constexpr double kSeedTileHeightWorld = 0.8 * 45.44;
+inline constexpr double kPaperTileHeightWorld = 0.8 * 45.44;
 // A flat tile's top face above its own origin (the model's centre): half the height.
-inline constexpr double kSeedTileTopWorld = 0.4 * 45.44;
+inline constexpr double kPaperTileTopWorld = 0.4 * 45.44;
 
-struct SeedMapGeometry {
-  double cell_world = kSeedCellWorld;          // world px between neighbouring strips (see above)
-  double level_world = kSeedTileHeightWorld;   // world px between stack levels
+struct PaperMapGeometry {
+  double cell_world = kPaperCellWorld;          // world px between neighbouring strips (see above)
+  double level_world = kPaperTileHeightWorld;   // world px between stack levels
 };
 
 // One tile placed on the map.
 struct PlacedTile {
-  uint32_t sprite = 0;        // index into SeedMap::tiles
+  uint32_t sprite = 0;        // index into PaperMap::tiles
   uint32_t column = 0, row = 0;  // the cell; row 0 is the bottom (nearest) row on screen
   uint32_t level = 0;         // position in the cell's stack, 0 = the ground
   glm::dvec3 position{0.0};   // world px of the tile's origin (its sprite's origin)
 };
 
-struct SeedMap {
+struct PaperMap {
   uint32_t width = 0, height = 0;  // cells per row, rows
   std::vector<std::string> tiles;  // sprite folders relative to the seed-assets folder
   std::vector<std::vector<std::vector<uint32_t>>> cells;  // [row][column] -> stack of tile indices, bottom first
@@ -57,11 +57,11 @@ struct SeedMap {
 // In world space the map is laid out in "strips": cell (c, r) sits at strip (c - floor(r/2), c + ceil(r/2))
 // on the world X and Y axes, times cell_world; cell (0, 0) is at the world origin, level l at
 // z = l * level_world. Projected at 30 degrees: screen (128 c + 64 (r mod 2), 32 r + 31.48 l).
-glm::dvec3 seed_cell_position(uint32_t column, uint32_t row, uint32_t level, const SeedMapGeometry& geometry = {});
+glm::dvec3 paper_cell_position(uint32_t column, uint32_t row, uint32_t level, const PaperMapGeometry& geometry = {});
 
 // Errors: sprite::SpriteFormatError naming the file and the YAML field (e.g. "rows[3][2][1]").
-SeedMap parse_seed_map_yaml(const std::string& text, const std::filesystem::path& file_for_errors,
-                            const SeedMapGeometry& geometry = {});
-SeedMap read_seed_map_yaml(const std::filesystem::path& file, const SeedMapGeometry& geometry = {});
+PaperMap parse_paper_map_yaml(const std::string& text, const std::filesystem::path& file_for_errors,
+                            const PaperMapGeometry& geometry = {});
+PaperMap read_paper_map_yaml(const std::filesystem::path& file, const PaperMapGeometry& geometry = {});
 
 }  // namespace relume::scene

@@ -1,4 +1,4 @@
-#include "engine/scene/seed_map.h"
+#include "engine/scene/paper_map.h"
 
 #include <fstream>
 #include <sstream>
@@ -11,7 +11,7 @@ namespace relume::scene {
 
 using sprite::SpriteFormatError;
 
-glm::dvec3 seed_cell_position(uint32_t column, uint32_t row, uint32_t level, const SeedMapGeometry& g) {
+glm::dvec3 paper_cell_position(uint32_t column, uint32_t row, uint32_t level, const PaperMapGeometry& g) {
   // Strips in signed arithmetic: x goes negative on upper rows.
   double c = double(column);
   double x_strip = c - double(row / 2);
@@ -34,7 +34,7 @@ uint32_t whole(const YAML::Node& node, const std::filesystem::path& file, const 
 
 }  // namespace
 
-SeedMap parse_seed_map_yaml(const std::string& text, const std::filesystem::path& file, const SeedMapGeometry& geometry) {
+PaperMap parse_paper_map_yaml(const std::string& text, const std::filesystem::path& file, const PaperMapGeometry& geometry) {
   YAML::Node root;
   try {
     root = YAML::Load(text);
@@ -46,7 +46,7 @@ SeedMap parse_seed_map_yaml(const std::string& text, const std::filesystem::path
   if (!meta || !meta.IsMap()) throw SpriteFormatError(file, "meta", "missing");
   if (meta["formatVersion"] && whole(meta["formatVersion"], file, "meta.formatVersion", 1u << 30) != 0)
     throw SpriteFormatError(file, "meta.formatVersion", "only version 0 (the paper's) is known");
-  SeedMap map;
+  PaperMap map;
   map.width = whole(meta["width"], file, "meta.width", 1u << 16);
   map.height = whole(meta["height"], file, "meta.height", 1u << 16);
 
@@ -89,16 +89,16 @@ SeedMap parse_seed_map_yaml(const std::string& text, const std::filesystem::path
   for (uint32_t r = map.height; r-- > 0;)
     for (uint32_t c = 0; c < map.width; ++c)
       for (uint32_t l = 0; l < map.cells[r][c].size(); ++l)
-        map.placed.push_back({map.cells[r][c][l], c, r, l, seed_cell_position(c, r, l, geometry)});
+        map.placed.push_back({map.cells[r][c][l], c, r, l, paper_cell_position(c, r, l, geometry)});
   return map;
 }
 
-SeedMap read_seed_map_yaml(const std::filesystem::path& file, const SeedMapGeometry& geometry) {
+PaperMap read_paper_map_yaml(const std::filesystem::path& file, const PaperMapGeometry& geometry) {
   std::ifstream in(file, std::ios::binary);
   if (!in) throw SpriteFormatError(file, "(file)", "cannot be opened");
   std::ostringstream text;
   text << in.rdbuf();
-  return parse_seed_map_yaml(text.str(), file, geometry);
+  return parse_paper_map_yaml(text.str(), file, geometry);
 }
 
 }  // namespace relume::scene
