@@ -1,7 +1,7 @@
 # Speed is measured here, never asserted in tests. Each program prints the device and driver it ran on.
 find_package(benchmark REQUIRED)
 add_executable(relume_bench_backend backend_bench.cpp)
-target_link_libraries(relume_bench_backend PRIVATE relume_engine benchmark::benchmark relume_warnings)
+target_link_libraries(relume_bench_backend PRIVATE relume_engine relume_test_support benchmark::benchmark relume_warnings)
 
 add_executable(relume_bench_prerender prerender_bench.cpp)
 target_link_libraries(relume_bench_prerender PRIVATE relume_prerender benchmark::benchmark relume_warnings)

@@ -7,7 +7,7 @@
 
 #include "bench_gpu.h"
 
-#include "engine/demo/test_pattern.h"
+#include "tests/support/test_pattern.h"
 #include "engine/gpu/context.h"
 #include "engine/gpu/resources.h"
 #include "engine/gpu/target.h"
@@ -19,7 +19,7 @@ using relume::bench::gpu;
 void BM_TestPatternFrame(benchmark::State& state) {
   uint32_t width = uint32_t(state.range(0)), height = uint32_t(state.range(1));
   relume::gpu::OffscreenTarget target(gpu().device, {.width = width, .height = height});
-  relume::demo::TestPattern pattern(gpu().device, VK_FORMAT_R8G8B8A8_SRGB);
+  relume::testing::TestPattern pattern(gpu().device, VK_FORMAT_R8G8B8A8_SRGB);
   for (auto _ : state)
     target.render([&](VkCommandBuffer cmd, const relume::gpu::FrameTarget& f) { pattern.record(cmd, f, 0); });
   state.counters["Mpix/s"] = benchmark::Counter(double(width) * height * double(state.iterations()) / 1e6,

@@ -17,13 +17,13 @@ add_executable(relume_tests
   validation_test.cpp
   spirv_val_test.cpp
   sprite_meta_test.cpp)
-target_link_libraries(relume_tests PRIVATE relume_engine relume_prerender GTest::gtest_main relume_warnings)
+target_link_libraries(relume_tests PRIVATE relume_engine relume_prerender relume_test_support GTest::gtest_main relume_warnings)
 target_compile_definitions(relume_tests PRIVATE RELUME_SPIRV_VAL="${SPIRV_VAL}")
 gtest_discover_tests(relume_tests PROPERTIES ENVIRONMENT "${RELUME_TEST_ENV}" DISCOVERY_TIMEOUT 60)
 
 # The windowed path needs an X server: the whole binary runs under Xvfb.
 add_executable(relume_window_tests window_test.cpp)
-target_link_libraries(relume_window_tests PRIVATE relume_engine GTest::gtest_main relume_warnings)
+target_link_libraries(relume_window_tests PRIVATE relume_engine relume_test_support GTest::gtest_main relume_warnings)
 add_test(NAME Window.PresentsResizesAndCaptures
          COMMAND ${XVFB_RUN} -a -s "-screen 0 1024x768x24" $<TARGET_FILE:relume_window_tests>)
 set_tests_properties(Window.PresentsResizesAndCaptures PROPERTIES ENVIRONMENT "${RELUME_TEST_ENV}" TIMEOUT 120)

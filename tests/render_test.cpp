@@ -4,7 +4,7 @@
 
 #include <gtest/gtest.h>
 
-#include "engine/demo/test_pattern.h"
+#include "tests/support/test_pattern.h"
 #include "engine/gpu/error.h"
 #include "engine/gpu/pipeline.h"
 #include "engine/gpu/resources.h"
@@ -113,7 +113,7 @@ TEST_F(RenderTest, TexturedQuadsWithPushConstantsAndPageSet) {
 // The demo's test card, checked against the formula in shaders/glsl/test_pattern.frag.
 TEST_F(RenderTest, TestPatternMatchesItsDefinition) {
   constexpr uint32_t kWidth = 128, kHeight = 64;
-  demo::TestPattern pattern(device(), VK_FORMAT_R8G8B8A8_UNORM);
+  testing::TestPattern pattern(device(), VK_FORMAT_R8G8B8A8_UNORM);
   gpu::OffscreenTarget target(device(), {.width = kWidth, .height = kHeight, .color_format = VK_FORMAT_R8G8B8A8_UNORM});
   target.render([&](VkCommandBuffer cmd, const gpu::FrameTarget& frame) { pattern.record(cmd, frame, 0.0f); });
   CpuImage image = target.read_color();

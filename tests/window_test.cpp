@@ -2,7 +2,7 @@
 // presented, a resize rebuilds the swapchain, and a screenshot of the presented image shows the pattern.
 #include <gtest/gtest.h>
 
-#include "engine/demo/test_pattern.h"
+#include "tests/support/test_pattern.h"
 #include "engine/gpu/context.h"
 #include "engine/platform/swapchain.h"
 #include "engine/platform/window.h"
@@ -17,7 +17,7 @@ TEST(Window, PresentsResizesAndCaptures) {
     platform::Surface surface(instance.get(), window);
     gpu::Device device(instance, {.present_surface = surface.get()});
     platform::Swapchain swapchain(device, surface.get(), window);
-    demo::TestPattern pattern(device, swapchain.format());
+    testing::TestPattern pattern(device, swapchain.format());
     auto draw = [&] {
       window.poll_events();
       return swapchain.draw([&](VkCommandBuffer cmd, const gpu::FrameTarget& frame) { pattern.record(cmd, frame, 0); });

@@ -1,11 +1,11 @@
-#include "engine/demo/test_pattern.h"
+#include "tests/support/test_pattern.h"
 
 #include "engine/gpu/error.h"
 #include "relume/push/test_pattern.h"
 #include "relume_shaders/fullscreen_vert.h"
 #include "relume_shaders/test_pattern_frag.h"
 
-namespace relume::demo {
+namespace relume::testing {
 
 static_assert(sizeof(gpu::TestPatternPush) == shaders::test_pattern_frag_push_constant_size);
 
@@ -27,4 +27,4 @@ void TestPattern::record(VkCommandBuffer cmd, const gpu::FrameTarget& target, fl
   gpu::end_rendering(cmd);
 }
 
-}  // namespace relume::demo
+}  // namespace relume::testing

@@ -1,5 +1,5 @@
-// The test card the demo draws until the runtime lighting replaces it: one full-screen triangle with
-// a procedural pattern, the same on the headless and the windowed platform.
+// A test card for the backend and window tests and the benchmarks (never in the product): one
+// full-screen triangle with a procedural pattern, the same on the headless and the windowed platform.
 #pragma once
 
 #include <vulkan/vulkan_core.h>
@@ -7,7 +7,7 @@
 #include "engine/gpu/pipeline.h"
 #include "engine/gpu/target.h"
 
-namespace relume::demo {
+namespace relume::testing {
 
 class TestPattern {
  public:
@@ -20,4 +20,4 @@ class TestPattern {
   VkFormat format_;
 };
 
-}  // namespace relume::demo
+}  // namespace relume::testing
