@@ -5,6 +5,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "engine/core/text_file.h"
 #include "engine/sprite/sprite_meta.h"
 
 namespace relume::scene {
@@ -94,11 +95,9 @@ PaperMap parse_paper_map_yaml(const std::string& text, const std::filesystem::pa
 }
 
 PaperMap read_paper_map_yaml(const std::filesystem::path& file, const PaperMapGeometry& geometry) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw SpriteFormatError(file, "(file)", "cannot be opened");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return parse_paper_map_yaml(text.str(), file, geometry);
+  TextFile in = read_text_file(file);
+  if (!in.text) throw SpriteFormatError(file, "(file)", in.describe());
+  return parse_paper_map_yaml(*in.text, file, geometry);
 }
 
 }  // namespace relume::scene

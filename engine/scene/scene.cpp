@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "engine/core/json_reader.h"
+#include "engine/core/text_file.h"
 #include "engine/view/dimetric.h"
 
 namespace relume::scene {
@@ -350,11 +351,9 @@ Scene parse_scene_json(const std::string& text, const std::filesystem::path& fil
 }
 
 Scene read_scene_json(const std::filesystem::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw SceneFormatError(file, "(file)", "cannot be opened");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return parse_scene_json(text.str(), file);
+  TextFile in = read_text_file(file);
+  if (!in.text) throw SceneFormatError(file, "(file)", in.describe());
+  return parse_scene_json(*in.text, file);
 }
 
 std::filesystem::path sprite_folder(const std::filesystem::path& scene_file, const SceneSprite& sprite) {

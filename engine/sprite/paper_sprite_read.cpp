@@ -6,6 +6,8 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "engine/core/text_file.h"
+
 namespace relume::sprite {
 
 namespace {
@@ -118,11 +120,9 @@ SpriteMeta parse_paper_sprite_yaml(const std::string& text, const std::filesyste
 }
 
 SpriteMeta read_paper_sprite_yaml(const std::filesystem::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw SpriteFormatError(file, "(file)", "cannot be opened");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return parse_paper_sprite_yaml(text.str(), file);
+  TextFile in = read_text_file(file);
+  if (!in.text) throw SpriteFormatError(file, "(file)", in.describe());
+  return parse_paper_sprite_yaml(*in.text, file);
 }
 
 SpriteMeta read_sprite_folder(const std::filesystem::path& folder) {

@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "engine/core/json_reader.h"
+#include "engine/core/text_file.h"
 
 namespace relume::sprite {
 
@@ -136,11 +137,9 @@ SpriteMeta parse_sprite_json(const std::string& text, const std::filesystem::pat
 }
 
 SpriteMeta read_sprite_json(const std::filesystem::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw SpriteFormatError(file, "(file)", "cannot open");
-  std::stringstream text;
-  text << in.rdbuf();
-  return parse_sprite_json(text.str(), file);
+  TextFile in = read_text_file(file);
+  if (!in.text) throw SpriteFormatError(file, "(file)", in.describe());
+  return parse_sprite_json(*in.text, file);
 }
 
 }  // namespace relume::sprite
