@@ -1,16 +1,18 @@
 #!/bin/sh
-# Proves README.md's first command on a fresh Debian 12: a minbase root made with debootstrap (nothing
-# of this machine's packages in it), a fresh clone of this repository inside, README command 1 run there
-# verbatim, and out/demo.png checked. Before that, a negative control shows the check can fail: with one
-# needed package taken out of tools/install-deps.sh, the configure step must fail in the same root.
+# Proves README.md's two commands on a fresh Debian 12: a minbase root made with debootstrap (nothing
+# of this machine's packages in it), a fresh clone of this repository inside (../shared bind-mounted
+# beside it, read-only), README command 1 run there verbatim and out/demo.png checked, then README
+# command 2 (the whole test suite) verbatim, its output on stdout. Before both, a negative control shows
+# the check can fail: with one needed package taken out of tools/install-deps.sh, the configure step
+# must fail in the same root.
 #
 # The pristine root is cached (RELUME_CI_CACHE, default /var/cache/relume-ci) and unpacked anew each run;
 # so is a ccache folder for the root's compiler (a cache hit needs identical preprocessed input, so it
 # cannot hide a missing header). The Debian archive comes from this machine's own apt sources.
 #
-# Without root, mount or debootstrap it says so loudly and falls back to .ci/dependency-check.py, which
-# maps every file the build and the demo open to its Debian package (strace) and fails when one lies
-# outside the install list's dependency closure.
+# Without root, mount or debootstrap it says so loudly and exits 75; .ci/run then runs command 2 here
+# and .ci/dependency-check.py, which maps every file the build, the demo and the viewer open to its
+# Debian package (strace) and fails when one lies outside the install list's dependency closure.
 set -eu
 repo=$(cd "$(dirname "$0")/.." && pwd)
 cache=${RELUME_CI_CACHE:-/var/cache/relume-ci}
@@ -22,9 +24,8 @@ say() { printf '%s\n' "fresh-debian: $*" >&2; }
 fallback() {
   say "################################################################################"
   say "CANNOT BUILD A FRESH DEBIAN ROOT: $1"
-  say "falling back to the strace dependency check, which is weaker than a fresh system"
   say "################################################################################"
-  exec python3 "$repo/.ci/dependency-check.py" "$repo"
+  exit 75
 }
 
 # README.md's first command, exactly as a user copies it: the first indented line that runs the install.
@@ -32,7 +33,8 @@ readme_command() {
   grep -E '^    \./tools/install-deps\.sh' "$repo/README.md" | sed -n "${1}p" | sed 's/^    //'
 }
 command1=$(readme_command 1)
-[ -n "$command1" ] || { say "README.md has no install command"; exit 1; }
+command2=$(readme_command 2)
+[ -n "$command1" ] && [ -n "$command2" ] || { say "README.md lacks its two commands"; exit 1; }
 
 [ "$(id -u)" -eq 0 ] || fallback "not running as root"
 if ! command -v debootstrap >/dev/null; then
@@ -74,7 +76,7 @@ fi
 root=$(mktemp -d /var/tmp/relume-fresh.XXXXXX)
 mounted=""
 cleanup() {
-  for m in $mounted; do umount -l "$root/$m" 2>/dev/null || true; done
+  for m in $mounted; do umount -R -l "$root/$m" 2>/dev/null || true; done
   for m in $mounted; do
     if mountpoint -q "$root/$m"; then say "$root/$m is still mounted; leaving $root in place"; return; fi
   done
@@ -82,8 +84,8 @@ cleanup() {
 }
 trap cleanup EXIT INT TERM
 tar -C "$root" -xf "$pristine"
-for m in proc sys dev; do
-  mount --bind "/$m" "$root/$m" || fallback "cannot bind-mount /$m into the root"
+for m in proc sys dev; do  # recursive: /dev/shm, /dev/pts and the rest come along
+  mount --rbind "/$m" "$root/$m" && mount --make-rslave "$root/$m" || fallback "cannot bind-mount /$m into the root"
   mounted="$m $mounted"
 done
 mkdir -p "$root/root/.cache/ccache"
@@ -102,8 +104,14 @@ rm -f "$root/etc/apt/sources.list"
 } >"$root/etc/apt/sources.list.d/debian.sources"
 cp /etc/resolv.conf "$root/etc/resolv.conf"
 
-# A fresh clone of what is committed, where a user would put it.
+# A fresh clone of what is committed, where a user would put it, with the shared input beside it as CI has.
 git clone --quiet --no-local "$repo" "$root/work/relume"
+if [ -d "$repo/../shared" ]; then
+  mkdir -p "$root/work/shared"
+  mount --bind "$repo/../shared" "$root/work/shared" && mount -o remount,bind,ro "$root/work/shared" ||
+    fallback "cannot bind-mount ../shared into the root"
+  mounted="work/shared $mounted"
+fi
 say "clone of $(git -C "$root/work/relume" rev-parse --short HEAD) in a fresh $suite root"
 
 in_root() {  # runs $1 in the clone, with an environment as bare as a new login's
@@ -142,3 +150,12 @@ if [ "$(head -c 8 "$png" 2>/dev/null | od -An -tx1 | tr -d ' \n')" != "89504e470
   exit 1
 fi
 say "README command 1 passes on a fresh Debian $suite and writes out/demo.png ($(wc -c <"$png") bytes) in $(($(date +%s) - start)) s"
+
+# 3. README command 2, verbatim, in the same root: the whole suite, its output where CI reads it.
+say "README command 2: $command2"
+start=$(date +%s)
+if ! in_root "$command2"; then
+  say "FAILED: README command 2 fails on a fresh Debian $suite"
+  exit 1
+fi
+say "README command 2 passes on a fresh Debian $suite in $(($(date +%s) - start)) s"

@@ -7,10 +7,10 @@
 
 #include "bench_gpu.h"
 
-#include "tests/support/test_pattern.h"
 #include "engine/gpu/context.h"
 #include "engine/gpu/resources.h"
 #include "engine/gpu/target.h"
+#include "tests/support/test_pattern.h"
 
 namespace {
 
@@ -22,8 +22,8 @@ void BM_TestPatternFrame(benchmark::State& state) {
   relume::testing::TestPattern pattern(gpu().device, VK_FORMAT_R8G8B8A8_SRGB);
   for (auto _ : state)
     target.render([&](VkCommandBuffer cmd, const relume::gpu::FrameTarget& f) { pattern.record(cmd, f, 0); });
-  state.counters["Mpix/s"] = benchmark::Counter(double(width) * height * double(state.iterations()) / 1e6,
-                                                benchmark::Counter::kIsRate);
+  state.counters["Mpix/s"] =
+      benchmark::Counter(double(width) * height * double(state.iterations()) / 1e6, benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_TestPatternFrame)->Args({1024, 768})->Args({1920, 1080})->Unit(benchmark::kMillisecond)->UseRealTime();
 
@@ -41,9 +41,11 @@ BENCHMARK(BM_Readback)->Args({1024, 768})->Args({1920, 1080})->Unit(benchmark::k
 
 void BM_UploadImage(benchmark::State& state) {
   uint32_t size = uint32_t(state.range(0));
-  relume::gpu::Image image = relume::gpu::create_image(
-      gpu().device, {.width = size, .height = size, .format = VK_FORMAT_R8G8B8A8_UNORM,
-                     .usage = VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT});
+  relume::gpu::Image image =
+      relume::gpu::create_image(gpu().device, {.width = size,
+                                               .height = size,
+                                               .format = VK_FORMAT_R8G8B8A8_UNORM,
+                                               .usage = VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT});
   std::vector<std::byte> texels(size_t(size) * size * 4, std::byte{0x7f});
   for (auto _ : state) relume::gpu::upload_image(gpu().device, image, texels);
   state.SetBytesProcessed(int64_t(state.iterations()) * int64_t(texels.size()));

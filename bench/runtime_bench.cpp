@@ -56,8 +56,8 @@
 #include "engine/runtime/renderer.h"
 #include "engine/runtime/scene_runtime.h"
 #include "engine/runtime/set_layouts.h"
-#include "engine/scene/scene.h"
 #include "engine/scene/paper_map.h"
+#include "engine/scene/scene.h"
 #include "relume/push/text_overlay.h"
 #include "relume/push/textured_quad.h"
 #include "relume_shaders/text_overlay_frag.h"
@@ -186,8 +186,9 @@ runtime::SceneRuntime& scene_runtime(SceneKind kind) {
   static std::unique_ptr<runtime::SceneRuntime> map, many;
   std::unique_ptr<runtime::SceneRuntime>& rt = kind == SceneKind::map ? map : many;
   if (!rt)
-    rt = kind == SceneKind::map ? std::make_unique<runtime::SceneRuntime>(gpu().device, map_file())
-                                : std::make_unique<runtime::SceneRuntime>(gpu().device, scene_for(kind, 2, 2), map_file());
+    rt = kind == SceneKind::map
+             ? std::make_unique<runtime::SceneRuntime>(gpu().device, map_file())
+             : std::make_unique<runtime::SceneRuntime>(gpu().device, scene_for(kind, 2, 2), map_file());
   return *rt;
 }
 
@@ -199,7 +200,8 @@ struct LightConfig {
 constexpr LightConfig kLightConfigs[] = {{"4d8p", 4, 8}, {"2d6p", 2, 6}, {"0d0p", 0, 0}};
 
 runtime::Renderer make_renderer(const runtime::SceneRuntime& rt, runtime::ObjectPath path) {
-  return runtime::Renderer(gpu().device, rt.pages(), {.color_format = kFormat, .object_path = path, .frames_in_flight = 1});
+  return runtime::Renderer(gpu().device, rt.pages(),
+                           {.color_format = kFormat, .object_path = path, .frames_in_flight = 1});
 }
 
 double render_ms(gpu::OffscreenTarget& target, runtime::Renderer& r, const runtime::FrameDesc& f,
@@ -229,7 +231,8 @@ std::vector<std::pair<std::string, double>> g_micro_rows, g_inline_rows;
 
 // ---- Frame/<scene>/<res>/<lights> ----
 
-void BM_Frame(benchmark::State& state, std::string name, SceneKind kind, uint32_t width, uint32_t height, LightConfig lights) {
+void BM_Frame(benchmark::State& state, std::string name, SceneKind kind, uint32_t width, uint32_t height,
+              LightConfig lights) {
   runtime::SceneRuntime& rt = scene_runtime(kind);
   rt.scene().lights = scene_for(kind, lights.directional, lights.point).lights;
   gpu::OffscreenTarget target(gpu().device, {.width = width, .height = height, .color_format = kFormat});
@@ -422,7 +425,7 @@ void BM_PushMicro(benchmark::State& state) {
   d.fragment = &fragment_without_push;
   d.debug_name = "bench textured quad, vertex-only push";
   gpu::Pipeline vertex_only = gpu::create_graphics_pipeline(gpu().device, d);
-  const VkDescriptorSet page = rt.pages().page_set(0);
+  const VkDescriptorSet page = rt.pages().page_set(runtime::PageId{0});
   std::vector<gpu::TexturedQuadPush> quads(kDraws);
   uint64_t seed = 12345;
   auto next = [&]() {
@@ -441,7 +444,8 @@ void BM_PushMicro(benchmark::State& state) {
       gpu::begin_rendering(cmd, t);
       const gpu::Pipeline& p = v == MicroVariant::push48_vertex_only ? vertex_only : pipeline;
       vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, p.get());
-      vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, p.layout.get(), gpu::kSetPage, 1, &page, 0, nullptr);
+      vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, p.layout.get(), gpu::kSetPage, 1, &page, 0,
+                              nullptr);
       vkCmdPushConstants(cmd, p.layout.get(), p.push_constant_stages, 0, sizeof(gpu::TexturedQuadPush), &quads[0]);
       const uint32_t n = v == MicroVariant::empty ? 0 : kDraws;
       for (uint32_t i = 0; i < n; ++i) {
@@ -450,11 +454,11 @@ void BM_PushMicro(benchmark::State& state) {
         else if (v == MicroVariant::push16_changed)
           vkCmdPushConstants(cmd, pipeline.layout.get(), pipeline.push_constant_stages, 0, 16, &quads[i].rect);
         else if (v == MicroVariant::push48_changed)
-          vkCmdPushConstants(cmd, pipeline.layout.get(), pipeline.push_constant_stages, 0, sizeof(gpu::TexturedQuadPush),
-                             &quads[i]);
+          vkCmdPushConstants(cmd, pipeline.layout.get(), pipeline.push_constant_stages, 0,
+                             sizeof(gpu::TexturedQuadPush), &quads[i]);
         else if (v == MicroVariant::push48_same)
-          vkCmdPushConstants(cmd, pipeline.layout.get(), pipeline.push_constant_stages, 0, sizeof(gpu::TexturedQuadPush),
-                             &quads[0]);
+          vkCmdPushConstants(cmd, pipeline.layout.get(), pipeline.push_constant_stages, 0,
+                             sizeof(gpu::TexturedQuadPush), &quads[0]);
         vkCmdDraw(cmd, 6, 1, 0, v == MicroVariant::draw_first_instance ? i : 0);
       }
       gpu::end_rendering(cmd);
@@ -466,8 +470,8 @@ void BM_PushMicro(benchmark::State& state) {
       interleaved(state, kVariants, [&](int v) { return frame(MicroVariant(v)); });
   const double base = median(samples[0]);
   state.counters["empty_frame_ms"] = base;
-  const char* keys[] = {"", "draw_us", "draw_first_instance_us", "push16_us", "push48_us", "push48_same_us",
-                        "push48_vs_only_us"};
+  const char* keys[] = {"",          "draw_us",        "draw_first_instance_us", "push16_us",
+                        "push48_us", "push48_same_us", "push48_vs_only_us"};
   g_micro_rows.clear();
   g_micro_rows.push_back({kMicroNames[0], base * 1e3});
   for (int v = 1; v < kVariants; ++v) {
@@ -476,7 +480,6 @@ void BM_PushMicro(benchmark::State& state) {
     g_micro_rows.push_back({kMicroNames[v], per_draw_us});
   }
 }
-
 
 // ---- PushInline: lavapipe's uniform inlining on an engine pipeline whose shader branches on a push
 // constant (the text overlay's vertex shader tests params.w & kTextFlagPadLeft). lvp_execute.c re-runs
@@ -546,10 +549,13 @@ int run_profile(const std::string& spec) {
   int frames = 40;
   if (size_t c = path.find(','); c != std::string::npos) {
     kind = path.substr(c + 1), path = path.substr(0, c);
-    if (size_t c2 = kind.find(','); c2 != std::string::npos) frames = std::max(1, std::atoi(kind.c_str() + c2 + 1)), kind.resize(c2);
+    if (size_t c2 = kind.find(','); c2 != std::string::npos)
+      frames = std::max(1, std::atoi(kind.c_str() + c2 + 1)), kind.resize(c2);
   }
-  const std::map<std::string, SlopeKind> slope_kinds = {
-      {"full", SlopeKind::full}, {"tiny", SlopeKind::tiny}, {"same", SlopeKind::same}, {"clipvary", SlopeKind::clipvary}};
+  const std::map<std::string, SlopeKind> slope_kinds = {{"full", SlopeKind::full},
+                                                        {"tiny", SlopeKind::tiny},
+                                                        {"same", SlopeKind::same},
+                                                        {"clipvary", SlopeKind::clipvary}};
   if ((path != "push" && path != "instance") || (kind != "many" && !slope_kinds.count(kind))) {
     std::fprintf(stderr, "--profile=<push|instance>[,<tiny|full|same|clipvary|many>[,frames]]\n");
     return 1;
@@ -592,35 +598,45 @@ void register_benchmarks() {
             ->UseManualTime()
             ->Unit(benchmark::kMillisecond);
       }
-  const std::pair<const char*, SlopeKind> slopes[] = {
-      {"full", SlopeKind::full}, {"tiny", SlopeKind::tiny}, {"same", SlopeKind::same}, {"clipvary", SlopeKind::clipvary}};
+  const std::pair<const char*, SlopeKind> slopes[] = {{"full", SlopeKind::full},
+                                                      {"tiny", SlopeKind::tiny},
+                                                      {"same", SlopeKind::same},
+                                                      {"clipvary", SlopeKind::clipvary}};
   for (auto [name, kind] : slopes)
     benchmark::RegisterBenchmark((std::string("Slope/") + name).c_str(), BM_Slope, std::string("Slope/") + name, kind)
         ->Iterations(g_sweeps)
         ->UseManualTime()
         ->Unit(benchmark::kMillisecond);
-  benchmark::RegisterBenchmark("PushMicro", BM_PushMicro)->Iterations(g_sweeps)->UseManualTime()->Unit(benchmark::kMillisecond);
-  benchmark::RegisterBenchmark("PushInline", BM_PushInline)->Iterations(g_sweeps)->UseManualTime()->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("PushMicro", BM_PushMicro)
+      ->Iterations(g_sweeps)
+      ->UseManualTime()
+      ->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("PushInline", BM_PushInline)
+      ->Iterations(g_sweeps)
+      ->UseManualTime()
+      ->Unit(benchmark::kMillisecond);
 }
 
 void print_summary() {
   if (!g_frame_rows.empty()) {
-    std::printf("\n| configuration | objects | draws push / inst | page binds push / inst | push ms (min-max) | "
-                "instance ms (min-max) | push/inst | record ms push / inst | pairs |\n"
-                "|---|---|---|---|---|---|---|---|---|\n");
+    std::printf(
+        "\n| configuration | objects | draws push / inst | page binds push / inst | push ms (min-max) | "
+        "instance ms (min-max) | push/inst | record ms push / inst | pairs |\n"
+        "|---|---|---|---|---|---|---|---|---|\n");
     for (const FrameRow& r : g_frame_rows)
       std::printf("| %s | %u | %u / %u | %u / %u | %.1f (%.1f-%.1f) | %.1f (%.1f-%.1f) | %.2f | %.2f / %.2f | %d |\n",
                   r.name.c_str(), r.objects, r.push_draws, r.inst_draws, r.push_binds, r.inst_binds, r.push_ms,
                   r.push_min, r.push_max, r.inst_ms, r.inst_min, r.inst_max, r.ratio, r.push_rec, r.inst_rec, r.pairs);
   }
   if (!g_slope_rows.empty()) {
-    std::printf("\n| slope | push us/object (r2) | instance us/object (r2) | push - instance | fixed ms push / inst | "
-                "draws/object push / inst | page binds/object push / inst |\n|---|---|---|---|---|---|---|\n");
+    std::printf(
+        "\n| slope | push us/object (r2) | instance us/object (r2) | push - instance | fixed ms push / inst | "
+        "draws/object push / inst | page binds/object push / inst |\n|---|---|---|---|---|---|---|\n");
     for (const SlopeRow& r : g_slope_rows)
-      std::printf("| %s | %.1f (%.3f) | %.1f (%.3f) | %.1f | %.1f / %.1f | %.2f / %.2f | %.2f / %.2f |\n", r.name.c_str(),
-                  r.push.slope * 1e3, r.push.r2, r.inst.slope * 1e3, r.inst.r2, (r.push.slope - r.inst.slope) * 1e3,
-                  r.push.intercept, r.inst.intercept, r.push_draws_per_object, r.inst_draws_per_object,
-                  r.push_binds_per_object, r.inst_binds_per_object);
+      std::printf("| %s | %.1f (%.3f) | %.1f (%.3f) | %.1f | %.1f / %.1f | %.2f / %.2f | %.2f / %.2f |\n",
+                  r.name.c_str(), r.push.slope * 1e3, r.push.r2, r.inst.slope * 1e3, r.inst.r2,
+                  (r.push.slope - r.inst.slope) * 1e3, r.push.intercept, r.inst.intercept, r.push_draws_per_object,
+                  r.inst_draws_per_object, r.push_binds_per_object, r.inst_binds_per_object);
   }
   if (!g_micro_rows.empty()) {
     std::printf("\n| textured quad, 2000 draws | us per draw |\n|---|---|\n");

@@ -14,7 +14,7 @@ class App;
 namespace relume::gpu {
 class Device;
 class Instance;
-}
+}  // namespace relume::gpu
 namespace relume::runtime {
 class SceneRuntime;
 }
@@ -45,11 +45,6 @@ struct GlobalOptions {
 
 int run_info(const GlobalOptions& global);
 
-// On a CPU device (lavapipe) keep freed heap memory instead of returning it to the kernel after every
-// frame: llvmpipe allocates and frees its per-frame scene memory in 64 KiB blocks, and glibc's default
-// 128 KiB trim threshold makes every frame fault them in again (docs/PERFORMANCE.md: 3-10x per object).
-void tune_allocator_for(const gpu::Device& device);
-
 // kOk when the validation layers reported nothing, else kGpuError (after printing the counts).
 int report_validation(const gpu::Instance& instance);
 
@@ -69,12 +64,12 @@ int run_render(const GlobalOptions& global, const RenderOptions& options);
 // `relume view SCENE`: the scene in a window, interactive (keys in cli/view.cpp).
 struct ViewOptions {
   std::filesystem::path scene;
-  uint32_t width = 0, height = 0;     // 0: the scene's output size
-  uint32_t frames = 0;                // close after this many frames (0 = when closed)
-  std::filesystem::path screenshot;   // save the last frame shown here (needs --frames)
-  bool force = false;                 // replace a screenshot file Relume did not write
-  std::string object_path = "push";   // push | instance, as `relume render`
-  bool paused = false;                // start with the lights stopped at t = 0 (P toggles)
+  uint32_t width = 0, height = 0;    // 0: the scene's output size
+  uint32_t frames = 0;               // close after this many frames (0 = when closed)
+  std::filesystem::path screenshot;  // save the last frame shown here (needs --frames)
+  bool force = false;                // replace a screenshot file Relume did not write
+  std::string object_path = "push";  // push | instance, as `relume render`
+  bool paused = false;               // start with the lights stopped at t = 0 (P toggles)
 };
 void add_view_command(CLI::App& app, ViewOptions& options);
 int run_view(const GlobalOptions& global, const ViewOptions& options);
@@ -86,10 +81,10 @@ struct RenderJob {
   uint32_t frames = 1;
   uint32_t first_frame = 0;
   runtime::ObjectPath object_path = runtime::ObjectPath::push_constants;
-  bool list_files = true;         // each file written, on stdout
-  bool statistics = true;         // frame time and light statistics, on stderr
-  prerender::Progress progress;   // one step per frame written
-  std::filesystem::path still;  // when set, the first frame is also written here (not in the result)
+  bool list_files = true;        // each file written, on stdout
+  bool statistics = true;        // frame time and light statistics, on stderr
+  prerender::Progress progress;  // one step per frame written
+  std::filesystem::path still;   // when set, the first frame is also written here (not in the result)
 };
 std::vector<std::filesystem::path> render_frames(const gpu::Device& device, runtime::SceneRuntime& scene,
                                                  const RenderJob& job);
@@ -99,11 +94,11 @@ struct DemoOptions {
   std::filesystem::path out = "out/demo.png";
   uint32_t width = 1024;
   uint32_t height = 768;
-  bool window = false;                // open the viewer even without DISPLAY set
-  bool no_window = false;             // never open the viewer
-  uint32_t frames = 0;                // viewer: stop after this many frames (0 = until closed)
-  std::filesystem::path screenshot;   // viewer: save the last frame here
-  uint32_t sequence = 24;             // headless frames written to <out dir>/demo/frames/
+  bool window = false;               // open the viewer even without DISPLAY set
+  bool no_window = false;            // never open the viewer
+  uint32_t frames = 0;               // viewer: stop after this many frames (0 = until closed)
+  std::filesystem::path screenshot;  // viewer: save the last frame here
+  uint32_t sequence = 24;            // headless frames written to <out dir>/demo/frames/
   OutputFlags flags;
 };
 void add_demo_command(CLI::App& app, DemoOptions& options);

@@ -13,9 +13,10 @@
 #include "cli/output_guard.h"
 #include "cli/progress.h"
 #include "engine/gpu/context.h"
+#include "engine/platform/host_memory.h"
 #include "engine/runtime/scene_runtime.h"
-#include "engine/scene/scene.h"
 #include "engine/scene/paper_map.h"
+#include "engine/scene/scene.h"
 #include "engine/view/dimetric.h"
 #include "prerender/procedural/demo_models.h"
 
@@ -54,10 +55,10 @@ scene::Scene demo_scene(uint32_t width, uint32_t height) {
     int x, y, level;
     double rotation;
   };
-  const Prop props[] = {{"pillar", -2, -1, 1, 0.0},  {"pillar", 0, 2, 1, 0.0},  {"sphere", -1, 0, 1, 30.0},
-                        {"ring", -1, 2, 1, 45.0},    {"crate", 2, -2, 0, 20.0}, {"crate", 3, -2, 0, 70.0},
-                        {"sphere", -3, -3, 0, 0.0},  {"pillar", 3, 3, 0, 0.0},  {"ring", 2, 4, 0, 100.0},
-                        {"crate", -4, 1, 0, 135.0},  {"pillar", -3, 4, 0, 0.0}, {"sphere", 4, 0, 0, 0.0}};
+  const Prop props[] = {{"pillar", -2, -1, 1, 0.0}, {"pillar", 0, 2, 1, 0.0},  {"sphere", -1, 0, 1, 30.0},
+                        {"ring", -1, 2, 1, 45.0},   {"crate", 2, -2, 0, 20.0}, {"crate", 3, -2, 0, 70.0},
+                        {"sphere", -3, -3, 0, 0.0}, {"pillar", 3, 3, 0, 0.0},  {"ring", 2, 4, 0, 100.0},
+                        {"crate", -4, 1, 0, 135.0}, {"pillar", -3, 4, 0, 0.0}, {"sphere", 4, 0, 0, 0.0}};
   for (const Prop& p : props)
     s.objects.push_back({p.sprite, at(p.x, p.y, p.level) + glm::dvec3(0.0, 0.0, top), p.rotation, {}});
 
@@ -73,8 +74,8 @@ scene::Scene demo_scene(uint32_t width, uint32_t height) {
     l.k = 0.0004;
     l.range = 300.0;
     l.intensity = 2.2;
-    l.orbit = scene::LightOrbit{{-0.5 * cell, 0.5 * cell, 70.0 + 12.0 * (i % 3)}, 110.0 + 45.0 * i, 6.0 + 2.0 * i,
-                                60.0 * i};
+    l.orbit =
+        scene::LightOrbit{{-0.5 * cell, 0.5 * cell, 70.0 + 12.0 * (i % 3)}, 110.0 + 45.0 * i, 6.0 + 2.0 * i, 60.0 * i};
     l.position = scene::orbit_position(*l.orbit, 0.0);
     s.lights.point.push_back(l);
   }
@@ -99,11 +100,14 @@ bool display_present() { return std::getenv("DISPLAY") || std::getenv("WAYLAND_D
 
 void add_demo_command(CLI::App& app, DemoOptions& demo) {
   CLI::App* cmd = app.add_subcommand(
-      "demo", "Generate models, pre-render them, light an isometric scene: PNG + frames, and the viewer if there is a display");
+      "demo",
+      "Generate models, pre-render them, light an isometric scene: PNG + frames, and the viewer if there is a display");
   cmd->add_option("--out", demo.out, "PNG file to write; the models, sprites, scene and frames go to demo/ beside it")
       ->capture_default_str();
   cmd->add_option("--width", demo.width, "Image width in pixels")->capture_default_str()->check(CLI::Range(1, 16384));
-  cmd->add_option("--height", demo.height, "Image height in pixels")->capture_default_str()->check(CLI::Range(1, 16384));
+  cmd->add_option("--height", demo.height, "Image height in pixels")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 16384));
   cmd->add_flag("--window", demo.window, "Open the viewer afterwards even if DISPLAY is not set");
   cmd->add_flag("--no-window", demo.no_window, "Never open the viewer (headless output only)");
   cmd->add_option("--frames", demo.frames, "Viewer: close after this many frames (0 = when closed)");
@@ -120,15 +124,19 @@ int run_demo(const GlobalOptions& global, const DemoOptions& options) {
   check_output({.path = options.out, .kind = OutputKind::image_file, .force = options.flags.force});
   if (options.out.extension() != ".png" && options.out.extension() != ".PNG")
     throw Error(ErrorKind::usage, "--out " + options.out.string() + ": the demo writes a PNG; name a .png file");
-  check_output({.path = work, .kind = OutputKind::demo_folder, .force = options.flags.force,
+  check_output({.path = work,
+                .kind = OutputKind::demo_folder,
+                .force = options.flags.force,
                 .option = "--out (its demo/ folder)"});
   if (!options.screenshot.empty())
-    check_output({.path = options.screenshot, .kind = OutputKind::image_file, .force = options.flags.force,
+    check_output({.path = options.screenshot,
+                  .kind = OutputKind::image_file,
+                  .force = options.flags.force,
                   .option = "--screenshot"});
 
   gpu::Instance instance({.validation = global.validation, .message_prefix = command_prefix()});
   gpu::Device device(instance, {.request = global.device});
-  tune_allocator_for(device);
+  platform::tune_allocator_for(device);
   ProgressReporter progress(command_prefix(), !options.flags.quiet);
 
   // 1. The scene, as a JSON file anyone can open with `relume render` / `relume view`. Written first: it
@@ -157,13 +165,12 @@ int run_demo(const GlobalOptions& global, const DemoOptions& options) {
   }
   const double prerender_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
-
   // 3. Headless: the first frame to --out, a short sequence of moving lights beside it.
   runtime::SceneRuntime scene(device, scene_file);
   // One renderer for both (its pipelines are compiled once): frame 0 is also the still.
   std::vector<fs::path> frames;
-  RenderJob job{.out = options.out, .frames = 1, .list_files = false, .statistics = false,
-                .progress = progress.callback()};
+  RenderJob job{
+      .out = options.out, .frames = 1, .list_files = false, .statistics = false, .progress = progress.callback()};
   if (options.sequence) {
     job.out = work / "frames" / "frame.png";
     job.frames = options.sequence;
@@ -174,13 +181,13 @@ int run_demo(const GlobalOptions& global, const DemoOptions& options) {
   progress.finish();
   std::printf("%s\n", options.out.string().c_str());
   if (!options.flags.quiet)
-    std::fprintf(stderr,
-               "%s: %zu models pre-rendered in %.1f s; scene %s (%zu objects, %zu lights); %zu frames in %s; "
-               "on %s\n",
-               command_prefix().c_str(), models.size(), prerender_s, scene_file.string().c_str(), scene.objects().size(),
-               scene.scene().lights.directional.size() + scene.scene().lights.point.size() +
-                   scene.scene().lights.spot.size(),
-               frames.size(), (work / "frames").string().c_str(), device.info().name.c_str());
+    std::fprintf(
+        stderr,
+        "%s: %zu models pre-rendered in %.1f s; scene %s (%zu objects, %zu lights); %zu frames in %s; "
+        "on %s\n",
+        command_prefix().c_str(), models.size(), prerender_s, scene_file.string().c_str(), scene.objects().size(),
+        scene.scene().lights.directional.size() + scene.scene().lights.point.size() + scene.scene().lights.spot.size(),
+        frames.size(), (work / "frames").string().c_str(), device.info().name.c_str());
   int rc = report_validation(instance);
   if (rc != kOk) return rc;
 

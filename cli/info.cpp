@@ -1,5 +1,3 @@
-#include <malloc.h>
-
 #include <cstdio>
 #include <string>
 
@@ -65,10 +63,6 @@ int run_info(const GlobalOptions& global) {
               gpu::format_api_version(info.api_version).c_str());
   print_limits(info);
   return instance.validation_counts().total() ? kGpuError : kOk;
-}
-
-void tune_allocator_for(const gpu::Device& device) {
-  if (device.info().type == VK_PHYSICAL_DEVICE_TYPE_CPU) mallopt(M_TRIM_THRESHOLD, 256 << 20);
 }
 
 int report_validation(const gpu::Instance& instance) {

@@ -45,8 +45,9 @@ int main(int argc, char** argv) {
   CLI::App app{"Relume: real 3D lighting for 2D games (pre-rendered sprites lit on the GPU)", "relume"};
   app.set_version_flag("--version", std::string("relume ") + RELUME_VERSION);
   app.require_subcommand(1);
-  app.footer("Exit codes: 0 ok, 1 bad input (or an output Relume will not replace), 2 usage, 3 GPU or driver "
-             "error, 4 I/O error, 5 internal error.");
+  app.footer(
+      "Exit codes: 0 ok, 1 bad input (or an output Relume will not replace), 2 usage, 3 GPU or driver "
+      "error, 4 I/O error, 5 internal error.");
 
   GlobalOptions global;
   app.add_flag("--validation", global.validation,

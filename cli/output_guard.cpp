@@ -63,8 +63,7 @@ void check_output(const OutputRequest& r) {
   if (out == out.root_path()) refuse(r, "is the root of the file system", false);
   if (const char* home = std::getenv("HOME"); home && *home && out == resolved(home))
     refuse(r, "is your home folder", false);
-  if (within(resolved(fs::current_path()), out))
-    refuse(r, "is the current folder or one that contains it", false);
+  if (within(resolved(fs::current_path()), out)) refuse(r, "is the current folder or one that contains it", false);
   for (const fs::path& input : r.inputs) {
     const fs::path in = resolved(input);
     if (out == in) refuse(r, "is the command's input " + input.string(), false);
@@ -89,12 +88,14 @@ void check_output(const OutputRequest& r) {
   }
   if (r.force || folder_is_empty(r.path)) return;
   if (r.kind == OutputKind::sprite_folder && !has_format_marker(r.path / "sprite.json", sprite::kFormatName))
-    refuse(r, std::string("is a folder Relume did not write (no sprite.json of format \"") + sprite::kFormatName +
-                  "\"), and pre-rendering replaces the whole folder",
+    refuse(r,
+           std::string("is a folder Relume did not write (no sprite.json of format \"") + sprite::kFormatName +
+               "\"), and pre-rendering replaces the whole folder",
            true);
   if (r.kind == OutputKind::demo_folder && !has_format_marker(r.path / "scene.json", scene::kSceneFormatName))
-    refuse(r, std::string("is a folder Relume did not write (no scene.json of format \"") + scene::kSceneFormatName +
-                  "\"), and the demo writes its models, sprites and frames into it",
+    refuse(r,
+           std::string("is a folder Relume did not write (no scene.json of format \"") + scene::kSceneFormatName +
+               "\"), and the demo writes its models, sprites and frames into it",
            true);
 }
 

@@ -41,7 +41,8 @@ void add_prerender_command(CLI::App& app, PrerenderCommand& command) {
   sub->add_option("--supersample", o.supersample, "Render N x N samples per pixel and resolve them")
       ->check(CLI::Range(1, 16))
       ->capture_default_str();
-  sub->add_option("--texture", command.texture, "Replace every base-colour texture with this PNG (the paper's override)")
+  sub->add_option("--texture", command.texture,
+                  "Replace every base-colour texture with this PNG (the paper's override)")
       ->check(CLI::ExistingFile);
   sub->add_option("--layers", o.layers, "Layers to write: diffuse, normal, offset, gloss, depth")
       ->delimiter(',')
@@ -51,7 +52,8 @@ void add_prerender_command(CLI::App& app, PrerenderCommand& command) {
       ->capture_default_str();
   sub->add_option("--offset-encoding", command.offset_encoding, "rgb8-box (paper), rgb16-box, depth16")
       ->capture_default_str();
-  sub->add_flag("--atlas", o.atlas, "Pack every view into one sheet per layer (+ TexturePacker JSON for the colour sheet)");
+  sub->add_flag("--atlas", o.atlas,
+                "Pack every view into one sheet per layer (+ TexturePacker JSON for the colour sheet)");
   sub->add_option("--atlas-max-size", o.atlas_max_size, "Largest sheet side in pixels")->capture_default_str();
   sub->add_option("--compat", command.compat, "Also write the paper's own format: paper (seed is an alias)")
       ->check(CLI::IsMember({"paper", "seed"}));
@@ -93,9 +95,8 @@ int run_prerender(const GlobalOptions& global, PrerenderCommand& command) {
   for (const std::string& warning : report.warnings) warn(command.flags.no_warnings, warning);
   std::printf("%s\n", o.out.string().c_str());
   if (!command.flags.quiet)
-    std::fprintf(stderr, "%s: %zu views, %zu images, %.4g px per unit, origin (%.1f, %.1f)\n",
-                 command_prefix().c_str(), report.views, report.images_written, report.pixels_per_unit,
-                 report.origin_x, report.origin_y);
+    std::fprintf(stderr, "%s: %zu views, %zu images, %.4g px per unit, origin (%.1f, %.1f)\n", command_prefix().c_str(),
+                 report.views, report.images_written, report.pixels_per_unit, report.origin_x, report.origin_y);
   const gpu::ValidationCounts& counts = instance.validation_counts();
   return counts.total() ? kGpuError : kOk;
 }

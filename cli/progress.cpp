@@ -10,8 +10,10 @@ namespace {
 
 std::string seconds(double s) {
   char text[32];
-  if (s < 60.0) std::snprintf(text, sizeof text, "%.1f s", s);
-  else std::snprintf(text, sizeof text, "%d min %02d s", int(s) / 60, int(s) % 60);
+  if (s < 60.0)
+    std::snprintf(text, sizeof text, "%.1f s", s);
+  else
+    std::snprintf(text, sizeof text, "%d min %02d s", int(s) / 60, int(s) % 60);
   return text;
 }
 
@@ -53,7 +55,8 @@ void ProgressReporter::finish() {
 
 void ProgressReporter::draw(bool final_line) {
   const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-  std::string line = command_ + ": " + phase_ + " " + std::to_string(done_) + "/" + std::to_string(total_) + " " + unit_;
+  std::string line =
+      command_ + ": " + phase_ + " " + std::to_string(done_) + "/" + std::to_string(total_) + " " + unit_;
   if (terminal_) {
     constexpr size_t kWidth = 30;
     const size_t filled = total_ ? kWidth * std::min(done_, total_) / total_ : 0;
@@ -63,8 +66,10 @@ void ProgressReporter::draw(bool final_line) {
   line += ", " + seconds(elapsed);
   if (!final_line && done_ > 0 && done_ < total_)
     line += ", about " + seconds(elapsed / double(done_) * double(total_ - done_)) + " left";
-  if (terminal_) std::fprintf(stderr, "\r%s\033[K%s", line.c_str(), final_line ? "\n" : "");
-  else if (final_line) std::fprintf(stderr, "%s\n", line.c_str());
+  if (terminal_)
+    std::fprintf(stderr, "\r%s\033[K%s", line.c_str(), final_line ? "\n" : "");
+  else if (final_line)
+    std::fprintf(stderr, "%s\n", line.c_str());
   std::fflush(stderr);
 }
 

@@ -9,6 +9,7 @@
 #include "cli/progress.h"
 #include "engine/gpu/context.h"
 #include "engine/gpu/target.h"
+#include "engine/platform/host_memory.h"
 #include "engine/runtime/renderer.h"
 #include "engine/runtime/scene_runtime.h"
 
@@ -36,7 +37,9 @@ void add_render_command(CLI::App& app, RenderOptions& render) {
 void check_frame_outputs(const std::filesystem::path& out, uint32_t first_frame, uint32_t frames, bool force,
                          const std::vector<std::filesystem::path>& inputs) {
   for (uint32_t i = 0; i < frames; ++i)
-    check_output({.path = frame_file(out, first_frame + i, frames), .kind = OutputKind::image_file, .force = force,
+    check_output({.path = frame_file(out, first_frame + i, frames),
+                  .kind = OutputKind::image_file,
+                  .force = force,
                   .inputs = inputs});
   if (out.extension() != ".png" && out.extension() != ".PNG")
     throw Error(ErrorKind::usage, "--out " + out.string() + ": frames are written as PNG; name a .png file");
@@ -55,8 +58,9 @@ std::vector<std::filesystem::path> render_frames(const gpu::Device& device, runt
   // An 8-bit UNORM target: the shaders write display values themselves (sRGB-encoded in the extended
   // model), exactly what the PNG stores.
   gpu::OffscreenTarget target(device, {.width = width, .height = height, .color_format = VK_FORMAT_R8G8B8A8_UNORM});
-  runtime::Renderer renderer(device, scene.pages(), {.color_format = VK_FORMAT_R8G8B8A8_UNORM,
-                                                     .object_path = job.object_path, .frames_in_flight = 1});
+  runtime::Renderer renderer(
+      device, scene.pages(),
+      {.color_format = VK_FORMAT_R8G8B8A8_UNORM, .object_path = job.object_path, .frames_in_flight = 1});
   if (job.out.has_parent_path()) std::filesystem::create_directories(job.out.parent_path());
   std::vector<std::filesystem::path> written;
   double total_ms = 0.0;
@@ -83,10 +87,10 @@ std::vector<std::filesystem::path> render_frames(const gpu::Device& device, runt
                  "%s: rendered %u frame(s) of %ux%u on %s: %.2f ms per frame (record + GPU, readback excluded); "
                  "%u objects drawn, %u culled, %u draws, %u page binds; lights: %u directional, %u point, %u spot, "
                  "at most %u per %d px tile (mean %.1f)\n",
-                 command_prefix().c_str(), job.frames, width, height, device.info().name.c_str(), total_ms / std::max(1u, job.frames),
-                 stats.objects_drawn, stats.objects_culled, stats.draws, stats.page_binds, stats.directional_lights,
-                 stats.point_lights, stats.spot_lights, stats.max_lights_per_tile, renderer.desc().tile_size,
-                 stats.mean_lights_per_tile);
+                 command_prefix().c_str(), job.frames, width, height, device.info().name.c_str(),
+                 total_ms / std::max(1u, job.frames), stats.objects_drawn, stats.objects_culled, stats.draws,
+                 stats.page_binds, stats.directional_lights, stats.point_lights, stats.spot_lights,
+                 stats.max_lights_per_tile, renderer.desc().tile_size, stats.mean_lights_per_tile);
   return written;
 }
 
@@ -94,7 +98,7 @@ int run_render(const GlobalOptions& global, const RenderOptions& options) {
   check_frame_outputs(options.out, options.first_frame, options.frames, options.flags.force, {options.scene});
   gpu::Instance instance({.validation = global.validation, .message_prefix = command_prefix()});
   gpu::Device device(instance, {.request = global.device});
-  tune_allocator_for(device);
+  platform::tune_allocator_for(device);
   runtime::SceneRuntime scene(device, options.scene);
   if (options.width) scene.scene().output.width = options.width;
   if (options.height) scene.scene().output.height = options.height;
@@ -102,8 +106,8 @@ int run_render(const GlobalOptions& global, const RenderOptions& options) {
   job.out = options.out;
   job.frames = options.frames;
   job.first_frame = options.first_frame;
-  job.object_path = options.object_path == "instance" ? runtime::ObjectPath::instance_buffer
-                                                       : runtime::ObjectPath::push_constants;
+  job.object_path =
+      options.object_path == "instance" ? runtime::ObjectPath::instance_buffer : runtime::ObjectPath::push_constants;
   job.statistics = !options.flags.quiet;
   ProgressReporter progress(command_prefix(), !options.flags.quiet && options.frames > 1);
   job.progress = progress.callback();

@@ -19,6 +19,7 @@ add_library(relume_engine
   gpu/target.cpp
   platform/window.cpp
   platform/swapchain.cpp
+  platform/host_memory.cpp
   overlay/text_overlay.cpp)
 # view/dimetric.h is header-only: the projection shared by prerender/ and the runtime.
 target_include_directories(relume_engine PUBLIC ${PROJECT_SOURCE_DIR})

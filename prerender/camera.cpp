@@ -25,8 +25,8 @@ glm::dvec2 world_to_image(const SpriteCamera& camera, const glm::dvec3& world) {
 
 glm::mat4 model_to_clip(const SpriteCamera& camera) {
   // model -> world (facing, scale) -> view (dimetric rows) -> image pixels -> clip.
-  glm::dmat3 to_view = view::dimetric_rotation(camera.angle_deg) * facing_rotation(camera.facing_deg) *
-                       camera.pixels_per_unit;
+  glm::dmat3 to_view =
+      view::dimetric_rotation(camera.angle_deg) * facing_rotation(camera.facing_deg) * camera.pixels_per_unit;
   double w = camera.width, h = camera.height;
   double ox = camera.origin_x, oy = camera.origin_y;
   double range = camera.depth_near - camera.depth_far;

@@ -11,9 +11,9 @@
 namespace relume::prerender {
 
 struct SpriteCamera {
-  double angle_deg = 30.0;        // view angle, 0 (side) .. 90 (top-down)
-  double facing_deg = 0.0;        // rotation of the model about Z
-  double pixels_per_unit = 1.0;   // model units -> world pixels
+  double angle_deg = 30.0;       // view angle, 0 (side) .. 90 (top-down)
+  double facing_deg = 0.0;       // rotation of the model about Z
+  double pixels_per_unit = 1.0;  // model units -> world pixels
   uint32_t width = 128;
   uint32_t height = 96;
   // Where the model origin projects, in continuous image coordinates (x right, y down; pixel (c, r)

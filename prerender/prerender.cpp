@@ -13,12 +13,12 @@
 #include <unistd.h>
 
 #include "engine/atlas/binary_tree_packer.h"
+#include "engine/sprite/paper_sprite.h"
 #include "engine/sprite/sprite_meta.h"
 #include "engine/view/dimetric.h"
 #include "prerender/camera.h"
 #include "prerender/layers/layer_renderer.h"
 #include "prerender/layers/resolve.h"
-#include "engine/sprite/paper_sprite.h"
 #include "prerender/output/texturepacker_json.h"
 
 namespace relume::prerender {
@@ -53,8 +53,7 @@ struct Plan {
 void check_options(const PrerenderOptions& o) {
   if (o.width == 0 || o.height == 0 || o.width > 8192 || o.height > 8192)
     throw UsageError("--size: width and height must be 1..8192");
-  if (o.pixels_per_unit.has_value() == o.fit)
-    throw UsageError("give exactly one of --pixels-per-unit S and --fit");
+  if (o.pixels_per_unit.has_value() == o.fit) throw UsageError("give exactly one of --pixels-per-unit S and --fit");
   if (o.pixels_per_unit && !(*o.pixels_per_unit > 0.0 && std::isfinite(*o.pixels_per_unit)))
     throw UsageError("--pixels-per-unit must be a positive number");
   if (!(o.angle_deg >= 0.0 && o.angle_deg <= 90.0)) throw UsageError("--angle must lie in 0..90");
@@ -88,8 +87,8 @@ Plan plan_views(const Model& model, const PrerenderOptions& options) {
       if (it == available.end()) {
         std::string names;
         for (const AnimationInfo& a : available) names += (names.empty() ? "" : ", ") + a.name;
-        throw UsageError("--animation: the model has no animation '" + *options.animation + "' (it has: " +
-                         (names.empty() ? "none" : names) + ")");
+        throw UsageError("--animation: the model has no animation '" + *options.animation +
+                         "' (it has: " + (names.empty() ? "none" : names) + ")");
       }
       animations.push_back(size_t(it - available.begin()));
     }
@@ -193,8 +192,10 @@ CpuImage to_rgba8(CpuImage image, const std::filesystem::path& file) {
 
 std::string format_number(double value) {
   char text[32];
-  if (value == std::floor(value)) std::snprintf(text, sizeof text, "%03.0f", value);
-  else std::snprintf(text, sizeof text, "%07.3f", value);
+  if (value == std::floor(value))
+    std::snprintf(text, sizeof text, "%03.0f", value);
+  else
+    std::snprintf(text, sizeof text, "%07.3f", value);
   return text;
 }
 
@@ -266,7 +267,8 @@ sprite::LayerInfo layer_info(const std::string& layer, const PrerenderOptions& o
   if (layer == "diffuse") return {"srgb8", 4, 8, 0.5, "1/255"};
   if (layer == "gloss") return {"gloss-metallic8", 3, 8, 0.5, "1/255"};
   if (layer == "normal") {
-    bool eight = options.normal_encoding == NormalEncoding::rgb8 || options.normal_encoding == NormalEncoding::octahedral8;
+    bool eight =
+        options.normal_encoding == NormalEncoding::rgb8 || options.normal_encoding == NormalEncoding::octahedral8;
     return {std::string(to_string(options.normal_encoding)), 3, eight ? 8u : 16u,
             normal_max_angle_error_deg(options.normal_encoding), "deg"};
   }
@@ -274,7 +276,8 @@ sprite::LayerInfo layer_info(const std::string& layer, const PrerenderOptions& o
     OffsetErrorBound bound = offset_max_error(options.offset_encoding, space);
     bool depth = options.offset_encoding == OffsetEncoding::depth16;
     bool eight = options.offset_encoding == OffsetEncoding::rgb8_box;
-    return {std::string(to_string(options.offset_encoding)), depth ? 1u : 3u, eight ? 8u : 16u, bound.distance_px, "px"};
+    return {std::string(to_string(options.offset_encoding)), depth ? 1u : 3u, eight ? 8u : 16u, bound.distance_px,
+            "px"};
   }
   OffsetErrorBound bound = offset_max_error(OffsetEncoding::depth16, space);
   return {"depth16", 1, 16, bound.distance_px, "px"};
@@ -338,8 +341,8 @@ PrerenderReport prerender_sprite(const gpu::Device& device, const PrerenderOptio
   std::unique_ptr<Model> overridden;
   const Model* model = loaded.get();
   if (options.texture_override) {
-    overridden = std::make_unique<TextureOverride>(*loaded, to_rgba8(read_png_file(*options.texture_override),
-                                                                      *options.texture_override));
+    overridden = std::make_unique<TextureOverride>(
+        *loaded, to_rgba8(read_png_file(*options.texture_override), *options.texture_override));
     model = overridden.get();
   }
 
@@ -348,13 +351,17 @@ PrerenderReport prerender_sprite(const gpu::Device& device, const PrerenderOptio
   Framing framing = choose_framing(plan, options);
 
   // Render and resolve every view; the box needs all of them before anything is encoded.
-  LayerRenderer renderer(device, *model, {.width = options.width, .height = options.height,
-                                          .supersample = options.supersample});
+  LayerRenderer renderer(device, *model,
+                         {.width = options.width, .height = options.height, .supersample = options.supersample});
   std::vector<ViewLayers> resolved;
   for (const ViewPlan& view : plan.views) {
-    SpriteCamera camera{.angle_deg = options.angle_deg, .facing_deg = view.facing_deg,
-                        .pixels_per_unit = framing.pixels_per_unit, .width = options.width,
-                        .height = options.height, .origin_x = framing.origin_x, .origin_y = framing.origin_y};
+    SpriteCamera camera{.angle_deg = options.angle_deg,
+                        .facing_deg = view.facing_deg,
+                        .pixels_per_unit = framing.pixels_per_unit,
+                        .width = options.width,
+                        .height = options.height,
+                        .origin_x = framing.origin_x,
+                        .origin_y = framing.origin_y};
     ViewLayers samples = renderer.render(plan.poses[view.pose], camera);
     resolved.push_back(resolve_supersampled(samples, options.supersample, options.angle_deg));
     if (progress) progress({"rendering", resolved.size(), plan.views.size(), "views"});
@@ -411,10 +418,11 @@ PrerenderReport prerender_sprite(const gpu::Device& device, const PrerenderOptio
         continue;
       }
       std::string file = options.compat == Compat::paper
-                             ? paper_layer_file_name(paper_name, layer == "diffuse" ? PaperLayer::diffuse
-                                                               : layer == "normal" ? PaperLayer::normal
-                                                                                   : PaperLayer::offset,
-                                                    plan_view.facing_deg)
+                             ? paper_layer_file_name(paper_name,
+                                                     layer == "diffuse"  ? PaperLayer::diffuse
+                                                     : layer == "normal" ? PaperLayer::normal
+                                                                         : PaperLayer::offset,
+                                                     plan_view.facing_deg)
                              : layer + "_" + view_name(plan_view, *model) + ".png";
       write_image_file(staging.path() / file, image);
       ++report.images_written;
@@ -444,7 +452,8 @@ PrerenderReport prerender_sprite(const gpu::Device& device, const PrerenderOptio
         }
         staging.write_text(sheet_name("diffuse", p, ".json"),
                            texturepacker_json(frames, {.image = sheet_name("diffuse", p, ".png"),
-                                                       .width = layout.size, .height = layout.size,
+                                                       .width = layout.size,
+                                                       .height = layout.size,
                                                        .version = RELUME_VERSION}));
       }
       meta.texturepacker = "diffuse.json";
@@ -452,8 +461,14 @@ PrerenderReport prerender_sprite(const gpu::Device& device, const PrerenderOptio
   }
 
   if (options.compat == Compat::paper) {
-    PaperSprite seed{paper_name, options.angle_deg, options.width, options.height, framing.pixels_per_unit,
-                    space.box.min / framing.pixels_per_unit, space.box.max / framing.pixels_per_unit, options.rotations};
+    PaperSprite seed{paper_name,
+                     options.angle_deg,
+                     options.width,
+                     options.height,
+                     framing.pixels_per_unit,
+                     space.box.min / framing.pixels_per_unit,
+                     space.box.max / framing.pixels_per_unit,
+                     options.rotations};
     staging.write_text("sprite.yaml", paper_sprite_yaml(seed));
   }
   staging.write_text("sprite.json", sprite::to_json(meta));

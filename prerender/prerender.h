@@ -39,11 +39,11 @@ struct PrerenderOptions {
   uint32_t height = 96;
   std::optional<double> pixels_per_unit;  // exactly one of pixels_per_unit and fit
   bool fit = false;
-  double zoom = 1.0;                      // multiplies the scale (the paper's --zoom)
-  std::optional<std::string> animation;   // a name, or "all"
+  double zoom = 1.0;                     // multiplies the scale (the paper's --zoom)
+  std::optional<std::string> animation;  // a name, or "all"
   double fps = 12.0;
   uint32_t supersample = 1;
-  std::optional<std::filesystem::path> texture_override;  // replaces every base-colour texture
+  std::optional<std::filesystem::path> texture_override;                       // replaces every base-colour texture
   std::vector<std::string> layers = {"diffuse", "normal", "offset", "gloss"};  // and "depth"
   sprite::NormalEncoding normal_encoding = sprite::NormalEncoding::octahedral16;
   sprite::OffsetEncoding offset_encoding = sprite::OffsetEncoding::rgb16_box;

@@ -4,7 +4,6 @@
 
 #include <gtest/gtest.h>
 
-#include "tests/support/test_pattern.h"
 #include "engine/gpu/error.h"
 #include "engine/gpu/pipeline.h"
 #include "engine/gpu/resources.h"
@@ -14,6 +13,7 @@
 #include "relume/push/textured_quad.h"
 #include "relume_shaders/textured_quad_frag.h"
 #include "relume_shaders/textured_quad_vert.h"
+#include "tests/support/test_pattern.h"
 
 namespace relume::test {
 namespace {
@@ -36,8 +36,8 @@ int count_mismatches(const CpuImage& image, const std::function<Rgba(uint32_t, u
       Rgba got = at(image, x, y), want = expected(x, y);
       if (got != want && ++mismatches <= 5)
         ADD_FAILURE() << "pixel (" << x << ", " << y << "): got " << int(got[0]) << "," << int(got[1]) << ","
-                      << int(got[2]) << "," << int(got[3]) << " expected " << int(want[0]) << "," << int(want[1])
-                      << "," << int(want[2]) << "," << int(want[3]);
+                      << int(got[2]) << "," << int(got[3]) << " expected " << int(want[0]) << "," << int(want[1]) << ","
+                      << int(want[2]) << "," << int(want[3]);
     }
   return mismatches;
 }
@@ -63,15 +63,19 @@ TEST_F(RenderTest, TexturedQuadsWithPushConstantsAndPageSet) {
   for (uint32_t i = 0; i < texels.size(); ++i)
     texels[i] = {uint8_t(17 * i), uint8_t(255 - 13 * i), uint8_t(40 + 11 * i), uint8_t(255 - 3 * i)};
 
-  gpu::Image texture = gpu::create_image(device(), {.width = kTex, .height = kTex, .format = VK_FORMAT_R8G8B8A8_UNORM,
-                                                    .usage = VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT,
-                                                    .debug_name = "test texture"});
+  gpu::Image texture =
+      gpu::create_image(device(), {.width = kTex,
+                                   .height = kTex,
+                                   .format = VK_FORMAT_R8G8B8A8_UNORM,
+                                   .usage = VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT,
+                                   .debug_name = "test texture"});
   gpu::upload_image(device(), texture, std::as_bytes(std::span(texels)));
   gpu::UniqueSampler sampler = gpu::create_sampler(device(), {.filter = VK_FILTER_NEAREST});
 
-  gpu::Pipeline pipeline = gpu::create_graphics_pipeline(
-      device(), {.vertex = &shaders::textured_quad_vert, .fragment = &shaders::textured_quad_frag,
-                 .color_format = VK_FORMAT_R8G8B8A8_UNORM, .debug_name = "textured quad"});
+  gpu::Pipeline pipeline = gpu::create_graphics_pipeline(device(), {.vertex = &shaders::textured_quad_vert,
+                                                                    .fragment = &shaders::textured_quad_frag,
+                                                                    .color_format = VK_FORMAT_R8G8B8A8_UNORM,
+                                                                    .debug_name = "textured quad"});
   ASSERT_EQ(pipeline.set_layouts.size(), gpu::kSetPage + 1);
   EXPECT_EQ(pipeline.push_constant_size, sizeof(gpu::TexturedQuadPush));
 
@@ -118,11 +122,11 @@ TEST_F(RenderTest, TestPatternMatchesItsDefinition) {
   target.render([&](VkCommandBuffer cmd, const gpu::FrameTarget& frame) { pattern.record(cmd, frame, 0.0f); });
   CpuImage image = target.read_color();
   // Bars: 0.75 * 255 = 191.25 -> 191; ramp level k/15 of 255 is 17k, exact.
-  EXPECT_EQ(at(image, 0, 0), (Rgba{191, 191, 191, 255}));         // white bar
-  EXPECT_EQ(at(image, 20, 10), (Rgba{191, 191, 0, 255}));         // yellow bar
-  EXPECT_EQ(at(image, 127, 31), (Rgba{0, 0, 0, 255}));            // black bar
-  EXPECT_EQ(at(image, 8 * 3 + 1, 35), (Rgba{51, 51, 51, 255}));   // ramp step 3
-  EXPECT_EQ(at(image, 127, 39), (Rgba{255, 255, 255, 255}));      // ramp step 15
+  EXPECT_EQ(at(image, 0, 0), (Rgba{191, 191, 191, 255}));        // white bar
+  EXPECT_EQ(at(image, 20, 10), (Rgba{191, 191, 0, 255}));        // yellow bar
+  EXPECT_EQ(at(image, 127, 31), (Rgba{0, 0, 0, 255}));           // black bar
+  EXPECT_EQ(at(image, 8 * 3 + 1, 35), (Rgba{51, 51, 51, 255}));  // ramp step 3
+  EXPECT_EQ(at(image, 127, 39), (Rgba{255, 255, 255, 255}));     // ramp step 15
   // Checker below the ramp: 16-px squares alternate 0.1 and 0.9 (25.5 -> 25 or 26 by the rounding rule).
   Rgba dark = at(image, 56, 50), light = at(image, 40, 50);
   EXPECT_NEAR(dark[0], 26, 1);
@@ -130,8 +134,9 @@ TEST_F(RenderTest, TestPatternMatchesItsDefinition) {
 }
 
 TEST_F(RenderTest, DepthTargetReadsBackTheClearDepth) {
-  gpu::OffscreenTarget target(device(), {.width = 8, .height = 8, .color_format = VK_FORMAT_R8G8B8A8_UNORM,
-                                         .depth_format = VK_FORMAT_D32_SFLOAT});
+  gpu::OffscreenTarget target(
+      device(),
+      {.width = 8, .height = 8, .color_format = VK_FORMAT_R8G8B8A8_UNORM, .depth_format = VK_FORMAT_D32_SFLOAT});
   target.render([](VkCommandBuffer cmd, const gpu::FrameTarget& frame) {
     gpu::begin_rendering(cmd, frame, {.depth = 0.375f});
     gpu::end_rendering(cmd);

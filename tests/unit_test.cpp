@@ -9,10 +9,10 @@
 #include <unistd.h>
 
 #include "engine/gpu/device_selection.h"
-#include "engine/image/cpu_image.h"
 #include "engine/gpu/error.h"
 #include "engine/gpu/pipeline.h"
 #include "engine/gpu/resources.h"
+#include "engine/image/cpu_image.h"
 #include "engine/platform/swapchain.h"
 #include "engine/view/dimetric.h"
 #include "prerender/camera.h"
@@ -71,8 +71,9 @@ TEST(DeviceSelection, RequestByIndexOrCaseInsensitiveName) {
 }
 
 TEST(DeviceSelection, RequestedButUnsuitableIsAnErrorNotAFallback) {
-  std::vector<DeviceCandidate> all = {candidate(0, "llvmpipe", VK_PHYSICAL_DEVICE_TYPE_CPU),
-                                      candidate(1, "Old GPU", VK_PHYSICAL_DEVICE_TYPE_DISCRETE_GPU, {"no dynamicRendering"})};
+  std::vector<DeviceCandidate> all = {
+      candidate(0, "llvmpipe", VK_PHYSICAL_DEVICE_TYPE_CPU),
+      candidate(1, "Old GPU", VK_PHYSICAL_DEVICE_TYPE_DISCRETE_GPU, {"no dynamicRendering"})};
   gpu::DeviceChoice choice = gpu::choose_device(all, "old");
   EXPECT_FALSE(choice.chosen);
   EXPECT_NE(choice.reason.find("no dynamicRendering"), std::string::npos) << choice.reason;
@@ -86,9 +87,13 @@ TEST(MemoryTypes, RequiredFlagsThenPreferred) {
   memory.memoryTypes[2].propertyFlags =
       VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT | VK_MEMORY_PROPERTY_HOST_CACHED_BIT;
   EXPECT_EQ(gpu::find_memory_type(memory, 0b111, 0, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT), 0u);
-  EXPECT_EQ(gpu::find_memory_type(memory, 0b111, VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT, VK_MEMORY_PROPERTY_HOST_CACHED_BIT), 2u);
+  EXPECT_EQ(
+      gpu::find_memory_type(memory, 0b111, VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT, VK_MEMORY_PROPERTY_HOST_CACHED_BIT),
+      2u);
   // Preferred flags are a wish: without a cached type the plain host-visible one is taken.
-  EXPECT_EQ(gpu::find_memory_type(memory, 0b011, VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT, VK_MEMORY_PROPERTY_HOST_CACHED_BIT), 1u);
+  EXPECT_EQ(
+      gpu::find_memory_type(memory, 0b011, VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT, VK_MEMORY_PROPERTY_HOST_CACHED_BIT),
+      1u);
   // The resource's allowed types are respected even when a better type exists.
   EXPECT_EQ(gpu::find_memory_type(memory, 0b001, VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT), std::nullopt);
 }
@@ -155,8 +160,13 @@ TEST(Dimetric, MatchesTheDesignFormula) {
 }
 
 TEST(SpriteCamera, OriginPixelAndClipMatrixAgree) {
-  prerender::SpriteCamera camera{.angle_deg = 30, .facing_deg = 90, .pixels_per_unit = 45.44,
-                                 .width = 128, .height = 96, .origin_x = 64.5, .origin_y = 48.5};
+  prerender::SpriteCamera camera{.angle_deg = 30,
+                                 .facing_deg = 90,
+                                 .pixels_per_unit = 45.44,
+                                 .width = 128,
+                                 .height = 96,
+                                 .origin_x = 64.5,
+                                 .origin_y = 48.5};
   // The origin projects where the camera says, here the centre of pixel (64, 48).
   glm::dvec2 origin = prerender::world_to_image(camera, {0, 0, 0});
   EXPECT_DOUBLE_EQ(origin.x, 64.5);

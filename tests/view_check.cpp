@@ -41,15 +41,20 @@ uint32_t bright_pixels(const CpuImage& im, uint32_t w, uint32_t h) {
 
 int main(int argc, char** argv) {
   if (argc < 3) {
-    std::fprintf(stderr, "usage: relume_view_check VIEW.png RENDER.png [--max-mean-diff D] [--min-match F] [--diff-out DIFF.png]\n");
+    std::fprintf(
+        stderr,
+        "usage: relume_view_check VIEW.png RENDER.png [--max-mean-diff D] [--min-match F] [--diff-out DIFF.png]\n");
     return 2;
   }
   double max_mean_diff = 2.0, min_match = 0.98;
   std::string diff_out;
   for (int i = 3; i + 1 < argc; i += 2) {
-    if (!std::strcmp(argv[i], "--max-mean-diff")) max_mean_diff = std::atof(argv[i + 1]);
-    else if (!std::strcmp(argv[i], "--min-match")) min_match = std::atof(argv[i + 1]);
-    else if (!std::strcmp(argv[i], "--diff-out")) diff_out = argv[i + 1];
+    if (!std::strcmp(argv[i], "--max-mean-diff"))
+      max_mean_diff = std::atof(argv[i + 1]);
+    else if (!std::strcmp(argv[i], "--min-match"))
+      min_match = std::atof(argv[i + 1]);
+    else if (!std::strcmp(argv[i], "--diff-out"))
+      diff_out = argv[i + 1];
     else {
       std::fprintf(stderr, "relume_view_check: unknown option %s\n", argv[i]);
       return 2;
@@ -68,8 +73,7 @@ int main(int argc, char** argv) {
       return 1;
     }
     if (view.width != render.width || view.height != render.height) {
-      std::fprintf(stderr, "FAIL: view is %ux%u, render %ux%u\n", view.width, view.height, render.width,
-                   render.height);
+      std::fprintf(stderr, "FAIL: view is %ux%u, render %ux%u\n", view.width, view.height, render.width, render.height);
       return 1;
     }
 

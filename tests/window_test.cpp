@@ -2,10 +2,10 @@
 // presented, a resize rebuilds the swapchain, and a screenshot of the presented image shows the pattern.
 #include <gtest/gtest.h>
 
-#include "tests/support/test_pattern.h"
 #include "engine/gpu/context.h"
 #include "engine/platform/swapchain.h"
 #include "engine/platform/window.h"
+#include "tests/support/test_pattern.h"
 
 namespace relume::test {
 namespace {
@@ -39,7 +39,8 @@ TEST(Window, PresentsResizesAndCaptures) {
     EXPECT_GT(swapchain.rebuild_count(), builds);
 
     swapchain.request_capture();
-    for (int i = 0; i < 20 && draw() != platform::FrameResult::presented; ++i) {}
+    for (int i = 0; i < 20 && draw() != platform::FrameResult::presented; ++i) {
+    }
     std::optional<CpuImage> shot = swapchain.take_capture();
     ASSERT_TRUE(shot.has_value()) << "the surface should allow TRANSFER_SRC on lavapipe";
     EXPECT_EQ(shot->width, 400u);

@@ -9,8 +9,8 @@ namespace relume::atlas {
 
 BinaryTreePacker::BinaryTreePacker(const PackerDesc& desc) : desc_(desc) {
   if (desc.width == 0 || desc.height == 0) {
-    throw std::invalid_argument("atlas page size must be non-zero, got " + std::to_string(desc.width) +
-                                "x" + std::to_string(desc.height));
+    throw std::invalid_argument("atlas page size must be non-zero, got " + std::to_string(desc.width) + "x" +
+                                std::to_string(desc.height));
   }
   nodes_.push_back(Node{Rect{0, 0, desc.width, desc.height}});
 }
@@ -23,8 +23,7 @@ bool BinaryTreePacker::fits_empty_page(uint32_t w, uint32_t h) const {
 
 std::optional<Rect> BinaryTreePacker::insert(uint32_t w, uint32_t h) {
   if (w == 0 || h == 0) {
-    throw std::invalid_argument("atlas rect size must be non-zero, got " + std::to_string(w) + "x" +
-                                std::to_string(h));
+    throw std::invalid_argument("atlas rect size must be non-zero, got " + std::to_string(w) + "x" + std::to_string(h));
   }
   if (!fits_empty_page(w, h)) return std::nullopt;
   // The tree packs reservations (content + padding ring); fits_empty_page() bounds these.
@@ -94,9 +93,8 @@ std::vector<PagePlacement> pack_all(std::span<const Size> sizes, const PackerDes
     const Size s = sizes[i];
     if (s.w == 0 || s.h == 0 || !probe.fits_empty_page(s.w, s.h)) {
       throw std::invalid_argument("atlas rect " + std::to_string(i) + " (" + std::to_string(s.w) + "x" +
-                                  std::to_string(s.h) + ") cannot be packed on a " +
-                                  std::to_string(desc.width) + "x" + std::to_string(desc.height) +
-                                  " page with padding " + std::to_string(desc.padding));
+                                  std::to_string(s.h) + ") cannot be packed on a " + std::to_string(desc.width) + "x" +
+                                  std::to_string(desc.height) + " page with padding " + std::to_string(desc.padding));
     }
     bool placed = false;
     for (size_t p = 0; p < pages.size() && !placed; ++p) {

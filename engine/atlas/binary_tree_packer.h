@@ -29,7 +29,7 @@ struct PackerDesc {
 };
 
 class BinaryTreePacker {
-public:
+ public:
   // Throws std::invalid_argument for a zero-sized page.
   explicit BinaryTreePacker(const PackerDesc& desc);
 
@@ -46,7 +46,7 @@ public:
   uint32_t rect_count() const { return rect_count_; }
   const PackerDesc& desc() const { return desc_; }
 
-private:
+ private:
   struct Node {
     Rect area;           // the free or used region this node manages, in page texels
     uint32_t child = 0;  // index of the first child (second = child + 1); 0 = leaf (0 is the root)

@@ -26,14 +26,17 @@ struct JsonReader {
   [[noreturn]] void fail(const std::string& path, const std::string& problem) const {
     throw FormatError(file, path, problem);
   }
-  static std::string join(const std::string& path, const std::string& key) { return path.empty() ? key : path + "." + key; }
+  static std::string join(const std::string& path, const std::string& key) {
+    return path.empty() ? key : path + "." + key;
+  }
   static std::string item(const std::string& path, size_t index) { return path + "[" + std::to_string(index) + "]"; }
 
   // An object whose keys are all in `allowed` (a typo is an error, not a silently ignored field).
   void object(const Json& j, const std::string& path, std::initializer_list<const char*> allowed) const {
     if (!j.is_object()) fail(path, "expected an object");
     for (const auto& entry : j.items())
-      if (std::find_if(allowed.begin(), allowed.end(), [&](const char* a) { return entry.key() == a; }) == allowed.end())
+      if (std::find_if(allowed.begin(), allowed.end(), [&](const char* a) { return entry.key() == a; }) ==
+          allowed.end())
         fail(join(path, entry.key()), "unknown key");
   }
   const Json& at(const Json& j, const char* key, const std::string& path) const {
@@ -134,8 +137,12 @@ struct JsonReader {
   }
 
   // Shorthands for a field of an object: `number(j, "zoom", "view")` reads view.zoom.
-  double number(const Json& j, const char* key, const std::string& path) const { return number(at(j, key, path), join(path, key)); }
-  uint32_t whole(const Json& j, const char* key, const std::string& path) const { return whole(at(j, key, path), join(path, key)); }
+  double number(const Json& j, const char* key, const std::string& path) const {
+    return number(at(j, key, path), join(path, key));
+  }
+  uint32_t whole(const Json& j, const char* key, const std::string& path) const {
+    return whole(at(j, key, path), join(path, key));
+  }
   std::string string(const Json& j, const char* key, const std::string& path) const {
     return string(at(j, key, path), join(path, key));
   }

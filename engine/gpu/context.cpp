@@ -18,9 +18,8 @@ bool env_flag(const char* name) {
 }
 
 VKAPI_ATTR VkBool32 VKAPI_CALL on_validation_message(VkDebugUtilsMessageSeverityFlagBitsEXT severity,
-                                                      VkDebugUtilsMessageTypeFlagsEXT,
-                                                      const VkDebugUtilsMessengerCallbackDataEXT* data,
-                                                      void* user) {
+                                                     VkDebugUtilsMessageTypeFlagsEXT,
+                                                     const VkDebugUtilsMessengerCallbackDataEXT* data, void* user) {
   auto* counts = static_cast<ValidationCounts*>(user);
   bool error = severity & VK_DEBUG_UTILS_MESSAGE_SEVERITY_ERROR_BIT_EXT;
   (error ? counts->errors : counts->warnings)++;
@@ -57,8 +56,8 @@ Instance::Instance(const InstanceDesc& desc) {
   std::vector<const char*> extensions = desc.extensions;
   if (validation) {
     if (!has_layer(kValidationLayer))
-      throw VulkanError(VK_ERROR_LAYER_NOT_PRESENT,
-                        std::string("enabling ") + kValidationLayer + " (asked for by --validation or RELUME_VALIDATION)");
+      throw VulkanError(VK_ERROR_LAYER_NOT_PRESENT, std::string("enabling ") + kValidationLayer +
+                                                        " (asked for by --validation or RELUME_VALIDATION)");
     layers.push_back(kValidationLayer);
     extensions.push_back(VK_EXT_DEBUG_UTILS_EXTENSION_NAME);
   }
@@ -109,7 +108,8 @@ Instance::Instance(const InstanceDesc& desc) {
     messenger_info.pNext = nullptr;
     auto create = reinterpret_cast<PFN_vkCreateDebugUtilsMessengerEXT>(
         vkGetInstanceProcAddr(instance_, "vkCreateDebugUtilsMessengerEXT"));
-    VkResult result = create ? create(instance_, &messenger_info, nullptr, &messenger_) : VK_ERROR_EXTENSION_NOT_PRESENT;
+    VkResult result =
+        create ? create(instance_, &messenger_info, nullptr, &messenger_) : VK_ERROR_EXTENSION_NOT_PRESENT;
     if (result != VK_SUCCESS) {
       vkDestroyInstance(instance_, nullptr);
       throw VulkanError(result, "creating the validation messenger");

@@ -18,8 +18,8 @@ namespace relume::gpu {
 // Zero means default; environment variables fill what the caller leaves empty.
 struct InstanceDesc {
   const char* app_name = "relume";
-  bool validation = false;  // also on when RELUME_VALIDATION=1
-  std::vector<const char*> extensions;  // window-system extensions from GLFW, for example
+  bool validation = false;                // also on when RELUME_VALIDATION=1
+  std::vector<const char*> extensions;    // window-system extensions from GLFW, for example
   std::string message_prefix = "relume";  // starts each validation message ("relume render")
 };
 
@@ -49,7 +49,7 @@ class Instance {
 };
 
 struct DeviceDesc {
-  std::string request;                  // index or name part; empty = RELUME_DEVICE or the best
+  std::string request;                            // index or name part; empty = RELUME_DEVICE or the best
   VkSurfaceKHR present_surface = VK_NULL_HANDLE;  // when set, the queue must present to it
 };
 

@@ -22,8 +22,8 @@ struct DeviceCandidate {
 };
 
 struct DeviceChoice {
-  std::optional<size_t> chosen;  // index into the candidate span
-  std::string reason;            // why that one was chosen, or why none could be
+  std::optional<size_t> chosen;    // index into the candidate span
+  std::string reason;              // why that one was chosen, or why none could be
   bool request_unmatched = false;  // --device named no device at all: the user's mistake, not the driver's
 };
 

@@ -5,8 +5,7 @@ namespace relume::gpu {
 const char* vk_result_name(VkResult result) {
   switch (result) {
 #define RELUME_RESULT_CASE(r) \
-  case r:                     \
-    return #r;
+  case r: return #r;
     RELUME_RESULT_CASE(VK_SUCCESS)
     RELUME_RESULT_CASE(VK_NOT_READY)
     RELUME_RESULT_CASE(VK_TIMEOUT)
@@ -39,8 +38,7 @@ const char* vk_result_name(VkResult result) {
     RELUME_RESULT_CASE(VK_ERROR_VALIDATION_FAILED_EXT)
     RELUME_RESULT_CASE(VK_ERROR_INVALID_SHADER_NV)
 #undef RELUME_RESULT_CASE
-    default:
-      return "VK_RESULT_UNKNOWN";
+    default: return "VK_RESULT_UNKNOWN";
   }
 }
 
@@ -52,16 +50,12 @@ const char* hint(VkResult result) {
       return " (the GPU stopped responding: a driver crash, reset or hang; the run cannot continue)";
     case VK_ERROR_OUT_OF_DEVICE_MEMORY:
       return " (GPU memory is exhausted: reduce the image size or the number of sprite pages)";
-    case VK_ERROR_OUT_OF_HOST_MEMORY:
-      return " (system memory is exhausted)";
-    case VK_TIMEOUT:
-      return " (the GPU did not finish in time; the work was abandoned instead of hanging)";
+    case VK_ERROR_OUT_OF_HOST_MEMORY: return " (system memory is exhausted)";
+    case VK_TIMEOUT: return " (the GPU did not finish in time; the work was abandoned instead of hanging)";
     case VK_ERROR_LAYER_NOT_PRESENT:
       return " (install the Khronos validation layer: apt-get install vulkan-validationlayers)";
-    case VK_ERROR_INCOMPATIBLE_DRIVER:
-      return " (no Vulkan driver: install mesa-vulkan-drivers for lavapipe)";
-    default:
-      return "";
+    case VK_ERROR_INCOMPATIBLE_DRIVER: return " (no Vulkan driver: install mesa-vulkan-drivers for lavapipe)";
+    default: return "";
   }
 }
 }  // namespace

@@ -19,16 +19,25 @@ std::vector<SetBindings> merge_reflected_sets(std::span<const shaders::ShaderBlo
       if (it == bindings.end()) {
         bindings.push_back({r.binding, r.type, r.count, VkShaderStageFlags(stage->stage), nullptr});
       } else if (it->descriptorType != r.type || it->descriptorCount != r.count) {
-        throw VulkanError(VK_ERROR_INITIALIZATION_FAILED,
-                          std::string("merging bindings: set ") + std::to_string(r.set) + " binding " +
-                              std::to_string(r.binding) + " ('" + r.name + "') is declared differently in " +
-                              stage->name);
+        throw VulkanError(VK_ERROR_INITIALIZATION_FAILED, std::string("merging bindings: set ") +
+                                                              std::to_string(r.set) + " binding " +
+                                                              std::to_string(r.binding) + " ('" + r.name +
+                                                              "') is declared differently in " + stage->name);
       } else {
         it->stageFlags |= stage->stage;
       }
     }
   }
   return sets;
+}
+
+UniqueDescriptorSetLayout create_set_layout(const Device& device, const SetBindings& set, const std::string& what) {
+  VkDescriptorSetLayoutCreateInfo info{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
+  info.bindingCount = uint32_t(set.bindings.size());
+  info.pBindings = set.bindings.data();
+  VkDescriptorSetLayout layout = VK_NULL_HANDLE;
+  check(vkCreateDescriptorSetLayout(device.get(), &info, nullptr, &layout), "creating " + what);
+  return UniqueDescriptorSetLayout(device.get(), layout);
 }
 
 namespace {
@@ -79,21 +88,16 @@ Pipeline create_graphics_pipeline(const Device& device, const GraphicsPipelineDe
             (d->stageFlags & r.stageFlags) != r.stageFlags)
           throw VulkanError(VK_ERROR_INITIALIZATION_FAILED,
                             std::string("creating ") + desc.debug_name + ": set " + std::to_string(s) + " binding " +
-                                std::to_string(r.binding) + " used by the shaders is not declared (or differs) in the "
+                                std::to_string(r.binding) +
+                                " used by the shaders is not declared (or differs) in the "
                                 "pipeline's declared set layouts");
       }
     }
     sets.assign(desc.declared_sets.begin(), desc.declared_sets.end());
   }
-  for (const SetBindings& set : sets) {
-    VkDescriptorSetLayoutCreateInfo info{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
-    info.bindingCount = uint32_t(set.bindings.size());
-    info.pBindings = set.bindings.data();
-    VkDescriptorSetLayout layout = VK_NULL_HANDLE;
-    check(vkCreateDescriptorSetLayout(device.get(), &info, nullptr, &layout),
-          std::string("creating a descriptor-set layout for ") + desc.debug_name);
-    pipeline.set_layouts.emplace_back(device.get(), layout);
-  }
+  for (const SetBindings& set : sets)
+    pipeline.set_layouts.push_back(
+        create_set_layout(device, set, std::string("a descriptor-set layout for ") + desc.debug_name));
 
   for (const shaders::ShaderBlob* stage : stages) {
     if (stage->push_constant_size == 0) continue;
@@ -101,10 +105,10 @@ Pipeline create_graphics_pipeline(const Device& device, const GraphicsPipelineDe
     pipeline.push_constant_stages |= stage->stage;
   }
   if (pipeline.push_constant_size > device.info().limits.maxPushConstantsSize)
-    throw VulkanError(VK_ERROR_INITIALIZATION_FAILED,
-                      std::string("creating ") + desc.debug_name + ": " + std::to_string(pipeline.push_constant_size) +
-                          " bytes of push constants exceed the device's " +
-                          std::to_string(device.info().limits.maxPushConstantsSize));
+    throw VulkanError(VK_ERROR_INITIALIZATION_FAILED, std::string("creating ") + desc.debug_name + ": " +
+                                                          std::to_string(pipeline.push_constant_size) +
+                                                          " bytes of push constants exceed the device's " +
+                                                          std::to_string(device.info().limits.maxPushConstantsSize));
 
   std::vector<VkDescriptorSetLayout> raw_layouts;
   for (const UniqueDescriptorSetLayout& l : pipeline.set_layouts) raw_layouts.push_back(l.get());
@@ -123,8 +127,8 @@ Pipeline create_graphics_pipeline(const Device& device, const GraphicsPipelineDe
 
   std::vector<VkSpecializationMapEntry> entries;
   for (size_t i = 0; i < desc.specialization.size(); ++i)
-    entries.push_back({desc.specialization[i].id, uint32_t(i * sizeof(SpecValue) + offsetof(SpecValue, value)),
-                       sizeof(uint32_t)});
+    entries.push_back(
+        {desc.specialization[i].id, uint32_t(i * sizeof(SpecValue) + offsetof(SpecValue, value)), sizeof(uint32_t)});
   VkSpecializationInfo spec{uint32_t(entries.size()), entries.data(), desc.specialization.size_bytes(),
                             desc.specialization.data()};
 

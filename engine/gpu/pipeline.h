@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <span>
+#include <string>
 #include <vector>
 
 #include <vulkan/vulkan_core.h>
@@ -31,7 +32,7 @@ struct GraphicsPipelineDesc {
   const shaders::ShaderBlob* vertex = nullptr;
   const shaders::ShaderBlob* fragment = nullptr;
   VkFormat color_format = VK_FORMAT_UNDEFINED;
-  std::span<const VkFormat> color_formats;  // several render targets (MRT); overrides color_format
+  std::span<const VkFormat> color_formats;      // several render targets (MRT); overrides color_format
   VkFormat depth_format = VK_FORMAT_UNDEFINED;  // UNDEFINED: no depth attachment
   bool depth_test = false;
   bool depth_write = false;
@@ -61,6 +62,9 @@ Pipeline create_graphics_pipeline(const Device& device, const GraphicsPipelineDe
 
 std::vector<SetBindings> merge_reflected_sets(std::span<const shaders::ShaderBlob* const> stages);
 
+// A descriptor-set layout of exactly these bindings; `what` names it in errors ("the frame set layout").
+UniqueDescriptorSetLayout create_set_layout(const Device& device, const SetBindings& set, const std::string& what);
+
 struct DescriptorPoolDesc {
   uint32_t max_sets = 0;
   std::span<const VkDescriptorPoolSize> sizes;
@@ -76,7 +80,7 @@ void write_buffer_descriptor(const Device& device, VkDescriptorSet set, uint32_t
 struct SamplerDesc {
   VkFilter filter = VK_FILTER_NEAREST;
   VkSamplerAddressMode address = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE;
-  VkFilter min_filter = VK_FILTER_MAX_ENUM;  // MAX_ENUM: same as filter
+  VkFilter min_filter = VK_FILTER_MAX_ENUM;                           // MAX_ENUM: same as filter
   VkSamplerAddressMode address_v = VK_SAMPLER_ADDRESS_MODE_MAX_ENUM;  // MAX_ENUM: same as address
 };
 UniqueSampler create_sampler(const Device& device, const SamplerDesc& desc);

@@ -30,18 +30,14 @@ struct MemoryFlags {
 
 MemoryFlags flags_for(MemoryUse use) {
   switch (use) {
-    case MemoryUse::upload:
-      return {VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT, 0};
-    case MemoryUse::readback:
-      return {VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT, VK_MEMORY_PROPERTY_HOST_CACHED_BIT};
+    case MemoryUse::upload: return {VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT, 0};
+    case MemoryUse::readback: return {VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT, VK_MEMORY_PROPERTY_HOST_CACHED_BIT};
     case MemoryUse::gpu_only:
-    default:
-      return {0, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT};
+    default: return {0, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT};
   }
 }
 
-UniqueMemory allocate(const Device& device, const VkMemoryRequirements& requirements, MemoryUse use,
-                      const char* name) {
+UniqueMemory allocate(const Device& device, const VkMemoryRequirements& requirements, MemoryUse use, const char* name) {
   MemoryFlags flags = flags_for(use);
   std::optional<uint32_t> type =
       find_memory_type(device.info().memory, requirements.memoryTypeBits, flags.required, flags.preferred);
@@ -94,23 +90,32 @@ bool is_depth_format(VkFormat format) {
     case VK_FORMAT_D32_SFLOAT:
     case VK_FORMAT_D24_UNORM_S8_UINT:
     case VK_FORMAT_D32_SFLOAT_S8_UINT:
-    case VK_FORMAT_X8_D24_UNORM_PACK32:
-      return true;
-    default:
-      return false;
+    case VK_FORMAT_X8_D24_UNORM_PACK32: return true;
+    default: return false;
+  }
+}
+
+bool is_srgb_format(VkFormat format) {
+  switch (format) {
+    case VK_FORMAT_R8_SRGB:
+    case VK_FORMAT_R8G8_SRGB:
+    case VK_FORMAT_R8G8B8_SRGB:
+    case VK_FORMAT_B8G8R8_SRGB:
+    case VK_FORMAT_R8G8B8A8_SRGB:
+    case VK_FORMAT_B8G8R8A8_SRGB:
+    case VK_FORMAT_A8B8G8R8_SRGB_PACK32: return true;
+    default: return false;
   }
 }
 
 uint32_t format_texel_size(VkFormat format) {
   switch (format) {
     case VK_FORMAT_R8_UNORM:
-    case VK_FORMAT_R8_SRGB:
-      return 1;
+    case VK_FORMAT_R8_SRGB: return 1;
     case VK_FORMAT_R8G8_UNORM:
     case VK_FORMAT_R16_UNORM:
     case VK_FORMAT_R16_SFLOAT:
-    case VK_FORMAT_D16_UNORM:
-      return 2;
+    case VK_FORMAT_D16_UNORM: return 2;
     case VK_FORMAT_R8G8B8A8_UNORM:
     case VK_FORMAT_R8G8B8A8_SRGB:
     case VK_FORMAT_B8G8R8A8_UNORM:
@@ -118,15 +123,11 @@ uint32_t format_texel_size(VkFormat format) {
     case VK_FORMAT_A2B10G10R10_UNORM_PACK32:
     case VK_FORMAT_R16G16_UNORM:
     case VK_FORMAT_R32_SFLOAT:
-    case VK_FORMAT_D32_SFLOAT:
-      return 4;
+    case VK_FORMAT_D32_SFLOAT: return 4;
     case VK_FORMAT_R16G16B16A16_UNORM:
-    case VK_FORMAT_R16G16B16A16_SFLOAT:
-      return 8;
-    case VK_FORMAT_R32G32B32A32_SFLOAT:
-      return 16;
-    default:
-      return 0;
+    case VK_FORMAT_R16G16B16A16_SFLOAT: return 8;
+    case VK_FORMAT_R32G32B32A32_SFLOAT: return 16;
+    default: return 0;
   }
 }
 
@@ -212,27 +213,36 @@ void upload_image(const Device& device, const Image& image, std::span<const std:
   if (texels.size() != size)
     throw VulkanError(VK_ERROR_UNKNOWN, "uploading an image: got " + std::to_string(texels.size()) +
                                             " bytes, the image holds " + std::to_string(size));
-  Buffer staging = create_buffer(
-      device, {.size = size, .usage = VK_BUFFER_USAGE_TRANSFER_SRC_BIT, .memory = MemoryUse::upload, .debug_name = "staging buffer"});
+  Buffer staging = create_buffer(device, {.size = size,
+                                          .usage = VK_BUFFER_USAGE_TRANSFER_SRC_BIT,
+                                          .memory = MemoryUse::upload,
+                                          .debug_name = "staging buffer"});
   std::memcpy(staging.mapped, texels.data(), size);
   device.submit_once(
       [&](VkCommandBuffer cmd) {
         transition(cmd, image.get(), image.aspect,
-                   {.from = VK_IMAGE_LAYOUT_UNDEFINED, .to = VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
-                    .dst_stage = VK_PIPELINE_STAGE_2_COPY_BIT, .dst_access = VK_ACCESS_2_TRANSFER_WRITE_BIT});
+                   {.from = VK_IMAGE_LAYOUT_UNDEFINED,
+                    .to = VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
+                    .dst_stage = VK_PIPELINE_STAGE_2_COPY_BIT,
+                    .dst_access = VK_ACCESS_2_TRANSFER_WRITE_BIT});
         VkBufferImageCopy region = whole_image_copy(image);
         vkCmdCopyBufferToImage(cmd, staging.get(), image.get(), VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &region);
         transition(cmd, image.get(), image.aspect,
-                   {.from = VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, .to = VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
-                    .src_stage = VK_PIPELINE_STAGE_2_COPY_BIT, .src_access = VK_ACCESS_2_TRANSFER_WRITE_BIT,
-                    .dst_stage = VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT, .dst_access = VK_ACCESS_2_SHADER_SAMPLED_READ_BIT});
+                   {.from = VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
+                    .to = VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
+                    .src_stage = VK_PIPELINE_STAGE_2_COPY_BIT,
+                    .src_access = VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                    .dst_stage = VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
+                    .dst_access = VK_ACCESS_2_SHADER_SAMPLED_READ_BIT});
       },
       "uploading an image");
 }
 
 void read_image(const Device& device, const Image& image, VkImageLayout layout, std::span<std::byte> out) {
-  Buffer readback = create_buffer(device, {.size = image_bytes(image), .usage = VK_BUFFER_USAGE_TRANSFER_DST_BIT,
-                                           .memory = MemoryUse::readback, .debug_name = "readback buffer"});
+  Buffer readback = create_buffer(device, {.size = image_bytes(image),
+                                           .usage = VK_BUFFER_USAGE_TRANSFER_DST_BIT,
+                                           .memory = MemoryUse::readback,
+                                           .debug_name = "readback buffer"});
   read_image(device, image, layout, out, readback);
 }
 
@@ -240,23 +250,29 @@ void read_image(const Device& device, const Image& image, VkImageLayout layout, 
                 const Buffer& readback) {
   VkDeviceSize size = image_bytes(image);
   if (out.size() != size)
-    throw VulkanError(VK_ERROR_UNKNOWN, "reading an image back: the destination holds " +
-                                            std::to_string(out.size()) + " bytes, the image " + std::to_string(size));
+    throw VulkanError(VK_ERROR_UNKNOWN, "reading an image back: the destination holds " + std::to_string(out.size()) +
+                                            " bytes, the image " + std::to_string(size));
   if (readback.size < size || !readback.mapped)
     throw VulkanError(VK_ERROR_UNKNOWN, "reading an image back: the readback buffer is too small or not mapped");
   device.submit_once(
       [&](VkCommandBuffer cmd) {
         // Whatever wrote the image (rendering, a copy), its writes are made visible to the copy.
         transition(cmd, image.get(), image.aspect,
-                   {.from = layout, .to = VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
-                    .src_stage = VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, .src_access = VK_ACCESS_2_MEMORY_WRITE_BIT,
-                    .dst_stage = VK_PIPELINE_STAGE_2_COPY_BIT, .dst_access = VK_ACCESS_2_TRANSFER_READ_BIT});
+                   {.from = layout,
+                    .to = VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
+                    .src_stage = VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT,
+                    .src_access = VK_ACCESS_2_MEMORY_WRITE_BIT,
+                    .dst_stage = VK_PIPELINE_STAGE_2_COPY_BIT,
+                    .dst_access = VK_ACCESS_2_TRANSFER_READ_BIT});
         VkBufferImageCopy region = whole_image_copy(image);
         vkCmdCopyImageToBuffer(cmd, image.get(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, readback.get(), 1, &region);
         transition(cmd, image.get(), image.aspect,
-                   {.from = VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, .to = layout,
-                    .src_stage = VK_PIPELINE_STAGE_2_COPY_BIT, .src_access = VK_ACCESS_2_NONE,
-                    .dst_stage = VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, .dst_access = VK_ACCESS_2_MEMORY_READ_BIT | VK_ACCESS_2_MEMORY_WRITE_BIT});
+                   {.from = VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
+                    .to = layout,
+                    .src_stage = VK_PIPELINE_STAGE_2_COPY_BIT,
+                    .src_access = VK_ACCESS_2_NONE,
+                    .dst_stage = VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT,
+                    .dst_access = VK_ACCESS_2_MEMORY_READ_BIT | VK_ACCESS_2_MEMORY_WRITE_BIT});
         // Make the copy's writes visible to the host read after the fence.
         VkMemoryBarrier2 host{VK_STRUCTURE_TYPE_MEMORY_BARRIER_2};
         host.srcStageMask = VK_PIPELINE_STAGE_2_COPY_BIT;

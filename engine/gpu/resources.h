@@ -20,9 +20,9 @@ std::optional<uint32_t> find_memory_type(const VkPhysicalDeviceMemoryProperties&
                                          VkMemoryPropertyFlags required, VkMemoryPropertyFlags preferred = 0);
 
 enum class MemoryUse {
-  gpu_only,   // device-local, written by transfers or rendering
-  upload,     // host-visible and coherent, written by the CPU (staging, per-frame data)
-  readback,   // host-visible, preferably cached, read by the CPU
+  gpu_only,  // device-local, written by transfers or rendering
+  upload,    // host-visible and coherent, written by the CPU (staging, per-frame data)
+  readback,  // host-visible, preferably cached, read by the CPU
 };
 
 struct BufferDesc {
@@ -65,6 +65,8 @@ struct Image {
 Image create_image(const Device& device, const ImageDesc& desc);
 
 bool is_depth_format(VkFormat format);
+// The 8-bit sRGB formats: the hardware encodes what is written, so shaders must not encode again.
+bool is_srgb_format(VkFormat format);
 // Bytes per texel of the uncompressed formats the backend reads back or uploads; 0 for others.
 uint32_t format_texel_size(VkFormat format);
 

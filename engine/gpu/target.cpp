@@ -46,11 +46,12 @@ OffscreenTarget::OffscreenTarget(const Device& device, const OffscreenDesc& desc
                                           VK_IMAGE_USAGE_SAMPLED_BIT,
                                  .debug_name = "offscreen colour target"});
   if (desc.depth_format != VK_FORMAT_UNDEFINED)
-    depth_ = create_image(device, {.width = desc.width,
-                                   .height = desc.height,
-                                   .format = desc.depth_format,
-                                   .usage = VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT,
-                                   .debug_name = "offscreen depth target"});
+    depth_ =
+        create_image(device, {.width = desc.width,
+                              .height = desc.height,
+                              .format = desc.depth_format,
+                              .usage = VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT,
+                              .debug_name = "offscreen depth target"});
 }
 
 FrameTarget OffscreenTarget::target() const {
@@ -63,17 +64,22 @@ void OffscreenTarget::render(const RecordFrame& record) {
       [&](VkCommandBuffer cmd) {
         // Previous contents are discarded: every frame starts with a clear.
         transition(cmd, color_.get(), color_.aspect,
-                   {.from = VK_IMAGE_LAYOUT_UNDEFINED, .to = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
-                    .src_stage = VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, .src_access = VK_ACCESS_2_NONE,
+                   {.from = VK_IMAGE_LAYOUT_UNDEFINED,
+                    .to = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
+                    .src_stage = VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT,
+                    .src_access = VK_ACCESS_2_NONE,
                     .dst_stage = VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
                     .dst_access = VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT | VK_ACCESS_2_COLOR_ATTACHMENT_READ_BIT});
         if (depth_.get())
-          transition(cmd, depth_.get(), depth_.aspect,
-                     {.from = VK_IMAGE_LAYOUT_UNDEFINED, .to = VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL,
-                      .src_stage = VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, .src_access = VK_ACCESS_2_NONE,
-                      .dst_stage = VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
-                      .dst_access = VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT |
-                                    VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT});
+          transition(
+              cmd, depth_.get(), depth_.aspect,
+              {.from = VK_IMAGE_LAYOUT_UNDEFINED,
+               .to = VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL,
+               .src_stage = VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT,
+               .src_access = VK_ACCESS_2_NONE,
+               .dst_stage = VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
+               .dst_access =
+                   VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT | VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT});
         record(cmd, frame);
       },
       "rendering an offscreen frame");
@@ -108,8 +114,7 @@ CpuImage texels_to_image(VkFormat format, VkExtent2D extent, std::vector<std::by
 }
 
 namespace {
-CpuImage read_target(const Device& device, const Image& image, VkImageLayout layout, bool rendered,
-                     const char* what) {
+CpuImage read_target(const Device& device, const Image& image, VkImageLayout layout, bool rendered, const char* what) {
   if (!image.get() || !rendered)
     throw VulkanError(VK_ERROR_UNKNOWN, std::string("reading the offscreen ") + what + ": nothing was rendered to it");
   std::vector<std::byte> texels(size_t(image.extent.width) * image.extent.height * format_texel_size(image.format));

@@ -61,7 +61,6 @@ CpuImage read_png_file(const std::filesystem::path& path, const ReadLimits& limi
 // Decodes a PNG or JPEG held in memory (an image inside a glTF buffer or data URI) to RGBA8 (u8, 4
 // channels, straight alpha). The format is chosen by the magic bytes, only OpenImageIO's PNG or JPEG
 // reader is used, and the size is checked before any pixel is read. `label` names the image in errors.
-CpuImage decode_image_memory(std::span<const std::byte> bytes, const std::string& label,
-                             const ReadLimits& limits = {});
+CpuImage decode_image_memory(std::span<const std::byte> bytes, const std::string& label, const ReadLimits& limits = {});
 
 }  // namespace relume

@@ -61,7 +61,8 @@ void write_image_file(const std::filesystem::path& path, const CpuImage& image) 
   // Our alpha is straight (unassociated): without this the PNG writer divides colour by alpha.
   spec.attribute("oiio:UnassociatedAlpha", 1);
   spec.attribute("Software", kWriterTag);
-  if (!out->open(temp_name, spec)) throw ImageFileError(path, "cannot open for writing: " + out->geterror(), ErrorKind::io);
+  if (!out->open(temp_name, spec))
+    throw ImageFileError(path, "cannot open for writing: " + out->geterror(), ErrorKind::io);
   bool ok = out->write_image(oiio_type(image.type), image.pixels.data());
   ok = out->close() && ok;
   if (!ok) {
@@ -134,12 +135,13 @@ CpuImage decode_image_memory(std::span<const std::byte> bytes, const std::string
   OIIO::Filesystem::IOMemReader proxy(bytes.data(), bytes.size());
   void* proxy_pointer = &proxy;
   OIIO::ImageSpec config;
-  config.attribute("oiio:UnassociatedAlpha", 1);  // keep straight alpha as stored
+  config.attribute("oiio:UnassociatedAlpha", 1);                          // keep straight alpha as stored
   config.attribute("oiio:ioproxy", OIIO::TypeDesc::PTR, &proxy_pointer);  // read from memory, not a file
   std::unique_ptr<OIIO::ImageInput> in = OIIO::ImageInput::create(format, false, &config);
   OIIO::ImageSpec spec;
   if (!in || !in->open(std::string("memory.") + format, spec, config))
-    throw ImageFileError(label, std::string("cannot decode ") + format + ": " + (in ? in->geterror() : OIIO::geterror()));
+    throw ImageFileError(label,
+                         std::string("cannot decode ") + format + ": " + (in ? in->geterror() : OIIO::geterror()));
   if (spec.width <= 0 || spec.height <= 0 || spec.depth > 1 || uint32_t(spec.width) > limits.max_dimension ||
       uint32_t(spec.height) > limits.max_dimension)
     throw ImageFileError(label, "image size " + std::to_string(spec.width) + "x" + std::to_string(spec.height) +

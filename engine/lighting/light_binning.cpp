@@ -96,15 +96,13 @@ void bin_spot_lights(std::span<const SpotLight> lights, const View& view, TileLi
   bin_discs(discs, view, tile_size, out);
 }
 
-TileLists bin_point_lights(std::span<const PointLight> lights, const View& view, int tile_size,
-                           double threshold) {
+TileLists bin_point_lights(std::span<const PointLight> lights, const View& view, int tile_size, double threshold) {
   TileLists out;
   bin_point_lights(lights, view, out, tile_size, threshold);
   return out;
 }
 
-TileLists bin_spot_lights(std::span<const SpotLight> lights, const View& view, int tile_size,
-                          double threshold) {
+TileLists bin_spot_lights(std::span<const SpotLight> lights, const View& view, int tile_size, double threshold) {
   TileLists out;
   bin_spot_lights(lights, view, out, tile_size, threshold);
   return out;
@@ -113,8 +111,7 @@ TileLists bin_spot_lights(std::span<const SpotLight> lights, const View& view, i
 BinStats stats(const TileLists& lists) {
   BinStats s;
   size_t tiles = lists.offsets.empty() ? 0 : lists.offsets.size() - 1;
-  for (size_t t = 0; t < tiles; ++t)
-    s.max_per_tile = std::max(s.max_per_tile, lists.offsets[t + 1] - lists.offsets[t]);
+  for (size_t t = 0; t < tiles; ++t) s.max_per_tile = std::max(s.max_per_tile, lists.offsets[t + 1] - lists.offsets[t]);
   s.total = lists.indices.size();
   s.mean_per_tile = tiles ? double(s.total) / double(tiles) : 0.0;
   return s;

@@ -17,10 +17,10 @@
 namespace relume::lighting {
 
 struct View {
-  double angle_deg = 30.0;   // dimetric angle (docs/CONVENTIONS.md)
-  glm::dvec3 centre{0.0};    // world point shown at the centre of the screen
-  double zoom = 1.0;         // screen px per world px
-  int width = 0, height = 0; // screen size in px
+  double angle_deg = 30.0;    // dimetric angle (docs/CONVENTIONS.md)
+  glm::dvec3 centre{0.0};     // world point shown at the centre of the screen
+  double zoom = 1.0;          // screen px per world px
+  int width = 0, height = 0;  // screen size in px
 };
 
 // Screen position of a world point in pixel units: x right, y down, (0,0) the top-left corner, pixel

@@ -21,8 +21,7 @@ double peak(const PointLight& light) {
 double attenuation(const PointLight& light, double d) {
   double k = falloff_k(light);
   switch (light.falloff) {
-    case Falloff::paper_linear:
-      return 1.0 / (1.0 + k * d);
+    case Falloff::paper_linear: return 1.0 / (1.0 + k * d);
     case Falloff::paper_squared: {
       double a = 1.0 / (1.0 + k * d / 128.0);
       return a * a;
@@ -48,10 +47,8 @@ double influence_radius(const PointLight& light, double threshold) {
   double q = p / threshold;  // >= 1: solve al(d) = 1/q
   double k = falloff_k(light);
   switch (light.falloff) {
-    case Falloff::paper_linear:
-      return k > 0.0 ? (q - 1.0) / k : inf;
-    case Falloff::paper_squared:
-      return k > 0.0 ? 128.0 * (std::sqrt(q) - 1.0) / k : inf;
+    case Falloff::paper_linear: return k > 0.0 ? (q - 1.0) / k : inf;
+    case Falloff::paper_squared: return k > 0.0 ? 128.0 * (std::sqrt(q) - 1.0) / k : inf;
     case Falloff::inverse_square: {
       double unwindowed = k > 0.0 ? std::sqrt((q - 1.0) / k) : inf;
       if (light.range <= 0.0f) return unwindowed;

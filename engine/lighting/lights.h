@@ -13,8 +13,8 @@ namespace relume::lighting {
 
 // How a point (or spot) light's attenuation al falls with distance d (world px).
 enum class Falloff {
-  paper_linear,    // al = 1/(1 + k d): the paper's text.
-  paper_squared,   // al = (1/(1 + k d/128))^2: the paper's published code.
+  paper_linear,   // al = 1/(1 + k d): the paper's text.
+  paper_squared,  // al = (1/(1 + k d/128))^2: the paper's published code.
   // al = 1/(1 + k d^2) * saturate(1 - (d/range)^4)^2: physical 1/d^2 tail, al(0) = 1 like the
   // paper's forms, and Karis' (UE4) window so it reaches exactly 0 at `range` with zero slope.
   // Up to a constant factor this is UE4's 1/(d^2 + eps) with eps = 1/k. range <= 0: no window.
@@ -30,7 +30,7 @@ struct AmbientLight {
 struct DirectionalLight {
   glm::dvec3 toward{0.0, 0.0, 1.0};  // direction TOWARD the light (need not be unit; normalised on use)
   glm::vec3 colour{1.0f};
-  float intensity = 1.0f;            // id = colour * intensity
+  float intensity = 1.0f;  // id = colour * intensity
 };
 
 struct PointLight {
@@ -38,8 +38,8 @@ struct PointLight {
   glm::vec3 colour{1.0f};
   float intensity = 1.0f;
   Falloff falloff = Falloff::paper_linear;
-  float k = 0.01f;           // the paper's `attenuation` parameter (per px; per px^2 for inverse_square)
-  float range = 0.0f;        // inverse_square only: window radius in world px (<= 0: no window)
+  float k = 0.01f;     // the paper's `attenuation` parameter (per px; per px^2 for inverse_square)
+  float range = 0.0f;  // inverse_square only: window radius in world px (<= 0: no window)
 };
 
 // A point light restricted to a cone: full inside inner_deg, smoothstep to 0 at outer_deg (half

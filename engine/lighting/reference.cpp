@@ -46,12 +46,9 @@ double shininess(double gloss) { return shading::shininess_of_gloss(saturate(glo
 double tone_map(ToneMap op, double x) {
   x = std::max(0.0, x);
   switch (op) {
-    case ToneMap::clamp:
-      return saturate(x);
-    case ToneMap::reinhard:
-      return shading::tone_map_reinhard(x);
-    case ToneMap::aces_fitted:
-      return saturate(shading::tone_map_aces_fitted(x));
+    case ToneMap::clamp: return saturate(x);
+    case ToneMap::reinhard: return shading::tone_map_reinhard(x);
+    case ToneMap::aces_fitted: return saturate(shading::tone_map_aces_fitted(x));
   }
   return saturate(x);
 }
@@ -122,8 +119,7 @@ Shaded shade(const Surface& s, const LightSet& lights, const Options& options) {
   out.linear = dv(lights.ambient.colour) * md + sum.diffuse + sum.specular;
   for (int c = 0; c < 3; ++c) {
     double x = out.linear[c];
-    double display = paper ? saturate(x)
-                           : srgb_encode(tone_map(options.tone_map, options.exposure * x));
+    double display = paper ? saturate(x) : srgb_encode(tone_map(options.tone_map, options.exposure * x));
     out.display[c] = 255.0 * display;
   }
   return out;

@@ -32,11 +32,11 @@ struct Options {
 
 // One pixel's decoded layers.
 struct Surface {
-  glm::dvec3 albedo{1.0};    // md: linear rgb in extended mode, the stored values in paper mode
+  glm::dvec3 albedo{1.0};            // md: linear rgb in extended mode, the stored values in paper mode
   glm::dvec3 normal{0.0, 0.0, 1.0};  // unit, world space
-  glm::dvec3 position{0.0};  // world px
-  double gloss = 0.0;        // 0: no specular at all; (0,1]: shininess exp2(1 + 10*gloss)
-  double metallic = 0.0;     // specular colour mix(0.04, md, metallic); diffuse scaled by 1 - metallic
+  glm::dvec3 position{0.0};          // world px
+  double gloss = 0.0;                // 0: no specular at all; (0,1]: shininess exp2(1 + 10*gloss)
+  double metallic = 0.0;             // specular colour mix(0.04, md, metallic); diffuse scaled by 1 - metallic
 };
 
 struct Shaded {
@@ -51,7 +51,7 @@ glm::dvec3 view_direction(double view_angle_deg);
 // Cone factor of a spot light for the unit direction L from the surface toward the light.
 double spot_factor(const SpotLight& spot, const glm::dvec3& to_light_unit);
 
-double shininess(double gloss);  // exp2(1 + 10*gloss)
+double shininess(double gloss);         // exp2(1 + 10*gloss)
 double tone_map(ToneMap op, double x);  // per channel, x >= 0, result in [0,1]
 double srgb_encode(double linear);      // IEC 61966-2-1, input clamped to [0,1]
 double srgb_decode(double encoded);

@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "engine/gpu/error.h"
+#include "engine/gpu/resources.h"
 #include "relume/font.h"
 #include "relume/push/text_overlay.h"
 #include "relume_shaders/text_overlay_frag.h"
@@ -18,21 +19,6 @@ static_assert(sizeof(gpu::TextOverlayPush) == shaders::text_overlay_frag_push_co
 
 constexpr uint32_t kSpecSrgbTarget = 0;  // text_overlay.frag's constant_id
 
-bool is_srgb(VkFormat format) {
-  switch (format) {
-    case VK_FORMAT_R8_SRGB:
-    case VK_FORMAT_R8G8_SRGB:
-    case VK_FORMAT_R8G8B8_SRGB:
-    case VK_FORMAT_B8G8R8_SRGB:
-    case VK_FORMAT_R8G8B8A8_SRGB:
-    case VK_FORMAT_B8G8R8A8_SRGB:
-    case VK_FORMAT_A8B8G8R8_SRGB_PACK32:
-      return true;
-    default:
-      return false;
-  }
-}
-
 uint32_t pack_rgba8(const std::array<float, 4>& color) {
   uint32_t packed = 0;
   for (int i = 0; i < 4; ++i) {
@@ -43,7 +29,7 @@ uint32_t pack_rgba8(const std::array<float, 4>& color) {
 }
 
 gpu::Pipeline create_pipeline(const gpu::Device& device, VkFormat color_format) {
-  const gpu::SpecValue spec[] = {{kSpecSrgbTarget, is_srgb(color_format) ? 1u : 0u}};
+  const gpu::SpecValue spec[] = {{kSpecSrgbTarget, gpu::is_srgb_format(color_format) ? 1u : 0u}};
   return gpu::create_graphics_pipeline(device, {.vertex = &shaders::text_overlay_vert,
                                                 .fragment = &shaders::text_overlay_frag,
                                                 .color_format = color_format,

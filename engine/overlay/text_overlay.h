@@ -18,8 +18,8 @@
 namespace relume::overlay {
 
 struct TextLine {
-  std::string text;  // ASCII; anything unprintable (or a UTF-8 sequence) is drawn as one '?'
-  int x = 8, y = 8;  // top-left of the line's box in pixels (the text starts `scale` px inside it)
+  std::string text;    // ASCII; anything unprintable (or a UTF-8 sequence) is drawn as one '?'
+  int x = 8, y = 8;    // top-left of the line's box in pixels (the text starts `scale` px inside it)
   uint32_t scale = 2;  // pixels per font pixel, >= 1
   // Straight alpha, sRGB-encoded like a colour picker's values (8 bits kept): the stored bytes are the
   // same on UNORM and SRGB targets.

@@ -76,7 +76,8 @@ bool Swapchain::rebuild() {
   check(vkGetPhysicalDeviceSurfaceFormatsKHR(physical, surface_, &count, nullptr), "querying surface formats");
   std::vector<VkSurfaceFormatKHR> formats(count);
   check(vkGetPhysicalDeviceSurfaceFormatsKHR(physical, surface_, &count, formats.data()), "querying surface formats");
-  if (formats.empty()) throw gpu::VulkanError(VK_ERROR_FORMAT_NOT_SUPPORTED, "choosing a surface format (none offered)");
+  if (formats.empty())
+    throw gpu::VulkanError(VK_ERROR_FORMAT_NOT_SUPPORTED, "choosing a surface format (none offered)");
   check(vkGetPhysicalDeviceSurfacePresentModesKHR(physical, surface_, &count, nullptr), "querying present modes");
   std::vector<VkPresentModeKHR> modes(count);
   check(vkGetPhysicalDeviceSurfacePresentModesKHR(physical, surface_, &count, modes.data()), "querying present modes");
@@ -154,8 +155,10 @@ FrameResult Swapchain::draw(const gpu::RecordFrame& record) {
     needs_rebuild_ = true;
     return FrameResult::skipped;
   }
-  if (acquired == VK_SUBOPTIMAL_KHR) needs_rebuild_ = true;  // still usable: draw it, rebuild after
-  else check(acquired, "acquiring a swapchain image");
+  if (acquired == VK_SUBOPTIMAL_KHR)
+    needs_rebuild_ = true;  // still usable: draw it, rebuild after
+  else
+    check(acquired, "acquiring a swapchain image");
   // Reset only once an image is ours: an early return above must leave the fence signalled.
   VkFence fence = slot.in_flight.get();
   check(vkResetFences(device_.get(), 1, &fence), "resetting a frame fence");
@@ -167,8 +170,10 @@ FrameResult Swapchain::draw(const gpu::RecordFrame& record) {
   check(vkBeginCommandBuffer(slot.cmd, &begin), "beginning a frame command buffer");
 
   gpu::transition(slot.cmd, image.image, VK_IMAGE_ASPECT_COLOR_BIT,
-                  {.from = VK_IMAGE_LAYOUT_UNDEFINED, .to = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
-                   .src_stage = VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT, .src_access = VK_ACCESS_2_NONE,
+                  {.from = VK_IMAGE_LAYOUT_UNDEFINED,
+                   .to = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
+                   .src_stage = VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
+                   .src_access = VK_ACCESS_2_NONE,
                    .dst_stage = VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
                    .dst_access = VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT | VK_ACCESS_2_COLOR_ATTACHMENT_READ_BIT});
   gpu::FrameTarget target{image.image, image.view.get(), format_, VK_NULL_HANDLE, VK_FORMAT_UNDEFINED, extent_};
@@ -179,12 +184,16 @@ FrameResult Swapchain::draw(const gpu::RecordFrame& record) {
   VkImageLayout before_present = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
   if (capture) {
     VkDeviceSize size = VkDeviceSize(extent_.width) * extent_.height * gpu::format_texel_size(format_);
-    readback = gpu::create_buffer(device_, {.size = size, .usage = VK_BUFFER_USAGE_TRANSFER_DST_BIT,
-                                            .memory = gpu::MemoryUse::readback, .debug_name = "screenshot buffer"});
+    readback = gpu::create_buffer(device_, {.size = size,
+                                            .usage = VK_BUFFER_USAGE_TRANSFER_DST_BIT,
+                                            .memory = gpu::MemoryUse::readback,
+                                            .debug_name = "screenshot buffer"});
     gpu::transition(slot.cmd, image.image, VK_IMAGE_ASPECT_COLOR_BIT,
-                    {.from = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, .to = VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
+                    {.from = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
+                     .to = VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
                      .src_stage = VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
-                     .src_access = VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT, .dst_stage = VK_PIPELINE_STAGE_2_COPY_BIT,
+                     .src_access = VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT,
+                     .dst_stage = VK_PIPELINE_STAGE_2_COPY_BIT,
                      .dst_access = VK_ACCESS_2_TRANSFER_READ_BIT});
     VkBufferImageCopy region{};
     region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
@@ -193,11 +202,14 @@ FrameResult Swapchain::draw(const gpu::RecordFrame& record) {
     before_present = VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL;
   }
   // Presentation is ordered by the render-done semaphore, so no destination stage is needed here.
-  gpu::transition(slot.cmd, image.image, VK_IMAGE_ASPECT_COLOR_BIT,
-                  {.from = before_present, .to = VK_IMAGE_LAYOUT_PRESENT_SRC_KHR,
-                   .src_stage = capture ? VK_PIPELINE_STAGE_2_COPY_BIT : VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
-                   .src_access = capture ? VK_ACCESS_2_NONE : VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT,
-                   .dst_stage = VK_PIPELINE_STAGE_2_NONE, .dst_access = VK_ACCESS_2_NONE});
+  gpu::transition(
+      slot.cmd, image.image, VK_IMAGE_ASPECT_COLOR_BIT,
+      {.from = before_present,
+       .to = VK_IMAGE_LAYOUT_PRESENT_SRC_KHR,
+       .src_stage = capture ? VK_PIPELINE_STAGE_2_COPY_BIT : VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
+       .src_access = capture ? VK_ACCESS_2_NONE : VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT,
+       .dst_stage = VK_PIPELINE_STAGE_2_NONE,
+       .dst_access = VK_ACCESS_2_NONE});
   check(vkEndCommandBuffer(slot.cmd), "ending a frame command buffer");
 
   VkSemaphoreSubmitInfo wait{VK_STRUCTURE_TYPE_SEMAPHORE_SUBMIT_INFO};

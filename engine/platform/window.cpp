@@ -24,8 +24,8 @@ int g_windows = 0;
 
 void acquire_glfw() {
   if (g_windows == 0 && !glfwInit())
-    throw Error(ErrorKind::gpu, "initialising GLFW failed (is a display available? set DISPLAY or run under Xvfb): " +
-                             glfw_error());
+    throw Error(ErrorKind::gpu,
+                "initialising GLFW failed (is a display available? set DISPLAY or run under Xvfb): " + glfw_error());
   ++g_windows;
 }
 
@@ -56,7 +56,7 @@ Window::Window(const WindowDesc& desc) {
     std::string error = glfw_error();
     release_glfw();
     throw Error(ErrorKind::gpu, "creating a " + std::to_string(desc.width) + "x" + std::to_string(desc.height) +
-                             " window failed: " + error);
+                                    " window failed: " + error);
   }
   glfwSetWindowUserPointer(window_, this);
   glfwSetFramebufferSizeCallback(window_, on_framebuffer_size);

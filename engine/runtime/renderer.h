@@ -13,13 +13,14 @@
 #include <span>
 #include <vector>
 
-#include <glm/vec3.hpp>
 #include <vulkan/vulkan_core.h>
+#include <glm/vec3.hpp>
 
 #include "engine/core/error.h"
 #include "engine/gpu/handle.h"
 #include "engine/gpu/pipeline.h"
 #include "engine/gpu/resources.h"
+#include "engine/gpu/retire_list.h"
 #include "engine/gpu/target.h"
 #include "engine/lighting/light_binning.h"
 #include "engine/lighting/lights.h"
@@ -36,7 +37,7 @@ enum class ObjectPath { push_constants, instance_buffer };
 struct RendererDesc {
   VkFormat color_format = VK_FORMAT_R8G8B8A8_UNORM;  // the target's; an sRGB format is handled
   ObjectPath object_path = ObjectPath::push_constants;
-  int tile_size = 16;           // screen px per light-list tile
+  int tile_size = 16;  // screen px per light-list tile
   uint32_t frames_in_flight = 2;
 };
 
@@ -45,9 +46,9 @@ struct ClipBox {
 };
 
 struct DrawObject {
-  SpriteId sprite = 0;
-  glm::dvec3 position{0.0};  // world px of the sprite's origin
-  double rotation_deg = 0.0; // the nearest facing is drawn
+  SpriteId sprite;
+  glm::dvec3 position{0.0};   // world px of the sprite's origin
+  double rotation_deg = 0.0;  // the nearest facing is drawn
   std::optional<ClipBox> clip;
 };
 
@@ -64,7 +65,9 @@ struct FrameDesc {
   bool specular = true;                        // extended mode: Blinn-Phong for glossy sprites
   glm::vec3 background{0.0f};                  // display-encoded colour where no sprite is
   std::span<const DrawObject> objects;
-  uint32_t frame_slot = 0;  // < frames_in_flight; the slot's previous frame must have finished
+  // < frames_in_flight; the slot's previous frame must have finished (its fence waited on). What the
+  // renderer replaces while recording a slot (a resized G-buffer) lives until the slot comes round again.
+  uint32_t frame_slot = 0;
   // Recorded after the forward pass in a rendering scope of its own with the target's colour attachment
   // only (loaded, no depth): overlays, debug drawing.
   std::function<void(VkCommandBuffer, const gpu::FrameTarget&)> overlay;
@@ -94,17 +97,36 @@ class Renderer {
   Renderer& operator=(const Renderer&) = delete;
 
   // Records the whole frame into `cmd`. The target's colour image is in COLOR_ATTACHMENT_OPTIMAL on
-  // entry and left so. A target of a new size rebuilds the G-buffer (after waiting for the device).
+  // entry and left so. A target of a new size gets a new G-buffer; the old one is retired (kept until
+  // this frame slot is recorded again), so nothing waits for the device.
   FrameStats record(VkCommandBuffer cmd, const gpu::FrameTarget& target, const FrameDesc& frame);
 
   const RendererDesc& desc() const { return desc_; }
-  size_t pipeline_count() const { return pipelines_.size(); }
 
  private:
+  // The frame's passes in recording order; each has its pipeline.
+  enum class Pass : uint8_t { gbuffer, lighting, forward };
   struct Slot;
   struct GBuffer;
-  const gpu::Pipeline& pipeline(int kind, std::span<const gpu::SpecValue> spec);
+  struct PreparedFrame;
+  struct SpriteBinder;
+
+  void check_frame(const gpu::FrameTarget& target, const FrameDesc& frame) const;
   void ensure_gbuffer(VkExtent2D extent);
+  // Frame preparation, on the CPU: facings, screen quads and clip boxes (prepare_objects), draw order,
+  // light lists per tile (prepare_lights), uniforms and specialization.
+  PreparedFrame prepare(VkExtent2D extent, const FrameDesc& frame, FrameStats& stats);
+  void prepare_objects(const lighting::View& view, const FrameDesc& frame, PreparedFrame& out, FrameStats& stats) const;
+  void prepare_lights(const lighting::View& view, const FrameDesc& frame, bool specular, PreparedFrame& out,
+                      FrameStats& stats);
+  double binning_threshold(const lighting::Options& options, bool specular);
+  void upload(Slot& slot, const PreparedFrame& frame) const;
+  // Pass recording, one function per pass (the overlay's is a free function: it needs no renderer).
+  const gpu::Pipeline& pipeline(Pass pass, std::span<const gpu::SpecValue> spec);
+  void record_gbuffer_pass(VkCommandBuffer cmd, const gpu::Pipeline& p, const PreparedFrame& frame,
+                           SpriteBinder& binder) const;
+  void record_lighting_pass(VkCommandBuffer cmd, const gpu::Pipeline& p, SpriteBinder& binder) const;
+  void record_forward_pass(const gpu::Pipeline& p, const PreparedFrame& frame, SpriteBinder& binder) const;
 
   const gpu::Device& device_;
   const SpritePages& pages_;
@@ -118,6 +140,7 @@ class Renderer {
   std::map<std::vector<uint32_t>, gpu::Pipeline> pipelines_;
   lighting::TileLists point_tiles_, spot_tiles_;
   std::map<std::pair<int, double>, double> display_slopes_;  // (tone map, exposure) -> slope
+  gpu::RetireList retired_;  // last, so destroyed first: before the sampler a retired G-buffer's set names
 };
 
 // Where the object origin lands on screen (px, y down): its projection, moved so the sprite image's
@@ -126,6 +149,6 @@ glm::dvec2 snapped_origin(const lighting::View& view, const PagedSprite& sprite,
 glm::dvec2 snapped_origin(const lighting::View& view, double origin_x, double origin_y, const glm::dvec3& position);
 
 // Which facing of `sprite` an object rotated by `rotation_deg` shows: the nearest one (ties: the first).
-uint32_t nearest_facing(const PagedSprite& sprite, double rotation_deg);
+FacingId nearest_facing(const PagedSprite& sprite, double rotation_deg);
 
 }  // namespace relume::runtime

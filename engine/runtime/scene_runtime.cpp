@@ -7,8 +7,8 @@
 #include <glm/common.hpp>
 
 #include "engine/lighting/reference.h"
-#include "engine/scene/scene_lights.h"
 #include "engine/scene/paper_map.h"
+#include "engine/scene/scene_lights.h"
 
 namespace relume::runtime {
 

@@ -4,7 +4,6 @@
 
 #include <vulkan/vulkan_core.h>
 
-#include "engine/gpu/handle.h"
 #include "engine/gpu/pipeline.h"
 #include "relume/runtime.h"
 
@@ -14,8 +13,8 @@ inline gpu::SetBindings frame_set_bindings() {
   const VkShaderStageFlags stages = VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT;
   gpu::SetBindings set;
   set.bindings.push_back({gpu::kBindingFrameUniforms, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1, stages, nullptr});
-  for (uint32_t b : {gpu::kBindingDirectional, gpu::kBindingPointLights, gpu::kBindingSpotLights, gpu::kBindingPointTiles,
-                     gpu::kBindingSpotTiles, gpu::kBindingObjects})
+  for (uint32_t b : {gpu::kBindingDirectional, gpu::kBindingPointLights, gpu::kBindingSpotLights,
+                     gpu::kBindingPointTiles, gpu::kBindingSpotTiles, gpu::kBindingObjects})
     set.bindings.push_back({b, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, stages, nullptr});
   return set;
 }
@@ -30,7 +29,5 @@ inline gpu::SetBindings texture_set_bindings() {
     set.bindings.push_back({b, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, stages, nullptr});
   return set;
 }
-
-gpu::UniqueDescriptorSetLayout create_set_layout(VkDevice device, const gpu::SetBindings& set, const char* what);
 
 }  // namespace relume::runtime

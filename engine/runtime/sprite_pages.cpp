@@ -2,23 +2,15 @@
 
 #include <algorithm>
 #include <cstring>
+#include <optional>
 #include <stdexcept>
 
+#include "engine/core/error.h"
 #include "engine/gpu/context.h"
-#include "engine/gpu/error.h"
 #include "engine/gpu/pipeline.h"
 #include "engine/runtime/set_layouts.h"
 
 namespace relume::runtime {
-
-gpu::UniqueDescriptorSetLayout create_set_layout(VkDevice device, const gpu::SetBindings& set, const char* what) {
-  VkDescriptorSetLayoutCreateInfo info{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
-  info.bindingCount = uint32_t(set.bindings.size());
-  info.pBindings = set.bindings.data();
-  VkDescriptorSetLayout layout = VK_NULL_HANDLE;
-  gpu::check(vkCreateDescriptorSetLayout(device, &info, nullptr, &layout), std::string("creating the ") + what + " layout");
-  return gpu::UniqueDescriptorSetLayout(device, layout);
-}
 
 namespace {
 
@@ -41,7 +33,7 @@ SpritePages::SpritePages(const gpu::Device& device, const PageDesc& desc) : devi
   size_ = std::min(desc.size, device.info().limits.maxImageDimension2D);
   padding_ = desc.padding;
   if (size_ == 0) throw std::invalid_argument("sprite pages: the page size must not be 0");
-  set_layout_ = create_set_layout(device.get(), texture_set_bindings(), "sprite page set");
+  set_layout_ = gpu::create_set_layout(device, texture_set_bindings(), "the sprite page set layout");
   sampler_ = gpu::create_sampler(device, {.filter = VK_FILTER_NEAREST});
 }
 
@@ -51,22 +43,29 @@ SpritePages::Page& SpritePages::open_page() {
   auto page = std::make_unique<Page>(atlas::PackerDesc{size_, size_, padding_});
   for (uint32_t t = 0; t < gpu::kPageTextureCount; ++t)
     page->textures[t] = gpu::create_image(
-        device_, {.width = size_, .height = size_, .format = kPageFormats[t],
-                  .usage = VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT,
-                  .debug_name = kPageNames[t]});
+        device_,
+        {.width = size_,
+         .height = size_,
+         .format = kPageFormats[t],
+         .usage = VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT,
+         .debug_name = kPageNames[t]});
   // Padding and free space are zero: transparent background wherever a tap may land.
   device_.submit_once(
       [&](VkCommandBuffer cmd) {
         for (const gpu::Image& image : page->textures) {
           gpu::transition(cmd, image.get(), image.aspect,
-                          {.from = VK_IMAGE_LAYOUT_UNDEFINED, .to = VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
-                           .dst_stage = VK_PIPELINE_STAGE_2_CLEAR_BIT, .dst_access = VK_ACCESS_2_TRANSFER_WRITE_BIT});
+                          {.from = VK_IMAGE_LAYOUT_UNDEFINED,
+                           .to = VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
+                           .dst_stage = VK_PIPELINE_STAGE_2_CLEAR_BIT,
+                           .dst_access = VK_ACCESS_2_TRANSFER_WRITE_BIT});
           VkClearColorValue zero{};
           VkImageSubresourceRange range{VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
           vkCmdClearColorImage(cmd, image.get(), VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, &zero, 1, &range);
           gpu::transition(cmd, image.get(), image.aspect,
-                          {.from = VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, .to = VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
-                           .src_stage = VK_PIPELINE_STAGE_2_CLEAR_BIT, .src_access = VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                          {.from = VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
+                           .to = VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
+                           .src_stage = VK_PIPELINE_STAGE_2_CLEAR_BIT,
+                           .src_access = VK_ACCESS_2_TRANSFER_WRITE_BIT,
                            .dst_stage = VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
                            .dst_access = VK_ACCESS_2_SHADER_SAMPLED_READ_BIT});
         }
@@ -126,19 +125,15 @@ SpriteId SpritePages::add(const std::string& name, const SpriteTexels& texels) {
     atlas::BinaryTreePacker probe({size_, size_, padding_});
     if (!probe.fits_empty_page(f.width, f.height))
       throw Error(ErrorKind::input, texels.folder.string() + ": a facing of " + std::to_string(f.width) + "x" +
-                                      std::to_string(f.height) + " texels does not fit a " + std::to_string(size_) +
-                                      " px sprite page (pre-render it smaller, or use fewer supersampled pixels)");
+                                        std::to_string(f.height) + " texels does not fit a " + std::to_string(size_) +
+                                        " px sprite page (pre-render it smaller, or use fewer supersampled pixels)");
+    // The first page with room, else a new one.
     std::optional<atlas::Rect> rect;
     uint32_t page = 0;
-    for (; page < pages_.size() && !rect; ++page) rect = pages_[page]->packer.insert(f.width, f.height);
-    if (rect) {
-      --page;
-    } else {
-      open_page();
-      page = uint32_t(pages_.size() - 1);
-      rect = pages_[page]->packer.insert(f.width, f.height);
-    }
-    placed.page = page;
+    for (; page < pages_.size(); ++page)
+      if ((rect = pages_[page]->packer.insert(f.width, f.height))) break;
+    if (!rect) rect = open_page().packer.insert(f.width, f.height);
+    placed.page = PageId{page};
     placed.rect = *rect;
     sprite.facings.push_back(placed);
     uploads.push_back({&f, placed});
@@ -147,7 +142,7 @@ SpriteId SpritePages::add(const std::string& name, const SpriteTexels& texels) {
   for (uint32_t page = 0; page < pages_.size(); ++page) {
     std::vector<const Upload*> mine;
     for (const Upload& u : uploads)
-      if (u.placed.page == page) mine.push_back(&u);
+      if (u.placed.page.index == page) mine.push_back(&u);
     if (mine.empty()) continue;
     VkDeviceSize bytes = 0;
     // Each region starts on a 16-byte boundary: copies need offsets that are multiples of the texel size.
@@ -155,7 +150,8 @@ SpriteId SpritePages::add(const std::string& name, const SpriteTexels& texels) {
     for (const Upload* u : mine)
       bytes += aligned(u->facing->color.pixels.size()) + aligned(u->facing->normal.pixels.size()) +
                aligned(u->facing->offset.pixels.size());
-    gpu::Buffer staging = gpu::create_buffer(device_, {.size = bytes, .usage = VK_BUFFER_USAGE_TRANSFER_SRC_BIT,
+    gpu::Buffer staging = gpu::create_buffer(device_, {.size = bytes,
+                                                       .usage = VK_BUFFER_USAGE_TRANSFER_SRC_BIT,
                                                        .memory = gpu::MemoryUse::upload,
                                                        .debug_name = "sprite page staging"});
     std::vector<VkBufferImageCopy> regions[gpu::kPageTextureCount];
@@ -180,15 +176,19 @@ SpriteId SpritePages::add(const std::string& name, const SpriteTexels& texels) {
             const gpu::Image& image = p.textures[t];
             // Earlier frames' reads of this page finish before the copy overwrites free texels.
             gpu::transition(cmd, image.get(), image.aspect,
-                            {.from = VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, .to = VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
+                            {.from = VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
+                             .to = VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
                              .src_stage = VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
                              .src_access = VK_ACCESS_2_SHADER_SAMPLED_READ_BIT,
-                             .dst_stage = VK_PIPELINE_STAGE_2_COPY_BIT, .dst_access = VK_ACCESS_2_TRANSFER_WRITE_BIT});
+                             .dst_stage = VK_PIPELINE_STAGE_2_COPY_BIT,
+                             .dst_access = VK_ACCESS_2_TRANSFER_WRITE_BIT});
             vkCmdCopyBufferToImage(cmd, staging.get(), image.get(), VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
                                    uint32_t(regions[t].size()), regions[t].data());
             gpu::transition(cmd, image.get(), image.aspect,
-                            {.from = VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, .to = VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
-                             .src_stage = VK_PIPELINE_STAGE_2_COPY_BIT, .src_access = VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                            {.from = VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
+                             .to = VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
+                             .src_stage = VK_PIPELINE_STAGE_2_COPY_BIT,
+                             .src_access = VK_ACCESS_2_TRANSFER_WRITE_BIT,
                              .dst_stage = VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
                              .dst_access = VK_ACCESS_2_SHADER_SAMPLED_READ_BIT});
           }
@@ -196,15 +196,15 @@ SpriteId SpritePages::add(const std::string& name, const SpriteTexels& texels) {
         "uploading sprite texels to a page");
   }
   sprites_.push_back(std::move(sprite));
-  return SpriteId(sprites_.size() - 1);
+  return SpriteId{uint32_t(sprites_.size() - 1)};
 }
 
-VkDescriptorSet SpritePages::page_set(uint32_t page) const { return pages_.at(page)->set; }
+VkDescriptorSet SpritePages::page_set(PageId page) const { return pages_.at(page.index)->set; }
 
-double SpritePages::occupancy(uint32_t page) const { return pages_.at(page)->packer.occupancy(); }
+double SpritePages::occupancy(PageId page) const { return pages_.at(page.index)->packer.occupancy(); }
 
-CpuImage SpritePages::read_texture(uint32_t page, uint32_t texture) const {
-  const gpu::Image& image = pages_.at(page)->textures[texture];
+CpuImage SpritePages::read_texture(PageId page, uint32_t texture) const {
+  const gpu::Image& image = pages_.at(page.index)->textures[texture];
   CpuImage out = CpuImage::make(size_, size_, 4, texture == 0 ? PixelType::u8 : PixelType::u16);
   gpu::read_image(device_, image, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, out.pixels);
   return out;

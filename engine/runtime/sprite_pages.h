@@ -4,6 +4,7 @@
 // same rectangle of each texture, with a ring of padding (transparent texels) around it.
 #pragma once
 
+#include <compare>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -27,15 +28,30 @@ struct PageDesc {
   uint32_t padding = 1;  // texels kept free around every facing (bilinear needs 1)
 };
 
+// Handles (sokol-style): an index in a struct of its own, so passing a page where a sprite or a facing
+// is meant does not compile.
+struct SpriteId {
+  uint32_t index = 0;  // into SpritePages' sprites, in the order they were added
+  auto operator<=>(const SpriteId&) const = default;
+};
+struct PageId {
+  uint32_t index = 0;  // into SpritePages' pages, in the order they were opened
+  auto operator<=>(const PageId&) const = default;
+};
+struct FacingId {
+  uint32_t index = 0;  // into PagedSprite::facings of one sprite
+  auto operator<=>(const FacingId&) const = default;
+};
+
 // Where one facing lives.
 struct PagedFacing {
   double facing_deg = 0.0;
-  uint32_t page = 0;
-  atlas::Rect rect;         // content rect on the page (the trimmed facing)
+  PageId page;
+  atlas::Rect rect;                 // content rect on the page (the trimmed facing)
   uint32_t trim_x = 0, trim_y = 0;  // the rect's corner in the sprite's image coordinates
-  bool empty = false;       // nothing covered: never drawn
-  bool has_opaque = false;       // some texel has alpha 255 (G-buffer pass)
-  bool has_translucent = false;  // some texel has 0 < alpha < 255 (forward pass)
+  bool empty = false;               // nothing covered: never drawn
+  bool has_opaque = false;          // some texel has alpha 255 (G-buffer pass)
+  bool has_translucent = false;     // some texel has 0 < alpha < 255 (forward pass)
 };
 
 // What the renderer needs of a sprite once its texels are on the GPU.
@@ -47,9 +63,9 @@ struct PagedSprite {
   glm::dvec3 box_min{0.0}, box_max{0.0};
   bool glossy = false;
   std::vector<PagedFacing> facings;
-};
 
-using SpriteId = uint32_t;
+  const PagedFacing& facing(FacingId id) const { return facings.at(id.index); }
+};
 
 class SpritePages {
  public:
@@ -63,15 +79,15 @@ class SpritePages {
   // (queue-order barrier). Throws std::invalid_argument when a facing is larger than a page.
   SpriteId add(const std::string& name, const SpriteTexels& texels);
 
-  const PagedSprite& sprite(SpriteId id) const { return sprites_.at(id); }
+  bool contains(SpriteId id) const { return id.index < sprites_.size(); }
+  const PagedSprite& sprite(SpriteId id) const { return sprites_.at(id.index); }
   size_t sprite_count() const { return sprites_.size(); }
   uint32_t page_count() const { return uint32_t(pages_.size()); }
-  VkDescriptorSet page_set(uint32_t page) const;
-  VkDescriptorSetLayout set_layout() const { return set_layout_.get(); }
-  double occupancy(uint32_t page) const;  // content texels / page texels
+  VkDescriptorSet page_set(PageId page) const;
+  double occupancy(PageId page) const;  // content texels / page texels
   uint32_t page_size() const { return size_; }
-  // The page's texels read back (tests): colour RGBA8, normal and offset RGBA16.
-  CpuImage read_texture(uint32_t page, uint32_t texture) const;
+  // The page's texels read back (tests): texture 0 colour RGBA8, 1 normal and 2 offset RGBA16.
+  CpuImage read_texture(PageId page, uint32_t texture) const;
 
  private:
   struct Page;

@@ -7,9 +7,9 @@
 
 #include <glm/geometric.hpp>
 
+#include "engine/sprite/encoding.h"
 #include "engine/sprite/paper_sprite.h"
 #include "engine/sprite/sprite_meta.h"
-#include "engine/sprite/encoding.h"
 
 namespace relume::runtime {
 
@@ -67,15 +67,15 @@ Layer find_layer(const sprite::SpriteMeta& meta, const sprite::View& view, const
   // would otherwise be silently cropped to the stated size).
   const bool own_file = !meta.texturepacker.has_value();
   if (r.w != meta.width || r.h != meta.height || uint64_t(r.x) + r.w > image.width ||
-      uint64_t(r.y) + r.h > image.height ||
-      (own_file && (image.width != meta.width || image.height != meta.height)))
+      uint64_t(r.y) + r.h > image.height || (own_file && (image.width != meta.width || image.height != meta.height)))
     throw SpriteFormatError(meta_file, field + ".rect",
                             "does not hold a " + std::to_string(meta.width) + "x" + std::to_string(meta.height) +
                                 " image inside " + it->second.file + " (" + std::to_string(image.width) + "x" +
                                 std::to_string(image.height) + ")");
   if (image.channels != channels)
-    throw SpriteFormatError(meta_file, field, it->second.file + " has " + std::to_string(image.channels) +
-                                                  " channels, the encoding has " + std::to_string(channels));
+    throw SpriteFormatError(meta_file, field,
+                            it->second.file + " has " + std::to_string(image.channels) +
+                                " channels, the encoding has " + std::to_string(channels));
   return {&image, r};
 }
 
@@ -179,7 +179,8 @@ SpriteTexels load_sprite_texels(const std::filesystem::path& folder) {
         glm::dvec3 nn = glm::dvec3(sprite::decode_normal(*normal_encoding, n, sx, sy));
         // The paper's rgb8 codes map to 16 bits exactly (code * 257); other encodings decode first.
         if (*normal_encoding == sprite::NormalEncoding::rgb8)
-          nn = {channel(n, sx, sy, 0) * 2.0 - 1.0, channel(n, sx, sy, 1) * 2.0 - 1.0, channel(n, sx, sy, 2) * 2.0 - 1.0};
+          nn = {channel(n, sx, sy, 0) * 2.0 - 1.0, channel(n, sx, sy, 1) * 2.0 - 1.0,
+                channel(n, sx, sy, 2) * 2.0 - 1.0};
         double gl = 0.0, metal = 0.0;
         if (g) gl = channel(*g, sx, sy, 0), metal = channel(*g, sx, sy, 1);
         if (gl > 0.0) out.glossy = true;
@@ -200,7 +201,8 @@ DecodedTexel decode_texel(const SpriteTexels& sprite, const FacingTexels& facing
   t.alpha = facing.color.u8(x, y, 3) / 255.0;
   t.covered = t.alpha > 0.0;
   if (!t.covered) return t;
-  t.albedo_code = {facing.color.u8(x, y, 0) / 255.0, facing.color.u8(x, y, 1) / 255.0, facing.color.u8(x, y, 2) / 255.0};
+  t.albedo_code = {facing.color.u8(x, y, 0) / 255.0, facing.color.u8(x, y, 1) / 255.0,
+                   facing.color.u8(x, y, 2) / 255.0};
   glm::dvec3 n{channel(facing.normal, x, y, 0), channel(facing.normal, x, y, 1), channel(facing.normal, x, y, 2)};
   n = n * 2.0 - 1.0;
   double len = glm::length(n);

@@ -20,19 +20,19 @@ struct FacingTexels {
   double facing_deg = 0.0;
   uint32_t x = 0, y = 0;           // trimmed rect in the sprite's image coordinates (row 0 at the top)
   uint32_t width = 0, height = 0;  // 0 x 0 when nothing is covered
-  CpuImage color;   // RGBA u8: sRGB codes as stored, straight alpha; (0,0,0,0) for background
-  CpuImage normal;  // RGBA u16: round(65535 (n*0.5 + 0.5)), a = round(65535 gloss)
+  CpuImage color;                  // RGBA u8: sRGB codes as stored, straight alpha; (0,0,0,0) for background
+  CpuImage normal;                 // RGBA u16: round(65535 (n*0.5 + 0.5)), a = round(65535 gloss)
   CpuImage offset;  // RGBA u16: round(65535 (p - box_min)/(box_max - box_min)), a = round(65535 metallic)
 };
 
 struct SpriteTexels {
   std::filesystem::path folder;
   double view_angle_deg = 30.0;
-  uint32_t width = 0, height = 0;  // untrimmed image size
+  uint32_t width = 0, height = 0;         // untrimmed image size
   double origin_x = 0.0, origin_y = 0.0;  // continuous image coordinates of the object origin
   glm::dvec3 box_min{0.0}, box_max{0.0};  // world px relative to the origin
-  bool glossy = false;  // some texel has gloss > 0
-  std::vector<FacingTexels> facings;  // rest-pose views, in the order the metadata lists them
+  bool glossy = false;                    // some texel has gloss > 0
+  std::vector<FacingTexels> facings;      // rest-pose views, in the order the metadata lists them
 };
 
 // Throws sprite::SpriteFormatError (file + field) or ImageFileError for anything unreadable: a missing
@@ -45,7 +45,7 @@ struct DecodedTexel {
   glm::dvec3 albedo_code{0.0};  // sRGB codes / 255
   double alpha = 0.0;
   glm::dvec3 normal{0.0, 0.0, 1.0};  // unit
-  glm::dvec3 offset{0.0};  // world px from the object origin
+  glm::dvec3 offset{0.0};            // world px from the object origin
   double gloss = 0.0, metallic = 0.0;
 };
 DecodedTexel decode_texel(const SpriteTexels& sprite, const FacingTexels& facing, uint32_t x, uint32_t y);

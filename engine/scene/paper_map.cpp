@@ -26,7 +26,8 @@ uint32_t whole(const YAML::Node& node, const std::filesystem::path& file, const 
   if (!node || !node.IsScalar()) throw SpriteFormatError(file, path, "expected a whole number");
   try {
     long long v = node.as<long long>();
-    if (v < 0 || v > (long long)max) throw SpriteFormatError(file, path, "out of range [0, " + std::to_string(max) + "]");
+    if (v < 0 || v > (long long)max)
+      throw SpriteFormatError(file, path, "out of range [0, " + std::to_string(max) + "]");
     return uint32_t(v);
   } catch (const YAML::Exception&) {
     throw SpriteFormatError(file, path, "expected a whole number, got '" + node.Scalar() + "'");
@@ -35,7 +36,8 @@ uint32_t whole(const YAML::Node& node, const std::filesystem::path& file, const 
 
 }  // namespace
 
-PaperMap parse_paper_map_yaml(const std::string& text, const std::filesystem::path& file, const PaperMapGeometry& geometry) {
+PaperMap parse_paper_map_yaml(const std::string& text, const std::filesystem::path& file,
+                              const PaperMapGeometry& geometry) {
   YAML::Node root;
   try {
     root = YAML::Load(text);
@@ -62,8 +64,8 @@ PaperMap parse_paper_map_yaml(const std::string& text, const std::filesystem::pa
   YAML::Node rows = root["rows"];
   if (!rows || !rows.IsSequence()) throw SpriteFormatError(file, "rows", "expected a list of rows");
   if (rows.size() != map.height)
-    throw SpriteFormatError(file, "rows", "has " + std::to_string(rows.size()) + " rows, meta.height says " +
-                                              std::to_string(map.height));
+    throw SpriteFormatError(
+        file, "rows", "has " + std::to_string(rows.size()) + " rows, meta.height says " + std::to_string(map.height));
   uint32_t max_tile = map.tiles.empty() ? 0 : uint32_t(map.tiles.size() - 1);
   for (uint32_t r = 0; r < map.height; ++r) {
     std::string rpath = "rows[" + std::to_string(r) + "]";

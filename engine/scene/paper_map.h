@@ -32,21 +32,21 @@ inline constexpr double kPaperTileHeightWorld = 0.8 * 45.44;
 inline constexpr double kPaperTileTopWorld = 0.4 * 45.44;
 
 struct PaperMapGeometry {
-  double cell_world = kPaperCellWorld;          // world px between neighbouring strips (see above)
-  double level_world = kPaperTileHeightWorld;   // world px between stack levels
+  double cell_world = kPaperCellWorld;         // world px between neighbouring strips (see above)
+  double level_world = kPaperTileHeightWorld;  // world px between stack levels
 };
 
 // One tile placed on the map.
 struct PlacedTile {
-  uint32_t sprite = 0;        // index into PaperMap::tiles
+  uint32_t sprite = 0;           // index into PaperMap::tiles
   uint32_t column = 0, row = 0;  // the cell; row 0 is the bottom (nearest) row on screen
-  uint32_t level = 0;         // position in the cell's stack, 0 = the ground
-  glm::dvec3 position{0.0};   // world px of the tile's origin (its sprite's origin)
+  uint32_t level = 0;            // position in the cell's stack, 0 = the ground
+  glm::dvec3 position{0.0};      // world px of the tile's origin (its sprite's origin)
 };
 
 struct PaperMap {
-  uint32_t width = 0, height = 0;  // cells per row, rows
-  std::vector<std::string> tiles;  // sprite folders relative to the seed-assets folder
+  uint32_t width = 0, height = 0;                         // cells per row, rows
+  std::vector<std::string> tiles;                         // sprite folders relative to the seed-assets folder
   std::vector<std::vector<std::vector<uint32_t>>> cells;  // [row][column] -> stack of tile indices, bottom first
   std::vector<PlacedTile> placed;  // every tile of every stack, rows from the top (farthest) of the screen
                                    // down, columns left to right, levels bottom up: the paper's draw order
@@ -61,7 +61,7 @@ glm::dvec3 paper_cell_position(uint32_t column, uint32_t row, uint32_t level, co
 
 // Errors: sprite::SpriteFormatError naming the file and the YAML field (e.g. "rows[3][2][1]").
 PaperMap parse_paper_map_yaml(const std::string& text, const std::filesystem::path& file_for_errors,
-                            const PaperMapGeometry& geometry = {});
+                              const PaperMapGeometry& geometry = {});
 PaperMap read_paper_map_yaml(const std::filesystem::path& file, const PaperMapGeometry& geometry = {});
 
 }  // namespace relume::scene

@@ -38,8 +38,8 @@ namespace {
 void sincos_deg(double deg, double& s, double& c) {
   double r = std::fmod(deg, 360.0);  // exact
   if (r < 0.0) r += 360.0;
-  double q = std::floor(r / 90.0 + 0.5);           // nearest quarter turn, 0..4
-  double x = (r - 90.0 * q) * (M_PI / 180.0);       // r - 90 q is exact (Sterbenz), |x| <= pi/4
+  double q = std::floor(r / 90.0 + 0.5);       // nearest quarter turn, 0..4
+  double x = (r - 90.0 * q) * (M_PI / 180.0);  // r - 90 q is exact (Sterbenz), |x| <= pi/4
   double sx = std::sin(x), cx = std::cos(x);
   switch (int(q) & 3) {
     case 0: s = sx, c = cx; break;
@@ -92,7 +92,8 @@ void put_attenuation(Json& j, Falloff falloff, double k, const std::optional<dou
 }
 
 Json orbit_json(const LightOrbit& o) {
-  return {{"orbit", {{"center", vec(o.center)}, {"radius", o.radius}, {"period_s", o.period_s}, {"phase_deg", o.phase_deg}}}};
+  return {{"orbit",
+           {{"center", vec(o.center)}, {"radius", o.radius}, {"period_s", o.period_s}, {"phase_deg", o.phase_deg}}}};
 }
 
 }  // namespace
@@ -178,7 +179,8 @@ struct Reader : JsonReader<SceneFormatError> {
     return choice(j, path, values, [](E v) { return to_string(v); });
   }
 
-  void attenuation(const Json& j, const std::string& path, Falloff& falloff, double& k, std::optional<double>& range) const {
+  void attenuation(const Json& j, const std::string& path, Falloff& falloff, double& k,
+                   std::optional<double>& range) const {
     if (const Json* f = optional(j, "falloff"))
       falloff = choice(*f, path + ".falloff", {Falloff::paper_linear, Falloff::paper_squared, Falloff::inverse_square});
     if (const Json* v = optional(j, "k")) k = non_negative(*v, path + ".k");
@@ -258,7 +260,8 @@ Scene parse_scene_json(const std::string& text, const std::filesystem::path& fil
   for (std::size_t i = 0; i < sprites.size(); ++i) {
     std::string path = "sprites[" + std::to_string(i) + "]";
     r.object(sprites[i], path, {"name", "path"});
-    SceneSprite sp{r.text(r.at(sprites[i], "name", path), path + ".name"), r.text(r.at(sprites[i], "path", path), path + ".path")};
+    SceneSprite sp{r.text(r.at(sprites[i], "name", path), path + ".name"),
+                   r.text(r.at(sprites[i], "path", path), path + ".path")};
     if (!names.insert(sp.name).second) r.fail(path + ".name", "\"" + sp.name + "\" is named twice");
     s.sprites.push_back(std::move(sp));
   }
@@ -323,7 +326,8 @@ Scene parse_scene_json(const std::string& text, const std::filesystem::path& fil
       for (std::size_t i = 0; i < list.size(); ++i) {
         std::string path = "lights.spot[" + std::to_string(i) + "]";
         r.object(list[i], path,
-                 {"position", "direction", "color", "intensity", "falloff", "k", "range", "inner_deg", "outer_deg", "motion"});
+                 {"position", "direction", "color", "intensity", "falloff", "k", "range", "inner_deg", "outer_deg",
+                  "motion"});
         SceneSpotLight l;
         r.placement(list[i], path, l.position, l.orbit);
         l.direction = r.direction(r.at(list[i], "direction", path), path + ".direction");
@@ -414,7 +418,8 @@ Scene scene_from_paper_map(const PaperMap& map, const PaperSceneOptions& options
   // positions. Lights beyond the demo's are made up deterministically: directional ones around the
   // compass at 45 degrees elevation (fixed), point ones at golden-angle phases on radii 0.4..1 of a ring.
   s.lights.ambient = glm::dvec3(0.1);
-  const SceneDirectionalLight demo_directional[2] = {{{1.0, 0.0, 0.8}, rgb(0xC0C0F0)}, {{1.0, 1.0, 0.0}, rgb(0xF02020)}};
+  const SceneDirectionalLight demo_directional[2] = {{{1.0, 0.0, 0.8}, rgb(0xC0C0F0)},
+                                                     {{1.0, 1.0, 0.0}, rgb(0xF02020)}};
   for (uint32_t i = 0; i < options.directional_lights; ++i) {
     if (i < 2) {
       s.lights.directional.push_back(demo_directional[i]);

@@ -32,9 +32,9 @@ struct SceneFormatError : Error {
 };
 
 struct SceneView {
-  double angle_deg = 30.0;                  // dimetric view angle; sprites rendered at another angle are refused
-  double center_x = 0.0, center_y = 0.0;    // the ground point (x, y, 0), world px, at the output's centre
-  double zoom = 1.0;                        // screen px per world px
+  double angle_deg = 30.0;                // dimetric view angle; sprites rendered at another angle are refused
+  double center_x = 0.0, center_y = 0.0;  // the ground point (x, y, 0), world px, at the output's centre
+  double zoom = 1.0;                      // screen px per world px
   bool operator==(const SceneView&) const = default;
 };
 
@@ -88,8 +88,8 @@ struct LightSpin {
 struct SceneDirectionalLight {
   glm::dvec3 direction{0.0, 0.0, 1.0};  // toward the light at t = 0 (need not be unit length; not zero)
   glm::dvec3 color{1.0};
-  double intensity = 1.0;               // >= 0, multiplies color
-  std::optional<LightSpin> spin;        // JSON "motion": {"spin": ...}
+  double intensity = 1.0;         // >= 0, multiplies color
+  std::optional<LightSpin> spin;  // JSON "motion": {"spin": ...}
   bool operator==(const SceneDirectionalLight&) const = default;
 };
 
@@ -100,8 +100,8 @@ struct ScenePointLight {
   glm::dvec3 color{1.0};
   Falloff falloff = Falloff::paper_squared;
   double k = 1.0;
-  std::optional<double> range;  // world px; absent = unbounded (required for inverse_square)
-  double intensity = 1.0;       // >= 0, multiplies color
+  std::optional<double> range;      // world px; absent = unbounded (required for inverse_square)
+  double intensity = 1.0;           // >= 0, multiplies color
   std::optional<LightOrbit> orbit;  // JSON "motion": {"orbit": ...}
   bool operator==(const ScenePointLight&) const = default;
 };

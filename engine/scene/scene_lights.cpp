@@ -6,8 +6,8 @@ namespace {
 
 glm::vec3 colour(const glm::dvec3& c) { return glm::vec3(c); }
 
-lighting::PointLight point_light(const glm::dvec3& position, const glm::dvec3& color, double intensity,
-                                 Falloff falloff, double k, const std::optional<double>& range) {
+lighting::PointLight point_light(const glm::dvec3& position, const glm::dvec3& color, double intensity, Falloff falloff,
+                                 double k, const std::optional<double>& range) {
   lighting::PointLight l;
   l.position = position;
   l.colour = colour(color);

@@ -38,8 +38,10 @@ void check_float_image(const FloatImage& image, const char* what) {
 void require_layout(const CpuImage& image, uint32_t channels, PixelType type, const char* what) {
   if (image.channels != channels || image.type != type)
     throw std::invalid_argument(std::string(what) + ": expected " + std::to_string(channels) + " channels of " +
-                                (type == PixelType::u8 ? "u8" : type == PixelType::u16 ? "u16" : "f32") + ", got " +
-                                std::to_string(image.channels) + " channels");
+                                (type == PixelType::u8    ? "u8"
+                                 : type == PixelType::u16 ? "u16"
+                                                          : "f32") +
+                                ", got " + std::to_string(image.channels) + " channels");
 }
 
 void put(CpuImage& image, uint32_t x, uint32_t y, uint32_t c, uint32_t value) {
@@ -122,9 +124,7 @@ uint8_t linear_to_srgb8(double linear) {
   return uint8_t(quantize(shading::srgb_from_linear(linear), kMax8));
 }
 
-double srgb8_to_linear(uint8_t code) {
-  return shading::linear_from_srgb(code / 255.0);
-}
+double srgb8_to_linear(uint8_t code) { return shading::linear_from_srgb(code / 255.0); }
 
 CpuImage encode_diffuse(const FloatImage& albedo) {
   check_float_image(albedo, "encode_diffuse");
@@ -255,8 +255,8 @@ AngleErrorStats measure_angle_error(const std::function<glm::dvec3(const glm::dv
 
 AngleErrorStats measure_normal_error(NormalEncoding encoding, size_t count, uint64_t rng_seed) {
   return measure_angle_error(
-      [encoding](const glm::dvec3& n) { return decode_normal_code(encoding, encode_normal_code(encoding, n)); },
-      count, rng_seed);
+      [encoding](const glm::dvec3& n) { return decode_normal_code(encoding, encode_normal_code(encoding, n)); }, count,
+      rng_seed);
 }
 
 // ---- offsets -------------------------------------------------------------------------------------
@@ -408,8 +408,8 @@ std::string_view to_string(OffsetEncoding encoding) {
 }
 
 std::optional<NormalEncoding> parse_normal_encoding(std::string_view name) {
-  for (NormalEncoding e : {NormalEncoding::rgb8, NormalEncoding::rgb16, NormalEncoding::octahedral8,
-                           NormalEncoding::octahedral16})
+  for (NormalEncoding e :
+       {NormalEncoding::rgb8, NormalEncoding::rgb16, NormalEncoding::octahedral8, NormalEncoding::octahedral16})
     if (to_string(e) == name) return e;
   return std::nullopt;
 }

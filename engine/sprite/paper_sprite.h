@@ -41,7 +41,7 @@ struct PaperSprite {
   double vertical_angle = 30;  // degrees, the dimetric view angle
   uint32_t width = 0;          // pixels, every layer of every facing
   uint32_t height = 0;
-  double offset_scale = 1;     // pixels per model unit
+  double offset_scale = 1;  // pixels per model unit
   // Model-space box the offset layer is encoded in: offset rgb 0 -> pos_min, 1 -> pos_max. Written
   // as given: the caller must pass the box its offset images were encoded with. (The paper's
   // pre-renderer used a cube centred on the origin, half side = the largest vertex distance.)

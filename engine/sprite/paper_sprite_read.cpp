@@ -102,8 +102,7 @@ SpriteMeta parse_paper_sprite_yaml(const std::string& text, const std::filesyste
   meta.layers["offset"] = {"rgb8-box", 3, 8, std::sqrt(d2), "px"};
 
   YAML::Node images = r.at(root, "images", "");
-  if (!images.IsSequence() || images.size() == 0)
-    throw SpriteFormatError(file, "images", "expected a list of facings");
+  if (!images.IsSequence() || images.size() == 0) throw SpriteFormatError(file, "images", "expected a list of facings");
   for (std::size_t i = 0; i < images.size(); ++i) {
     std::string path = "images[" + std::to_string(i) + "]";
     const YAML::Node& image = images[i];

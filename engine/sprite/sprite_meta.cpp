@@ -24,7 +24,8 @@ std::string to_json(const SpriteMeta& meta) {
   j["version"] = meta.version;
   j["generator"] = meta.generator;
   j["source"] = meta.source;
-  j["view"] = {{"angle_deg", meta.view_angle_deg}, {"pixels_per_unit", meta.pixels_per_unit}, {"up_axis", meta.up_axis}};
+  j["view"] = {
+      {"angle_deg", meta.view_angle_deg}, {"pixels_per_unit", meta.pixels_per_unit}, {"up_axis", meta.up_axis}};
   j["size"] = {meta.width, meta.height};
   j["origin"] = meta.origin;
   j["box"] = {{"min", meta.box_min}, {"max", meta.box_max}, {"unit", "world px, relative to the origin"}};
@@ -32,8 +33,11 @@ std::string to_json(const SpriteMeta& meta) {
   j["normal_convention"] = meta.normal_convention;
   Json layers = Json::object();
   for (const auto& [name, info] : meta.layers)
-    layers[name] = {{"encoding", info.encoding}, {"channels", info.channels}, {"bits", info.bits},
-                    {"max_error", info.max_error}, {"error_unit", info.error_unit}};
+    layers[name] = {{"encoding", info.encoding},
+                    {"channels", info.channels},
+                    {"bits", info.bits},
+                    {"max_error", info.max_error},
+                    {"error_unit", info.error_unit}};
   j["layers"] = layers;
   Json animations = Json::array();
   for (const Animation& a : meta.animations)
@@ -68,8 +72,9 @@ SpriteMeta parse_sprite_json(const std::string& text, const std::filesystem::pat
   SpriteMeta meta;
   const Json& version = r.at(j, "version", "");
   if (!version.is_number_integer() || version.get<int64_t>() != kFormatVersion)
-    throw SpriteFormatError(file, "version", "version " + version.dump() + " is not supported (this build reads " +
-                                                 std::to_string(kFormatVersion) + ")");
+    throw SpriteFormatError(
+        file, "version",
+        "version " + version.dump() + " is not supported (this build reads " + std::to_string(kFormatVersion) + ")");
   meta.version = kFormatVersion;
   meta.generator = r.string(j, "generator", "");
   meta.source = r.string(j, "source", "");
@@ -122,8 +127,9 @@ SpriteMeta parse_sprite_json(const std::string& text, const std::filesystem::pat
       if (!meta.layers.count(layer)) throw SpriteFormatError(file, image_path, "layer is not declared in \"layers\"");
       auto rect = r.wholes<4>(r.at(image, "rect", image_path), image_path + ".rect");
       if (rect[2] != meta.width || rect[3] != meta.height)
-        throw SpriteFormatError(file, image_path + ".rect", "must be " + std::to_string(meta.width) + "x" +
-                                                                std::to_string(meta.height) + " (the sprite size)");
+        throw SpriteFormatError(
+            file, image_path + ".rect",
+            "must be " + std::to_string(meta.width) + "x" + std::to_string(meta.height) + " (the sprite size)");
       std::string file_name = r.string(image, "file", image_path);
       std::filesystem::path relative(file_name);
       if (file_name.empty() || relative.is_absolute() || relative.lexically_normal().string().starts_with(".."))

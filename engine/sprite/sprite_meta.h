@@ -30,11 +30,11 @@ struct PixelRect {
 
 // How one layer is stored; the numbers a decoder needs and what the encoding can cost.
 struct LayerInfo {
-  std::string encoding;        // e.g. "srgb8", "octahedral16", "rgb16-box", "depth16" (docs/ENCODINGS.md)
-  uint32_t channels = 0;       // channels in the PNG
-  uint32_t bits = 8;           // bits per channel
-  double max_error = 0.0;      // bound of the encoding: degrees for normals, pixels for positions
-  std::string error_unit;      // "deg", "px", "1/255"
+  std::string encoding;    // e.g. "srgb8", "octahedral16", "rgb16-box", "depth16" (docs/ENCODINGS.md)
+  uint32_t channels = 0;   // channels in the PNG
+  uint32_t bits = 8;       // bits per channel
+  double max_error = 0.0;  // bound of the encoding: degrees for normals, pixels for positions
+  std::string error_unit;  // "deg", "px", "1/255"
 };
 
 struct LayerImage {
@@ -65,15 +65,15 @@ struct SpriteMeta {
   double view_angle_deg = 30.0;
   double pixels_per_unit = 1.0;
   std::string up_axis = "y";
-  uint32_t width = 0, height = 0;                // every view's image size
-  std::array<double, 2> origin{0.0, 0.0};  // where the object origin projects: continuous image x, y (y down)
-  std::array<double, 3> box_min{}, box_max{};    // tight box of all views, world pixels relative to the origin
+  uint32_t width = 0, height = 0;              // every view's image size
+  std::array<double, 2> origin{0.0, 0.0};      // where the object origin projects: continuous image x, y (y down)
+  std::array<double, 3> box_min{}, box_max{};  // tight box of all views, world pixels relative to the origin
   uint32_t supersample = 1;
   std::string normal_convention = "world space, X/Y ground plane, Z up, unit length";
   std::map<std::string, LayerInfo> layers;
   std::vector<Animation> animations;
   std::vector<View> views;
-  std::optional<std::string> texturepacker;      // with --atlas: the TexturePacker JSON (hash) of the diffuse sheet
+  std::optional<std::string> texturepacker;  // with --atlas: the TexturePacker JSON (hash) of the diffuse sheet
 };
 
 // Serialises with a fixed key order and number format, so identical input gives identical bytes.

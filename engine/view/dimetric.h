@@ -19,9 +19,9 @@ inline glm::dmat3 dimetric_rotation(double angle_deg) {
   double r = 1.0 / std::sqrt(2.0);
   double s = std::sin(a), c = std::cos(a);
   // glm is column-major: each glm::dvec3 below is one column.
-  return glm::dmat3(glm::dvec3(r, -s * r, c * r),   // column x
-                    glm::dvec3(r, s * r, -c * r),   // column y
-                    glm::dvec3(0.0, c, s));         // column z
+  return glm::dmat3(glm::dvec3(r, -s * r, c * r),  // column x
+                    glm::dvec3(r, s * r, -c * r),  // column y
+                    glm::dvec3(0.0, c, s));        // column z
 }
 
 // Screen position (y up) of a world point, in pixels at zoom 1, relative to the projected origin.

@@ -107,7 +107,9 @@ LayerRenderer::LayerRenderer(const gpu::Device& device, const Model& model, cons
                                view_buffer_.get());
 
   white_ = std::make_unique<GpuTexture>();
-  white_->image = gpu::create_image(device, {.width = 1, .height = 1, .format = VK_FORMAT_R8G8B8A8_UNORM,
+  white_->image = gpu::create_image(device, {.width = 1,
+                                             .height = 1,
+                                             .format = VK_FORMAT_R8G8B8A8_UNORM,
                                              .usage = VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT,
                                              .debug_name = "white texture"});
   const std::byte white[4] = {std::byte{255}, std::byte{255}, std::byte{255}, std::byte{255}};
@@ -116,24 +118,31 @@ LayerRenderer::LayerRenderer(const gpu::Device& device, const Model& model, cons
 
   textures_.resize(2 * model.textures().size());
   for (const Material& material : model.materials()) {
-    VkDescriptorSet set = gpu::allocate_descriptor_set(device, pool_.get(), single_sided_.set_layouts[gpu::kSetPage].get());
+    VkDescriptorSet set =
+        gpu::allocate_descriptor_set(device, pool_.get(), single_sided_.set_layouts[gpu::kSetPage].get());
     const GpuTexture& base = texture_for(material.base_color.texture, true);
     const GpuTexture& mr = texture_for(material.metallic_roughness.texture, false);
-    gpu::write_combined_image_sampler(device, set, gpu::kBindingLayerBaseColor, base.image.view.get(), base.sampler.get());
+    gpu::write_combined_image_sampler(device, set, gpu::kBindingLayerBaseColor, base.image.view.get(),
+                                      base.sampler.get());
     gpu::write_combined_image_sampler(device, set, gpu::kBindingLayerMetallicRoughness, mr.image.view.get(),
                                       mr.sampler.get());
     material_sets_.push_back(set);
   }
 
   for (uint32_t i = 0; i < gpu::kLayerOutCount; ++i)
-    targets_[i] = gpu::create_image(device, {.width = target_width_, .height = target_height_, .format = kLayerFormat,
-                                             .usage = VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT,
-                                             .debug_name = "layer target"});
+    targets_[i] =
+        gpu::create_image(device, {.width = target_width_,
+                                   .height = target_height_,
+                                   .format = kLayerFormat,
+                                   .usage = VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT,
+                                   .debug_name = "layer target"});
   readback_ = gpu::create_buffer(device, {.size = VkDeviceSize(target_width_) * target_height_ * sizeof(glm::vec4),
                                           .usage = VK_BUFFER_USAGE_TRANSFER_DST_BIT,
                                           .memory = gpu::MemoryUse::readback,
                                           .debug_name = "layer readback"});
-  depth_ = gpu::create_image(device, {.width = target_width_, .height = target_height_, .format = kDepthFormat,
+  depth_ = gpu::create_image(device, {.width = target_width_,
+                                      .height = target_height_,
+                                      .format = kDepthFormat,
                                       .usage = VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT,
                                       .debug_name = "layer depth"});
 }
@@ -146,11 +155,12 @@ const LayerRenderer::GpuTexture& LayerRenderer::texture_for(int32_t index, bool 
   if (slot) return *slot;
   const Texture& source = model_.textures()[size_t(index)];
   if (source.image.channels != 4 || source.image.type != PixelType::u8)
-    throw gpu::VulkanError(VK_ERROR_FORMAT_NOT_SUPPORTED, "uploading texture " + std::to_string(index) +
-                                                              ": the loader must provide RGBA8");
+    throw gpu::VulkanError(VK_ERROR_FORMAT_NOT_SUPPORTED,
+                           "uploading texture " + std::to_string(index) + ": the loader must provide RGBA8");
   slot = std::make_unique<GpuTexture>();
   // Colour textures are sRGB-encoded: the sampler decodes them to linear, as glTF specifies.
-  slot->image = gpu::create_image(device_, {.width = source.image.width, .height = source.image.height,
+  slot->image = gpu::create_image(device_, {.width = source.image.width,
+                                            .height = source.image.height,
                                             .format = srgb ? VK_FORMAT_R8G8B8A8_SRGB : VK_FORMAT_R8G8B8A8_UNORM,
                                             .usage = VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT,
                                             .debug_name = "model texture"});
@@ -166,14 +176,18 @@ void LayerRenderer::ensure_geometry_capacity(size_t vertex_floats, size_t index_
   VkDeviceSize vertex_bytes = std::max<VkDeviceSize>(vertex_floats * sizeof(float), 256);
   VkDeviceSize index_bytes = std::max<VkDeviceSize>(index_count * sizeof(uint32_t), 256);
   if (vertex_buffer_.size < vertex_bytes) {
-    vertex_buffer_ = gpu::create_buffer(device_, {.size = vertex_bytes, .usage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
-                                                  .memory = gpu::MemoryUse::upload, .debug_name = "posed vertices"});
+    vertex_buffer_ = gpu::create_buffer(device_, {.size = vertex_bytes,
+                                                  .usage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
+                                                  .memory = gpu::MemoryUse::upload,
+                                                  .debug_name = "posed vertices"});
     gpu::write_buffer_descriptor(device_, view_set_, gpu::kBindingLayerVertices, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
                                  vertex_buffer_.get());
   }
   if (index_buffer_.size < index_bytes)
-    index_buffer_ = gpu::create_buffer(device_, {.size = index_bytes, .usage = VK_BUFFER_USAGE_INDEX_BUFFER_BIT,
-                                                 .memory = gpu::MemoryUse::upload, .debug_name = "posed indices"});
+    index_buffer_ = gpu::create_buffer(device_, {.size = index_bytes,
+                                                 .usage = VK_BUFFER_USAGE_INDEX_BUFFER_BIT,
+                                                 .memory = gpu::MemoryUse::upload,
+                                                 .debug_name = "posed indices"});
 }
 
 ViewLayers LayerRenderer::render(const PosedModel& posed, const SpriteCamera& sprite_camera) {
@@ -199,7 +213,8 @@ ViewLayers LayerRenderer::render(const PosedModel& posed, const SpriteCamera& sp
       throw gpu::VulkanError(VK_ERROR_UNKNOWN, "rendering layers: a batch names material " +
                                                    std::to_string(batch.material) + " that the model does not have");
     std::memcpy(vertices + vertex_base, batch.vertices.data(), batch.vertices.size() * sizeof(MeshVertex));
-    for (size_t i = 0; i < batch.indices.size(); ++i) indices[index_base + i] = uint32_t(vertex_base + batch.indices[i]);
+    for (size_t i = 0; i < batch.indices.size(); ++i)
+      indices[index_base + i] = uint32_t(vertex_base + batch.indices[i]);
     draws.push_back({batch.material, uint32_t(index_base), uint32_t(batch.indices.size())});
     vertex_base += batch.vertices.size();
     index_base += batch.indices.size();
@@ -211,16 +226,21 @@ ViewLayers LayerRenderer::render(const PosedModel& posed, const SpriteCamera& sp
       [&](VkCommandBuffer cmd) {
         for (gpu::Image& target : targets_)
           gpu::transition(cmd, target.get(), target.aspect,
-                          {.from = VK_IMAGE_LAYOUT_UNDEFINED, .to = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
-                           .src_stage = VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, .src_access = VK_ACCESS_2_NONE,
+                          {.from = VK_IMAGE_LAYOUT_UNDEFINED,
+                           .to = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
+                           .src_stage = VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT,
+                           .src_access = VK_ACCESS_2_NONE,
                            .dst_stage = VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
                            .dst_access = VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT});
-        gpu::transition(cmd, depth_.get(), depth_.aspect,
-                        {.from = VK_IMAGE_LAYOUT_UNDEFINED, .to = VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL,
-                         .src_stage = VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, .src_access = VK_ACCESS_2_NONE,
-                         .dst_stage = VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
-                         .dst_access = VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT |
-                                       VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT});
+        gpu::transition(
+            cmd, depth_.get(), depth_.aspect,
+            {.from = VK_IMAGE_LAYOUT_UNDEFINED,
+             .to = VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL,
+             .src_stage = VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT,
+             .src_access = VK_ACCESS_2_NONE,
+             .dst_stage = VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
+             .dst_access =
+                 VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT | VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT});
 
         VkRenderingAttachmentInfo colors[gpu::kLayerOutCount];
         for (uint32_t i = 0; i < gpu::kLayerOutCount; ++i) {
@@ -267,9 +287,10 @@ ViewLayers LayerRenderer::render(const PosedModel& posed, const SpriteCamera& sp
           if (material.alpha_mode == AlphaMode::mask) flags |= gpu::kLayerFlagAlphaMask;
           if (material.alpha_mode == AlphaMode::blend) flags |= gpu::kLayerFlagAlphaBlend;
           if (material.double_sided) flags |= gpu::kLayerFlagDoubleSided;
-          gpu::LayerMaterialPush push{material.base_color_factor,
-                                      {material.metallic_factor, material.roughness_factor, material.alpha_cutoff, 0.0f},
-                                      {flags, 0, 0, 0}};
+          gpu::LayerMaterialPush push{
+              material.base_color_factor,
+              {material.metallic_factor, material.roughness_factor, material.alpha_cutoff, 0.0f},
+              {flags, 0, 0, 0}};
           vkCmdPushConstants(cmd, pipeline.layout.get(), pipeline.push_constant_stages, 0, sizeof(push), &push);
           vkCmdDrawIndexed(cmd, draw.index_count, 1, draw.first_index, 0, 0);
         }

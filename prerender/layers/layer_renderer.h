@@ -20,7 +20,7 @@ class Device;
 namespace relume::prerender {
 
 struct LayerRendererDesc {
-  uint32_t width = 0;        // final sprite image size, before supersampling
+  uint32_t width = 0;  // final sprite image size, before supersampling
   uint32_t height = 0;
   uint32_t supersample = 1;  // targets are supersample x the size on each axis
 };

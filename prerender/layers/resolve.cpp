@@ -20,8 +20,8 @@ bool covered(const glm::vec4& position) { return position.w > 0.0f; }
 
 void check_image(const FloatImage& image, const FloatImage& reference, const char* name, uint32_t factor) {
   if (image.width != reference.width || image.height != reference.height)
-    throw std::invalid_argument(std::string("resolve: the ") + name + " layer is " + std::to_string(image.width) +
-                                "x" + std::to_string(image.height) + ", the position layer " +
+    throw std::invalid_argument(std::string("resolve: the ") + name + " layer is " + std::to_string(image.width) + "x" +
+                                std::to_string(image.height) + ", the position layer " +
                                 std::to_string(reference.width) + "x" + std::to_string(reference.height));
   if (image.texels.size() != size_t(image.width) * image.height)
     throw std::invalid_argument(std::string("resolve: the ") + name + " layer's texel count does not match its size");
@@ -127,8 +127,8 @@ ViewLayers resolve_supersampled(const ViewLayers& samples, uint32_t factor, doub
       }
       out.normal.at(x, y) = glm::vec4(glm::vec3(normal), 1.0f);
 
-      glm::vec3 rgb = alpha_sum > 0.0 ? glm::vec3(premultiplied / alpha_sum)
-                                      : glm::vec3(samples.albedo.at(best_sx, best_sy));
+      glm::vec3 rgb =
+          alpha_sum > 0.0 ? glm::vec3(premultiplied / alpha_sum) : glm::vec3(samples.albedo.at(best_sx, best_sy));
       out.albedo.at(x, y) = glm::vec4(rgb, float(alpha_sum / n));
       apply_coverage_rules(out, x, y);
     }

@@ -8,8 +8,8 @@
 #include <cstring>
 #include <map>
 
-#include <glm/gtc/type_ptr.hpp>
 #include <tiny_gltf.h>
+#include <glm/gtc/type_ptr.hpp>
 
 #include "prerender/model/gltf_scene.h"
 
@@ -29,8 +29,10 @@ T load(const unsigned char* p) {
 float to_float(const unsigned char* p, int type, bool normalized) {
   switch (type) {
     case TINYGLTF_COMPONENT_TYPE_FLOAT: return load<float>(p);
-    case TINYGLTF_COMPONENT_TYPE_BYTE: return normalized ? std::max(float(load<int8_t>(p)) / 127.0f, -1.0f) : float(load<int8_t>(p));
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return normalized ? float(load<uint8_t>(p)) / 255.0f : float(load<uint8_t>(p));
+    case TINYGLTF_COMPONENT_TYPE_BYTE:
+      return normalized ? std::max(float(load<int8_t>(p)) / 127.0f, -1.0f) : float(load<int8_t>(p));
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
+      return normalized ? float(load<uint8_t>(p)) / 255.0f : float(load<uint8_t>(p));
     case TINYGLTF_COMPONENT_TYPE_SHORT:
       return normalized ? std::max(float(load<int16_t>(p)) / 32767.0f, -1.0f) : float(load<int16_t>(p));
     case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT:
@@ -61,7 +63,10 @@ struct Reader {
     size_t comp = size_t(tinygltf::GetComponentSizeInBytes(uint32_t(a.componentType)));
     size_t components = size_t(tinygltf::GetNumComponentsInType(uint32_t(a.type)));
     // Matrix columns start on 4-byte boundaries; a vector or scalar is one column.
-    size_t rows = a.type == TINYGLTF_TYPE_MAT2 ? 2 : a.type == TINYGLTF_TYPE_MAT3 ? 3 : a.type == TINYGLTF_TYPE_MAT4 ? 4 : components;
+    size_t rows = a.type == TINYGLTF_TYPE_MAT2   ? 2
+                  : a.type == TINYGLTF_TYPE_MAT3 ? 3
+                  : a.type == TINYGLTF_TYPE_MAT4 ? 4
+                                                 : components;
     size_t column = rows == components ? rows * comp : (rows * comp + 3) / 4 * 4;
     auto offset = [&](size_t c) { return c / rows * column + c % rows * comp; };
     size_t element = components / rows * column;
@@ -89,8 +94,9 @@ struct Reader {
         uint32_t target = to_uint(indices + k * index_size, a.sparse.indices.componentType);
         uint32_t previous = k ? to_uint(indices + (k - 1) * index_size, a.sparse.indices.componentType) : 0;
         if (target >= a.count || (k > 0 && target <= previous))
-          ctx.fail(path, "accessor " + std::to_string(index) + ": sparse index " + std::to_string(target) + " at position " +
-                             n(k) + (target >= a.count ? " is not below count " + n(a.count) : " does not increase"));
+          ctx.fail(path, "accessor " + std::to_string(index) + ": sparse index " + std::to_string(target) +
+                             " at position " + n(k) +
+                             (target >= a.count ? " is not below count " + n(a.count) : " does not increase"));
         for (size_t c = 0; c < components; ++c)
           out[size_t(target) * components + c] = convert(values + k * element + offset(c), a);
       }
@@ -105,9 +111,8 @@ struct Reader {
   }
 
   std::vector<uint32_t> uints(int index, const std::string& path) {
-    return read<uint32_t>(index, path, [](const unsigned char* p, const tinygltf::Accessor& a) {
-      return to_uint(p, a.componentType);
-    });
+    return read<uint32_t>(
+        index, path, [](const unsigned char* p, const tinygltf::Accessor& a) { return to_uint(p, a.componentType); });
   }
 
   template <int N>
@@ -201,7 +206,9 @@ struct Decoder {
       mat.roughness_factor = float(pbr.roughnessFactor);
       mat.base_color = texture(pbr.baseColorTexture, 0, path + "baseColorTexture");
       mat.metallic_roughness = texture(pbr.metallicRoughnessTexture, 1, path + "metallicRoughnessTexture");
-      mat.alpha_mode = src.alphaMode == "MASK" ? AlphaMode::mask : src.alphaMode == "BLEND" ? AlphaMode::blend : AlphaMode::opaque;
+      mat.alpha_mode = src.alphaMode == "MASK"    ? AlphaMode::mask
+                       : src.alphaMode == "BLEND" ? AlphaMode::blend
+                                                  : AlphaMode::opaque;
       mat.alpha_cutoff = float(src.alphaCutoff);
       mat.double_sided = src.doubleSided;
       mat.unlit = src.extensions.count("KHR_materials_unlit") > 0;
@@ -282,7 +289,8 @@ struct Decoder {
         }
 
         int joints = attribute("JOINTS_0"), weights = attribute("WEIGHTS_0");
-        if ((joints >= 0) != (weights >= 0)) ctx.warn(path + ": JOINTS_0 without WEIGHTS_0 (or the reverse); not skinned");
+        if ((joints >= 0) != (weights >= 0))
+          ctx.warn(path + ": JOINTS_0 without WEIGHTS_0 (or the reverse); not skinned");
         if (joints >= 0 && weights >= 0) {
           std::vector<uint32_t> j = reader.uints(joints, apath + "JOINTS_0");
           prim.joints.resize(count);
@@ -292,7 +300,8 @@ struct Decoder {
           }
           prim.weights = reader.vecs<4>(weights, apath + "WEIGHTS_0");
         }
-        if (attribute("JOINTS_1") >= 0) ctx.warn(path + ": JOINTS_1/WEIGHTS_1 ignored (4 influences per vertex are used)");
+        if (attribute("JOINTS_1") >= 0)
+          ctx.warn(path + ": JOINTS_1/WEIGHTS_1 ignored (4 influences per vertex are used)");
 
         for (size_t ti = 0; ti < p.targets.size(); ++ti) {
           MorphTarget target;
@@ -374,13 +383,15 @@ struct Decoder {
       for (const Primitive& prim : out.scene_.meshes[size_t(node.mesh)].primitives) {
         if (prim.joints.empty()) continue;
         if (node.skin < 0) {
-          ctx.warn("nodes[" + n(i) + "]: mesh " + std::to_string(node.mesh) + " has joints but the node has no skin; not skinned");
+          ctx.warn("nodes[" + n(i) + "]: mesh " + std::to_string(node.mesh) +
+                   " has joints but the node has no skin; not skinned");
           break;
         }
         size_t joints = out.scene_.skins[size_t(node.skin)].joints.size();
         if (prim.max_joint >= joints)
-          ctx.fail("nodes[" + n(i) + "]", "mesh " + std::to_string(node.mesh) + " uses joint " + std::to_string(prim.max_joint) +
-                                             " but skin " + std::to_string(node.skin) + " has " + n(joints) + " joints");
+          ctx.fail("nodes[" + n(i) + "]", "mesh " + std::to_string(node.mesh) + " uses joint " +
+                                              std::to_string(prim.max_joint) + " but skin " +
+                                              std::to_string(node.skin) + " has " + n(joints) + " joints");
       }
     }
   }

@@ -10,8 +10,8 @@
 #include <sstream>
 #include <system_error>
 
-#include <nlohmann/json.hpp>
 #include <tiny_gltf.h>
+#include <nlohmann/json.hpp>
 
 #include "prerender/model/gltf_scene.h"
 
@@ -23,7 +23,7 @@ using Json = nlohmann::json;
 
 constexpr int kMaxJsonDepth = 64;  // tinygltf turns extras/extensions into Values recursively
 const std::set<std::string> kSupportedExtensions = {"KHR_texture_transform", "KHR_materials_unlit",
-                                                     "KHR_mesh_quantization"};
+                                                    "KHR_mesh_quantization"};
 
 // --- Files: every read goes through here --------------------------------------------------------
 
@@ -161,7 +161,7 @@ bool keep_image_bytes(tinygltf::Image* image, int, std::string*, std::string*, i
 struct Container {
   std::string_view json;
   bool binary = false;
-  uint64_t bin_length = 0;    // 0: no BIN chunk (or an empty one)
+  uint64_t bin_length = 0;   // 0: no BIN chunk (or an empty one)
   uint64_t used_length = 0;  // header, JSON and BIN chunks: all tinygltf gets to see
 };
 
@@ -179,7 +179,8 @@ Container split_container(const std::vector<unsigned char>& bytes, const Context
     return {std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()), false, 0, bytes.size()};
   if (bytes.size() < 20) ctx.fail("GLB", "the file is too short for a GLB header");
   uint32_t version = read_u32(bytes, 4), length = read_u32(bytes, 8);
-  if (version != 2) ctx.fail("GLB", "container version " + std::to_string(version) + " is not supported (glTF 2.0 uses 2)");
+  if (version != 2)
+    ctx.fail("GLB", "container version " + std::to_string(version) + " is not supported (glTF 2.0 uses 2)");
   if (length != bytes.size())
     ctx.fail("GLB", "header length " + std::to_string(length) + " does not match the file size " +
                         std::to_string(bytes.size()));
@@ -265,7 +266,8 @@ void pre_pass(const Json& root, const ModelFiles& files, const Container& contai
     if (!buffers[i].contains("uri")) {
       if (!container.binary || i != 0) ctx.fail(path + ".uri", "missing (only a GLB's first buffer may omit it)");
       if (*length > container.bin_length)
-        ctx.fail(path + ".byteLength", n(*length) + " is more than the GLB's BIN chunk holds (" + n(container.bin_length) + " bytes)");
+        ctx.fail(path + ".byteLength",
+                 n(*length) + " is more than the GLB's BIN chunk holds (" + n(container.bin_length) + " bytes)");
       if (*length == 0) ctx.fail(path + ".byteLength", "is 0");
     }
     check_uri(buffers[i], path);
@@ -317,8 +319,8 @@ void pre_pass(const Json& root, const ModelFiles& files, const Container& contai
     if (!offset || !length) ctx.fail(view_path, "byteOffset/byteLength missing or not unsigned integers");
     uint64_t buffer_length = *json_uint(buffers[*buffer], "byteLength");
     if (*offset > buffer_length || *length > buffer_length - *offset)
-      ctx.fail(path + ".bufferView", "bufferView " + std::to_string(*view) + " runs past the end of buffer " +
-                                         std::to_string(*buffer));
+      ctx.fail(path + ".bufferView",
+               "bufferView " + std::to_string(*view) + " runs past the end of buffer " + std::to_string(*buffer));
   }
 }
 
@@ -408,7 +410,7 @@ std::unique_ptr<Model> load_gltf(const std::filesystem::path& file, const LoadOp
 
   Container container = split_container(bytes, ctx);
   pre_pass(parse_json(container.json, ctx), files, container, ctx);
-  if (container.used_length < bytes.size()) {  // drop an empty BIN chunk and unknown chunks
+  if (container.used_length < bytes.size()) {     // drop an empty BIN chunk and unknown chunks
     bytes.resize(size_t(container.used_length));  // shrinking keeps container.json valid
     uint32_t length = uint32_t(bytes.size());
     std::memcpy(bytes.data() + 8, &length, 4);
@@ -422,10 +424,10 @@ std::unique_ptr<Model> load_gltf(const std::filesystem::path& file, const LoadOp
   bool ok = false;
   try {
     std::string base = files.folder.string();
-    ok = container.binary ? parser.LoadBinaryFromMemory(&model, &error, &warning, bytes.data(),
-                                                        unsigned(bytes.size()), base)
-                          : parser.LoadASCIIFromString(&model, &error, &warning, container.json.data(),
-                                                       unsigned(container.json.size()), base);
+    ok = container.binary
+             ? parser.LoadBinaryFromMemory(&model, &error, &warning, bytes.data(), unsigned(bytes.size()), base)
+             : parser.LoadASCIIFromString(&model, &error, &warning, container.json.data(),
+                                          unsigned(container.json.size()), base);
   } catch (const std::exception& e) {  // e.g. std::out_of_range from buffer code paths
     error = e.what();
   }

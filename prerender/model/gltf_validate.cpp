@@ -19,7 +19,8 @@ struct Format {
 };
 constexpr Format kFloat{TINYGLTF_COMPONENT_TYPE_FLOAT, false};
 constexpr Format kByte{TINYGLTF_COMPONENT_TYPE_BYTE, false}, kByteN{TINYGLTF_COMPONENT_TYPE_BYTE, true};
-constexpr Format kUByte{TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, false}, kUByteN{TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, true};
+constexpr Format kUByte{TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, false},
+    kUByteN{TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, true};
 constexpr Format kShort{TINYGLTF_COMPONENT_TYPE_SHORT, false}, kShortN{TINYGLTF_COMPONENT_TYPE_SHORT, true};
 constexpr Format kUShort{TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT, false},
     kUShortN{TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT, true};
@@ -60,7 +61,8 @@ struct Validator {
   template <class Array>
   void index(int i, const Array& array, const std::string& path, const char* what) const {
     if (i < 0 || size_t(i) >= array.size())
-      ctx.fail(path, std::string(what) + " " + std::to_string(i) + " does not exist (the file has " + n(array.size()) + ")");
+      ctx.fail(path,
+               std::string(what) + " " + std::to_string(i) + " does not exist (the file has " + n(array.size()) + ")");
   }
 
   void buffer_views() const {
@@ -94,8 +96,8 @@ struct Validator {
     if (a.type == TINYGLTF_TYPE_MAT2 && comp == 1) element = 8;
     if (a.type == TINYGLTF_TYPE_MAT3 && comp == 1) element = 12;
     if (a.type == TINYGLTF_TYPE_MAT3 && comp == 2) element = 24;
-    if (a.normalized && (a.componentType == TINYGLTF_COMPONENT_TYPE_FLOAT ||
-                         a.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT))
+    if (a.normalized &&
+        (a.componentType == TINYGLTF_COMPONENT_TYPE_FLOAT || a.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT))
       ctx.fail(path, name + " is normalized but its components are not 8 or 16-bit integers");
 
     if (a.bufferView >= 0) {
@@ -127,8 +129,10 @@ struct Validator {
       int index_type = a.sparse.indices.componentType;
       if (index_type != TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE && index_type != TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT &&
           index_type != TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT)
-        ctx.fail(path, name + ": sparse.indices.componentType " + std::to_string(index_type) + " is not an unsigned integer type");
-      fits(a.sparse.indices.bufferView, a.sparse.indices.byteOffset, size_t(count) * component_size(index_type), "indices");
+        ctx.fail(path, name + ": sparse.indices.componentType " + std::to_string(index_type) +
+                           " is not an unsigned integer type");
+      fits(a.sparse.indices.bufferView, a.sparse.indices.byteOffset, size_t(count) * component_size(index_type),
+           "indices");
       fits(a.sparse.values.bufferView, a.sparse.values.byteOffset, size_t(count) * element, "values");
     }
     accessor_ok[size_t(i)] = true;
@@ -139,7 +143,8 @@ struct Validator {
     accessor(i, path);
     const tinygltf::Accessor& a = m.accessors[size_t(i)];
     if (std::find(types.begin(), types.end(), a.type) == types.end())
-      ctx.fail(path, "accessor " + std::to_string(i) + " has type " + type_name(a.type) + ", expected " + type_name(*types.begin()));
+      ctx.fail(path, "accessor " + std::to_string(i) + " has type " + type_name(a.type) + ", expected " +
+                         type_name(*types.begin()));
     for (Format f : formats)
       if (f.component == a.componentType && f.normalized == a.normalized) return;
     ctx.fail(path, "accessor " + std::to_string(i) + " has componentType " + std::to_string(a.componentType) +
@@ -149,17 +154,27 @@ struct Validator {
   void attribute(const std::string& semantic, int i, const std::string& path) {
     bool q = ctx.quantization;
     if (semantic == "POSITION") {
-      if (q) typed(i, path, {TINYGLTF_TYPE_VEC3}, {kFloat, kByte, kByteN, kUByte, kUByteN, kShort, kShortN, kUShort, kUShortN});
-      else typed(i, path, {TINYGLTF_TYPE_VEC3}, {kFloat});
+      if (q)
+        typed(i, path, {TINYGLTF_TYPE_VEC3},
+              {kFloat, kByte, kByteN, kUByte, kUByteN, kShort, kShortN, kUShort, kUShortN});
+      else
+        typed(i, path, {TINYGLTF_TYPE_VEC3}, {kFloat});
     } else if (semantic == "NORMAL") {
-      if (q) typed(i, path, {TINYGLTF_TYPE_VEC3}, {kFloat, kByteN, kShortN});
-      else typed(i, path, {TINYGLTF_TYPE_VEC3}, {kFloat});
+      if (q)
+        typed(i, path, {TINYGLTF_TYPE_VEC3}, {kFloat, kByteN, kShortN});
+      else
+        typed(i, path, {TINYGLTF_TYPE_VEC3}, {kFloat});
     } else if (semantic == "TANGENT") {
-      if (q) typed(i, path, {TINYGLTF_TYPE_VEC4}, {kFloat, kByteN, kShortN});
-      else typed(i, path, {TINYGLTF_TYPE_VEC4}, {kFloat});
+      if (q)
+        typed(i, path, {TINYGLTF_TYPE_VEC4}, {kFloat, kByteN, kShortN});
+      else
+        typed(i, path, {TINYGLTF_TYPE_VEC4}, {kFloat});
     } else if (semantic.rfind("TEXCOORD_", 0) == 0) {
-      if (q) typed(i, path, {TINYGLTF_TYPE_VEC2}, {kFloat, kUByteN, kUShortN, kByte, kByteN, kUByte, kShort, kShortN, kUShort});
-      else typed(i, path, {TINYGLTF_TYPE_VEC2}, {kFloat, kUByteN, kUShortN});
+      if (q)
+        typed(i, path, {TINYGLTF_TYPE_VEC2},
+              {kFloat, kUByteN, kUShortN, kByte, kByteN, kUByte, kShort, kShortN, kUShort});
+      else
+        typed(i, path, {TINYGLTF_TYPE_VEC2}, {kFloat, kUByteN, kUShortN});
     } else if (semantic.rfind("COLOR_", 0) == 0) {
       typed(i, path, {TINYGLTF_TYPE_VEC3, TINYGLTF_TYPE_VEC4}, {kFloat, kUByteN, kUShortN});
     } else if (semantic.rfind("JOINTS_", 0) == 0) {
@@ -178,7 +193,8 @@ struct Validator {
       for (size_t pi = 0; pi < mesh.primitives.size(); ++pi) {
         const tinygltf::Primitive& p = mesh.primitives[pi];
         std::string path = "meshes[" + n(mi) + "].primitives[" + n(pi) + "]";
-        if (p.mode < -1 || p.mode > TINYGLTF_MODE_TRIANGLE_FAN) ctx.fail(path + ".mode", std::to_string(p.mode) + " is not a glTF mode");
+        if (p.mode < -1 || p.mode > TINYGLTF_MODE_TRIANGLE_FAN)
+          ctx.fail(path + ".mode", std::to_string(p.mode) + " is not a glTF mode");
         if (p.material != -1) index(p.material, m.materials, path + ".material", "material");
         size_t count = 0;
         for (const auto& [semantic, i] : p.attributes) {
@@ -186,7 +202,8 @@ struct Validator {
           attribute(semantic, i, apath);
           size_t c = m.accessors[size_t(i)].count;
           if (count != 0 && c != count)
-            ctx.fail(apath, "accessor " + std::to_string(i) + " has " + n(c) + " elements, other attributes have " + n(count));
+            ctx.fail(apath,
+                     "accessor " + std::to_string(i) + " has " + n(c) + " elements, other attributes have " + n(count));
           count = c;
         }
         if (p.indices != -1) typed(p.indices, path + ".indices", {TINYGLTF_TYPE_SCALAR}, {kUByte, kUShort, kUInt});
@@ -196,10 +213,14 @@ struct Validator {
           for (const auto& [semantic, i] : p.targets[ti]) {
             std::string tpath = path + ".targets[" + n(ti) + "]." + semantic;
             bool q = ctx.quantization;
-            if (semantic == "POSITION" && q) typed(i, tpath, {TINYGLTF_TYPE_VEC3}, {kFloat, kByte, kByteN, kShort, kShortN});
-            else if ((semantic == "NORMAL" || semantic == "TANGENT") && q) typed(i, tpath, {TINYGLTF_TYPE_VEC3}, {kFloat, kByteN, kShortN});
-            else if (semantic == "POSITION" || semantic == "NORMAL" || semantic == "TANGENT") typed(i, tpath, {TINYGLTF_TYPE_VEC3}, {kFloat});
-            else accessor(i, tpath);
+            if (semantic == "POSITION" && q)
+              typed(i, tpath, {TINYGLTF_TYPE_VEC3}, {kFloat, kByte, kByteN, kShort, kShortN});
+            else if ((semantic == "NORMAL" || semantic == "TANGENT") && q)
+              typed(i, tpath, {TINYGLTF_TYPE_VEC3}, {kFloat, kByteN, kShortN});
+            else if (semantic == "POSITION" || semantic == "NORMAL" || semantic == "TANGENT")
+              typed(i, tpath, {TINYGLTF_TYPE_VEC3}, {kFloat});
+            else
+              accessor(i, tpath);
             if (count != 0 && m.accessors[size_t(i)].count != count)
               ctx.fail(tpath, "accessor " + std::to_string(i) + " has " + n(m.accessors[size_t(i)].count) +
                                   " elements, the primitive has " + n(count));
@@ -207,7 +228,8 @@ struct Validator {
         }
       }
       if (!mesh.weights.empty() && mesh.weights.size() != targets)
-        ctx.fail("meshes[" + n(mi) + "].weights", n(mesh.weights.size()) + " weights for " + n(targets) + " morph targets");
+        ctx.fail("meshes[" + n(mi) + "].weights",
+                 n(mesh.weights.size()) + " weights for " + n(targets) + " morph targets");
     }
   }
 
@@ -247,7 +269,8 @@ struct Validator {
         index(child, m.nodes, path + ".children[" + n(c) + "]", "node");
         if (parent[size_t(child)] != -1)
           ctx.fail(path + ".children[" + n(c) + "]", "node " + std::to_string(child) + " already has parent node " +
-                                                      std::to_string(parent[size_t(child)]) + " (a node may have one parent)");
+                                                         std::to_string(parent[size_t(child)]) +
+                                                         " (a node may have one parent)");
         parent[size_t(child)] = int(i);
       }
     }
@@ -287,7 +310,8 @@ struct Validator {
       const tinygltf::Skin& skin = m.skins[s];
       std::string path = "skins[" + n(s) + "]";
       if (skin.joints.empty()) ctx.fail(path + ".joints", "is empty");
-      for (size_t j = 0; j < skin.joints.size(); ++j) index(skin.joints[j], m.nodes, path + ".joints[" + n(j) + "]", "node");
+      for (size_t j = 0; j < skin.joints.size(); ++j)
+        index(skin.joints[j], m.nodes, path + ".joints[" + n(j) + "]", "node");
       if (skin.skeleton != -1) index(skin.skeleton, m.nodes, path + ".skeleton", "node");
       if (skin.inverseBindMatrices != -1) {
         typed(skin.inverseBindMatrices, path + ".inverseBindMatrices", {TINYGLTF_TYPE_MAT4}, {kFloat});
@@ -343,10 +367,12 @@ struct Validator {
       };
       wrap(s.wrapS, "wrapS");
       wrap(s.wrapT, "wrapT");
-      if (s.magFilter != -1 && s.magFilter != TINYGLTF_TEXTURE_FILTER_NEAREST && s.magFilter != TINYGLTF_TEXTURE_FILTER_LINEAR)
+      if (s.magFilter != -1 && s.magFilter != TINYGLTF_TEXTURE_FILTER_NEAREST &&
+          s.magFilter != TINYGLTF_TEXTURE_FILTER_LINEAR)
         ctx.fail(path + ".magFilter", std::to_string(s.magFilter) + " is not a magnification filter");
       if (s.minFilter != -1 && (s.minFilter < TINYGLTF_TEXTURE_FILTER_NEAREST ||
-                                (s.minFilter > TINYGLTF_TEXTURE_FILTER_LINEAR && s.minFilter < TINYGLTF_TEXTURE_FILTER_NEAREST_MIPMAP_NEAREST) ||
+                                (s.minFilter > TINYGLTF_TEXTURE_FILTER_LINEAR &&
+                                 s.minFilter < TINYGLTF_TEXTURE_FILTER_NEAREST_MIPMAP_NEAREST) ||
                                 s.minFilter > TINYGLTF_TEXTURE_FILTER_LINEAR_MIPMAP_LINEAR))
         ctx.fail(path + ".minFilter", std::to_string(s.minFilter) + " is not a minification filter");
     }
@@ -387,12 +413,15 @@ struct Validator {
           width = node.mesh >= 0 && !m.meshes[size_t(node.mesh)].primitives.empty()
                       ? m.meshes[size_t(node.mesh)].primitives[0].targets.size()
                       : 0;
-          if (width == 0) ctx.fail(path + ".target", "animates weights of node " + std::to_string(c.target_node) + ", which has no morph targets");
+          if (width == 0)
+            ctx.fail(path + ".target",
+                     "animates weights of node " + std::to_string(c.target_node) + ", which has no morph targets");
         } else {
           ctx.fail(path + ".target.path", "'" + c.target_path + "' is not translation, rotation, scale or weights");
         }
         if (!node.matrix.empty())
-          ctx.fail(path + ".target.node", "node " + std::to_string(c.target_node) + " has a matrix, which cannot be animated");
+          ctx.fail(path + ".target.node",
+                   "node " + std::to_string(c.target_node) + " has a matrix, which cannot be animated");
         size_t keys = m.accessors[size_t(s.input)].count;
         size_t expected = keys * width * (s.interpolation == "CUBICSPLINE" ? 3 : 1);
         if (m.accessors[size_t(s.output)].count != expected)

@@ -25,7 +25,8 @@ namespace relume::prerender {
 class ModelError : public Error {
  public:
   ModelError(const std::filesystem::path& file, const std::string& gltf_path, const std::string& problem)
-      : Error(ErrorKind::input, file.filename().string() + ": " + (gltf_path.empty() ? "" : gltf_path + ": ") + problem) {}
+      : Error(ErrorKind::input,
+              file.filename().string() + ": " + (gltf_path.empty() ? "" : gltf_path + ": ") + problem) {}
 };
 
 enum class UpAxis : uint8_t { y, z };  // glTF's +Y up (the standard), or +Z up (the seed's tile models)
@@ -62,9 +63,9 @@ struct Material {
 };
 
 struct MeshVertex {
-  glm::vec3 position{0.0f};  // model space (root of the scene, up axis converted to +Z)
-  glm::vec3 normal{0.0f, 0.0f, 1.0f};  // unit length, model space
-  glm::vec4 color{1.0f};  // COLOR_0 (linear), white when absent
+  glm::vec3 position{0.0f};                              // model space (root of the scene, up axis converted to +Z)
+  glm::vec3 normal{0.0f, 0.0f, 1.0f};                    // unit length, model space
+  glm::vec4 color{1.0f};                                 // COLOR_0 (linear), white when absent
   glm::vec2 uv[2] = {glm::vec2(0.0f), glm::vec2(0.0f)};  // base colour, metallic-roughness
 };
 

@@ -12,9 +12,9 @@
 namespace relume::prerender {
 
 struct AtlasFrame {
-  std::string name;        // the frame's key; unique within a sheet
-  atlas::Rect rect;        // where the frame's pixels are on the sheet
-  uint32_t source_w = 0;   // size of the untrimmed sprite image
+  std::string name;       // the frame's key; unique within a sheet
+  atlas::Rect rect;       // where the frame's pixels are on the sheet
+  uint32_t source_w = 0;  // size of the untrimmed sprite image
   uint32_t source_h = 0;
   // Where rect's pixels sit inside the untrimmed image. With 0, 0 and rect.w x rect.h ==
   // source_w x source_h the frame is untrimmed ("trimmed": false), what the pre-renderer writes.
@@ -27,10 +27,10 @@ struct AtlasFrame {
 };
 
 struct SheetMeta {
-  std::string image;                    // file name of the sheet PNG, relative to the JSON file
-  uint32_t width = 0;                   // sheet size in pixels
+  std::string image;   // file name of the sheet PNG, relative to the JSON file
+  uint32_t width = 0;  // sheet size in pixels
   uint32_t height = 0;
-  std::string version = "1.0";          // our writer's version, informational
+  std::string version = "1.0";  // our writer's version, informational
 };
 
 // The pivot that puts the engine's sprite anchor on the centre of origin pixel `pixel` of an image

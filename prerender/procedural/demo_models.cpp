@@ -89,8 +89,8 @@ Mesh slope_tile(int quarter_turns) {
   add_polygon(grass, {turn({-1, -1, h}), turn({1, -1, h}), turn({1, 1, -h}), turn({-1, 1, -h})});
   add_polygon(earth, {turn({-1, -1, -h}), turn({-1, 1, -h}), turn({1, 1, -h}), turn({1, -1, -h})});  // bottom
   add_polygon(earth, {turn({-1, -1, -h}), turn({1, -1, -h}), turn({1, -1, h}), turn({-1, -1, h})});  // high side
-  add_polygon(earth, {turn({1, -1, -h}), turn({1, 1, -h}), turn({1, -1, h})});    // +X end
-  add_polygon(earth, {turn({-1, 1, -h}), turn({-1, -1, -h}), turn({-1, -1, h})});  // -X end
+  add_polygon(earth, {turn({1, -1, -h}), turn({1, 1, -h}), turn({1, -1, h})});                       // +X end
+  add_polygon(earth, {turn({-1, 1, -h}), turn({-1, -1, -h}), turn({-1, -1, h})});                    // -X end
   return mesh;
 }
 
@@ -124,8 +124,10 @@ Mesh pillar() {
     for (uint32_t i = 0; i < kSegments; ++i) part.vertices.push_back({rim(i) * kRadius + glm::vec3(0, 0, z), n});
     for (uint32_t i = 0; i < kSegments; ++i) {
       uint32_t a = centre + 1 + i, b = centre + 1 + (i + 1) % kSegments;
-      if (top) part.indices.insert(part.indices.end(), {centre, a, b});
-      else part.indices.insert(part.indices.end(), {centre, b, a});
+      if (top)
+        part.indices.insert(part.indices.end(), {centre, a, b});
+      else
+        part.indices.insert(part.indices.end(), {centre, b, a});
     }
   }
   return mesh;
@@ -154,7 +156,8 @@ Mesh sphere() {
   for (uint32_t s = 0; s < kSegments; ++s) {
     part.indices.insert(part.indices.end(), {0, at(1, s + 1), at(1, s)});
     for (uint32_t r = 1; r + 1 < kRings; ++r)
-      part.indices.insert(part.indices.end(), {at(r, s), at(r, s + 1), at(r + 1, s + 1), at(r, s), at(r + 1, s + 1), at(r + 1, s)});
+      part.indices.insert(part.indices.end(),
+                          {at(r, s), at(r, s + 1), at(r + 1, s + 1), at(r, s), at(r + 1, s + 1), at(r + 1, s)});
     part.indices.insert(part.indices.end(), {at(kRings - 1, s), at(kRings - 1, s + 1), north});
   }
   return mesh;
@@ -170,7 +173,8 @@ Mesh crate() {
   const std::array<float, 4> cuts = {-kHalf, -kHalf + kFrame, kHalf - kFrame, kHalf};
   // Each face as (outward axis, u axis, v axis) with u x v = outward, so (u, v) quads are CCW outside.
   const glm::vec3 x(1, 0, 0), y(0, 1, 0), z(0, 0, 1);
-  const std::array<std::array<glm::vec3, 3>, 6> faces = {{{x, y, z}, {-x, -y, z}, {y, -x, z}, {-y, x, z}, {z, x, y}, {-z, -x, y}}};
+  const std::array<std::array<glm::vec3, 3>, 6> faces = {
+      {{x, y, z}, {-x, -y, z}, {y, -x, z}, {-y, x, z}, {z, x, y}, {-z, -x, y}}};
   for (const auto& [out, u, v] : faces) {
     glm::vec3 c = out * kHalf + glm::vec3(0, 0, kHalf);  // face centre; the crate stands on z = 0
     for (int i = 0; i < 3; ++i)
@@ -204,7 +208,8 @@ Mesh ring() {
   // is counter-clockwise seen from outside (cross(d/db, d/da) points along the tube's outward normal).
   for (uint32_t i = 0; i < kMajor; ++i)
     for (uint32_t j = 0; j < kMinor; ++j)
-      part.indices.insert(part.indices.end(), {at(i, j), at(i, j + 1), at(i + 1, j + 1), at(i, j), at(i + 1, j + 1), at(i + 1, j)});
+      part.indices.insert(part.indices.end(),
+                          {at(i, j), at(i, j + 1), at(i + 1, j + 1), at(i, j), at(i + 1, j + 1), at(i + 1, j)});
   return mesh;
 }
 
@@ -237,8 +242,11 @@ const Recipe& recipe(const std::string& name) {
 void fit_sprite(const Mesh& mesh, uint32_t facings, uint32_t& width, uint32_t& height) {
   double half_w = 0.0, half_h = 0.0;
   for (double facing : evenly_spaced_facings(facings)) {
-    SpriteCamera camera{.angle_deg = kDemoViewAngleDeg, .facing_deg = facing, .pixels_per_unit = kDemoPixelsPerUnit,
-                        .origin_x = 0.0, .origin_y = 0.0};
+    SpriteCamera camera{.angle_deg = kDemoViewAngleDeg,
+                        .facing_deg = facing,
+                        .pixels_per_unit = kDemoPixelsPerUnit,
+                        .origin_x = 0.0,
+                        .origin_y = 0.0};
     for (const Part& part : mesh.parts)
       for (const Vertex& v : part.vertices) {
         glm::dvec2 p = world_to_image(camera, model_to_world(camera, glm::dvec3(v.position)));
@@ -315,8 +323,10 @@ class BufferWriter {
       }
     }
     size_t view = add_view(bytes.data(), bytes.size(), 34963);  // ELEMENT_ARRAY_BUFFER
-    return add_accessor({{"bufferView", view}, {"componentType", shorts ? 5123 : 5125},  // UNSIGNED_SHORT / INT
-                         {"count", indices.size()}, {"type", "SCALAR"}});
+    return add_accessor({{"bufferView", view},
+                         {"componentType", shorts ? 5123 : 5125},  // UNSIGNED_SHORT / INT
+                         {"count", indices.size()},
+                         {"type", "SCALAR"}});
   }
   json buffer() const {
     return {{"byteLength", bin_.size()}, {"uri", "data:application/octet-stream;base64," + base64(bin_)}};
@@ -349,9 +359,10 @@ std::string to_gltf(const std::string& name, const Mesh& mesh, UpAxis up) {
   }
   json materials = json::array();
   for (const MaterialSpec& m : mesh.materials)
-    materials.push_back({{"name", m.name},
-                         {"pbrMetallicRoughness",
-                          {{"baseColorFactor", m.base_color}, {"metallicFactor", m.metallic}, {"roughnessFactor", m.roughness}}}});
+    materials.push_back(
+        {{"name", m.name},
+         {"pbrMetallicRoughness",
+          {{"baseColorFactor", m.base_color}, {"metallicFactor", m.metallic}, {"roughnessFactor", m.roughness}}}});
   json gltf = {
       {"asset", {{"version", "2.0"}, {"generator", "relume demo_models"}}},
       {"scene", 0},
@@ -371,8 +382,9 @@ std::string to_gltf(const std::string& name, const Mesh& mesh, UpAxis up) {
 std::vector<DemoModel> demo_model_list() {
   std::vector<DemoModel> list;
   for (const Recipe& r : kRecipes) {
-    DemoModel m{r.name, std::string(r.name) + ".gltf", r.tile ? UpAxis::z : UpAxis::y, kDemoPixelsPerUnit,
-                128, 96, r.tile ? 1u : 8u};
+    DemoModel m{
+        r.name,          std::string(r.name) + ".gltf", r.tile ? UpAxis::z : UpAxis::y, kDemoPixelsPerUnit, 128, 96,
+        r.tile ? 1u : 8u};
     // Tiles keep the paper's 128 x 96 (the top face is 128 x 64 px, the sides 31.5 px below it).
     if (!r.tile) fit_sprite(r.build(), m.facings, m.width, m.height);
     list.push_back(std::move(m));

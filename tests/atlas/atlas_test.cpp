@@ -138,7 +138,7 @@ TEST(BinaryTreePacker, TooLargeIsNulloptAndLeavesThePageUsable) {
   EXPECT_FALSE(packer.fits_empty_page(509, 10));
   EXPECT_TRUE(packer.fits_empty_page(508, 252));
   EXPECT_EQ(packer.insert(508, 252), (Rect{2, 2, 508, 252}));  // exactly the page minus the ring
-  EXPECT_FALSE(packer.insert(1, 1));                          // now full
+  EXPECT_FALSE(packer.insert(1, 1));                           // now full
   EXPECT_DOUBLE_EQ(packer.occupancy(), 508.0 * 252.0 / (512.0 * 256.0));
 }
 
@@ -216,10 +216,10 @@ TEST(PackAll, MixedSizesOverSeveralPages) {
     double lower_bound;  // the measured figure, truncated
   };
   const Case cases[] = {
-      {400, 12345, 1024, 0, 0.9527},   // 7 pages, measured 95.27%
-      {400, 12345, 1024, 2, 0.8900},   // 8 pages, measured 89.01%
-      {1000, 4242, 2048, 0, 0.9667},   // 5 pages, measured 96.68%
-      {1000, 4242, 2048, 2, 0.9180},   // 5 pages, measured 91.81%
+      {400, 12345, 1024, 0, 0.9527},  // 7 pages, measured 95.27%
+      {400, 12345, 1024, 2, 0.8900},  // 8 pages, measured 89.01%
+      {1000, 4242, 2048, 0, 0.9667},  // 5 pages, measured 96.68%
+      {1000, 4242, 2048, 2, 0.9180},  // 5 pages, measured 91.81%
   };
   for (const Case& c : cases) {
     SCOPED_TRACE(testing::Message() << c.count << " sizes on " << c.page << " padding " << c.padding);

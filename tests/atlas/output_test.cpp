@@ -8,8 +8,8 @@
 #include <vector>
 
 #include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
 #include <yaml-cpp/yaml.h>
+#include <nlohmann/json.hpp>
 
 #include "engine/sprite/paper_sprite.h"
 #include "prerender/output/texturepacker_json.h"
@@ -18,9 +18,9 @@ namespace {
 
 namespace fs = std::filesystem;
 using relume::prerender::AtlasFrame;
+using relume::prerender::SheetMeta;
 using relume::sprite::PaperLayer;
 using relume::sprite::PaperSprite;
-using relume::prerender::SheetMeta;
 
 const fs::path kSeed = RELUME_SEED_ASSETS;
 
@@ -197,7 +197,8 @@ TEST(PaperFormat, EverySeedSpriteRoundTrips) {
     // The PNGs it names exist under exactly those names.
     for (const YAML::Node& image : parse_seed_yaml(ours)["images"]) {
       for (const auto& kv : image["layers"]) {
-        EXPECT_TRUE(fs::exists(entry.path().parent_path() / kv.second.as<std::string>())) << kv.second.as<std::string>();
+        EXPECT_TRUE(fs::exists(entry.path().parent_path() / kv.second.as<std::string>()))
+            << kv.second.as<std::string>();
       }
     }
   }
@@ -264,7 +265,10 @@ TEST(PaperFormat, RejectsBadInput) {
   };
   EXPECT_THROW(paper_sprite_yaml(with([](PaperSprite& s) { s.width = 0; })), std::invalid_argument);
   EXPECT_THROW(paper_sprite_yaml(with([](PaperSprite& s) { s.z_rotations.clear(); })), std::invalid_argument);
-  EXPECT_THROW(paper_sprite_yaml(with([](PaperSprite& s) { s.z_rotations = {10, 10.0000001}; })), std::invalid_argument);
+  EXPECT_THROW(paper_sprite_yaml(with([](PaperSprite& s) {
+                 s.z_rotations = {10, 10.0000001};
+               })),
+               std::invalid_argument);
   EXPECT_THROW(paper_sprite_yaml(with([](PaperSprite& s) { s.pos_min.y = 2; })), std::invalid_argument);
   EXPECT_THROW(paper_sprite_yaml(with([](PaperSprite& s) { s.pos_max.z = std::nan(""); })), std::invalid_argument);
   EXPECT_THROW(paper_sprite_yaml(with([](PaperSprite& s) { s.offset_scale = INFINITY; })), std::invalid_argument);

@@ -10,15 +10,15 @@
 #include <string>
 #include <vector>
 
+#include <gtest/gtest.h>
 #include <glm/geometric.hpp>
 #include <glm/mat3x3.hpp>
 #include <glm/matrix.hpp>
-#include <gtest/gtest.h>
 
 #include "engine/image/cpu_image.h"
+#include "engine/sprite/encoding.h"
 #include "engine/view/dimetric.h"
 #include "prerender/camera.h"
-#include "engine/sprite/encoding.h"
 #include "prerender/layers/layer_images.h"
 #include "prerender/layers/resolve.h"
 
@@ -109,8 +109,11 @@ TEST(Resolve, EqualDepthGoesToTheLowestSampleIndex) {
   // rest but uncovered, so it must not count.
   for (uint32_t j = 0; j < 3; ++j)
     for (uint32_t i = 0; i < 3; ++i)
-      set(s, i, j, {{0.5f, 0.5f, 0.5f, 1.0f}, {0, 0, 1}, glm::vec3(float(i + 3 * j), float(i + 3 * j), 0.0f),
-                    {float(i + 3 * j) / 10.0f, 0.0f}});
+      set(s, i, j,
+          {{0.5f, 0.5f, 0.5f, 1.0f},
+           {0, 0, 1},
+           glm::vec3(float(i + 3 * j), float(i + 3 * j), 0.0f),
+           {float(i + 3 * j) / 10.0f, 0.0f}});
   s.position.at(1, 1) = glm::vec4(50.0f, -50.0f, 50.0f, 0.0f);
   ViewLayers r = resolve_supersampled(s, 3, angle);
   // The four samples next to the centre are the most central covered ones; the lowest index wins.
@@ -254,9 +257,8 @@ TEST(Resolve, RejectsInconsistentInput) {
 // ---- diffuse ---------------------------------------------------------------------------------------
 
 TEST(Diffuse, SrgbCodesRoundTripExactly) {
-  for (int code = 0; code < 256; ++code)
-    EXPECT_EQ(linear_to_srgb8(srgb8_to_linear(uint8_t(code))), code) << code;
-  EXPECT_EQ(linear_to_srgb8(0.5), 188);  // 1.055 * 0.5^(1/2.4) - 0.055 = 0.7354 -> 187.5
+  for (int code = 0; code < 256; ++code) EXPECT_EQ(linear_to_srgb8(srgb8_to_linear(uint8_t(code))), code) << code;
+  EXPECT_EQ(linear_to_srgb8(0.5), 188);       // 1.055 * 0.5^(1/2.4) - 0.055 = 0.7354 -> 187.5
   EXPECT_EQ(linear_to_srgb8(0.0031308), 10);  // the linear segment's end: 12.92 * 0.0031308 * 255 = 10.3
   EXPECT_EQ(linear_to_srgb8(-1.0), 0);
   EXPECT_EQ(linear_to_srgb8(2.0), 255);
@@ -295,8 +297,8 @@ TEST(Diffuse, RoundTripWithinHalfACode) {
 
 // ---- normals ---------------------------------------------------------------------------------------
 
-constexpr NormalEncoding kNormalEncodings[] = {NormalEncoding::rgb8, NormalEncoding::rgb16,
-                                               NormalEncoding::octahedral8, NormalEncoding::octahedral16};
+constexpr NormalEncoding kNormalEncodings[] = {NormalEncoding::rgb8, NormalEncoding::rgb16, NormalEncoding::octahedral8,
+                                               NormalEncoding::octahedral16};
 
 std::vector<glm::dvec3> hard_normals() {
   std::vector<glm::dvec3> v;
@@ -310,9 +312,9 @@ std::vector<glm::dvec3> hard_normals() {
     for (double y : {-1.0, 1.0})
       for (double z : {-1.0, 0.0, 1.0}) v.push_back(glm::normalize(glm::dvec3(x, y, z)));  // diagonals, equator
   for (double e : {1e-3, 1e-7, 1e-12, -1e-12}) {
-    v.push_back(glm::normalize(glm::dvec3(e, e, -1.0)));     // next to the octahedral corners (-Z)
-    v.push_back(glm::normalize(glm::dvec3(1.0, -e, e)));     // next to the fold (z = 0)
-    v.push_back(glm::normalize(glm::dvec3(0.5, 0.5, e)));    // on the fold's diagonal
+    v.push_back(glm::normalize(glm::dvec3(e, e, -1.0)));   // next to the octahedral corners (-Z)
+    v.push_back(glm::normalize(glm::dvec3(1.0, -e, e)));   // next to the fold (z = 0)
+    v.push_back(glm::normalize(glm::dvec3(0.5, 0.5, e)));  // on the fold's diagonal
     v.push_back(glm::normalize(glm::dvec3(e, 1.0, -e)));
   }
   return v;
@@ -330,11 +332,13 @@ TEST(Normals, HardCasesWithinBoundAndAxesExactWhereTheEncodingAllows) {
     // unorm rgb cannot (0 lies between two codes).
     if (e == NormalEncoding::octahedral8 || e == NormalEncoding::octahedral16) {
       std::vector<glm::dvec3> hard = hard_normals();
-      for (size_t i = 0; i < 6; ++i) EXPECT_LT(angle_deg(hard[i], decode_normal_code(e, encode_normal_code(e, hard[i]))), 1e-9);
+      for (size_t i = 0; i < 6; ++i)
+        EXPECT_LT(angle_deg(hard[i], decode_normal_code(e, encode_normal_code(e, hard[i]))), 1e-9);
     }
     // Degenerate input encodes +Z rather than garbage; tiny input keeps its direction.
     double inf = std::numeric_limits<double>::infinity();
-    for (glm::dvec3 bad : {glm::dvec3(0.0), glm::dvec3(std::nan(""), 0, 0), glm::dvec3(inf, 0, 0), glm::dvec3(inf, -inf, 1)})
+    for (glm::dvec3 bad :
+         {glm::dvec3(0.0), glm::dvec3(std::nan(""), 0, 0), glm::dvec3(inf, 0, 0), glm::dvec3(inf, -inf, 1)})
       EXPECT_LE(angle_deg(decode_normal_code(e, encode_normal_code(e, bad)), {0, 0, 1}), bound);
     EXPECT_LE(angle_deg(decode_normal_code(e, encode_normal_code(e, {1e-200, 0, 0})), {1, 0, 0}), bound);
   }
@@ -348,7 +352,8 @@ TEST(Normals, ImageRoundTripWithinBoundAndBackgroundIsZero) {
   for (NormalEncoding e : kNormalEncodings) {
     CpuImage image = encode_normals(normal, e);
     EXPECT_EQ(image.channels, 3u);
-    EXPECT_EQ(image.type, e == NormalEncoding::rgb8 || e == NormalEncoding::octahedral8 ? PixelType::u8 : PixelType::u16);
+    EXPECT_EQ(image.type,
+              e == NormalEncoding::rgb8 || e == NormalEncoding::octahedral8 ? PixelType::u8 : PixelType::u16);
     for (uint32_t y = 0; y < 40; ++y) {
       for (uint32_t x = 0; x < 50; ++x) {
         const glm::vec4& in = normal.at(x, y);
@@ -390,7 +395,8 @@ TEST(Normals, DISABLED_ErrorTable3M) {
   int i = 0;
   for (NormalEncoding e : kNormalEncodings) {
     AngleErrorStats s = measure_normal_error(e, kCount);
-    std::printf("| %s | %s | %.6f deg | %.6f deg |\n", std::string(to_string(e)).c_str(), bits[i++], s.mean_deg, s.max_deg);
+    std::printf("| %s | %s | %.6f deg | %.6f deg |\n", std::string(to_string(e)).c_str(), bits[i++], s.mean_deg,
+                s.max_deg);
   }
   for (int b : {8, 12, 16}) {
     for (bool precise : {false, true}) {
@@ -434,18 +440,21 @@ TEST(Offsets, TightBoxContainsEveryCoveredPositionAndIsPadded) {
 
 TEST(Offsets, StatedBoundsMatchTheNumbersInNotes) {
   OffsetSpace space{{glm::dvec3(0.0), glm::dvec3(128.0)}, 30.0, 0, 0};
-  EXPECT_NEAR(offset_max_error(OffsetEncoding::rgb8_box, space).per_axis_px.x, 128.0 / 255.0 / 2.0, 1e-12);   // 0.251
-  EXPECT_NEAR(offset_max_error(OffsetEncoding::rgb16_box, space).per_axis_px.x, 128.0 / 65535.0 / 2.0, 1e-12);  // 0.00098
+  EXPECT_NEAR(offset_max_error(OffsetEncoding::rgb8_box, space).per_axis_px.x, 128.0 / 255.0 / 2.0, 1e-12);  // 0.251
+  EXPECT_NEAR(offset_max_error(OffsetEncoding::rgb16_box, space).per_axis_px.x, 128.0 / 65535.0 / 2.0,
+              1e-12);  // 0.00098
   DepthRange range = depth_range(space.box, 30.0);
   EXPECT_NEAR(range.t_max - range.t_min, 128.0 * (std::sqrt(2.0) * std::cos(M_PI / 6.0) + 0.5), 1e-9);  // 220.8
-  EXPECT_NEAR(offset_max_error(OffsetEncoding::depth16, space).distance_px, (range.t_max - range.t_min) / 65534.0 / 2.0, 1e-12);
+  EXPECT_NEAR(offset_max_error(OffsetEncoding::depth16, space).distance_px, (range.t_max - range.t_min) / 65534.0 / 2.0,
+              1e-12);
 }
 
 TEST(Offsets, BoxEncodingsRoundTripWithinBound) {
   Rng rng(13);
   FloatImage position = FloatImage::make(64, 64);
   for (glm::vec4& p : position.texels)
-    if (rng.uniform() < 0.7) p = glm::vec4(float(rng.uniform(-64, 64)), float(rng.uniform(-64, 64)), float(rng.uniform(0, 128)), 1.0f);
+    if (rng.uniform() < 0.7)
+      p = glm::vec4(float(rng.uniform(-64, 64)), float(rng.uniform(-64, 64)), float(rng.uniform(0, 128)), 1.0f);
   ViewLayers view{FloatImage::make(64, 64), FloatImage::make(64, 64), position, FloatImage::make(64, 64)};
   OffsetSpace space{compute_tight_box(std::span<const ViewLayers>(&view, 1)), 30.0, 32, 32};
   for (OffsetEncoding e : {OffsetEncoding::rgb8_box, OffsetEncoding::rgb16_box}) {
@@ -475,7 +484,7 @@ TEST(Offsets, CoveredNeverDecodesAsBackground) {
   OffsetSpace space{{glm::dvec3(0.0), glm::dvec3(300.0, 400.0, 500.0)}, 30.0, 0, 0};
   FloatImage position = FloatImage::make(4, 1);
   position.at(0, 0) = glm::vec4(0.0f, 0.0f, 0.0f, 1.0f);
-  position.at(1, 0) = glm::vec4(0.5f, 0.7f, 0.9f, 1.0f);  // under half a code on every axis (8 bits)
+  position.at(1, 0) = glm::vec4(0.5f, 0.7f, 0.9f, 1.0f);     // under half a code on every axis (8 bits)
   position.at(2, 0) = glm::vec4(-5.0f, -5.0f, -5.0f, 1.0f);  // outside the box: clamped, still covered
   for (OffsetEncoding e : {OffsetEncoding::rgb8_box, OffsetEncoding::rgb16_box, OffsetEncoding::depth16}) {
     CpuImage image = encode_offsets(position, e, space);
@@ -569,7 +578,8 @@ TEST(Offsets, Depth16AfterSupersamplingSeesTheChosenDepthThroughThePixelCentre) 
   for (uint32_t y = 0; y < 8; ++y)
     for (uint32_t x = 0; x < 8; ++x) {
       glm::dvec3 d = *decode_offset(OffsetEncoding::depth16, image, space, x, y) - glm::dvec3(r.position.at(x, y));
-      EXPECT_LE(glm::length(d), std::sqrt(2.0) * in_plane + offset_max_error(OffsetEncoding::depth16, space).distance_px + 1e-5);
+      EXPECT_LE(glm::length(d),
+                std::sqrt(2.0) * in_plane + offset_max_error(OffsetEncoding::depth16, space).distance_px + 1e-5);
       EXPECT_NEAR(glm::dot(d, glm::dvec3(rt[2])), 0.0, 1e-3);  // nothing along the view direction
     }
 }
@@ -605,7 +615,9 @@ TEST(Offsets, DISABLED_ErrorTable128) {
   constexpr double kAngle = 30.0;
   OffsetSpace space{{glm::dvec3(0.0), glm::dvec3(128.0)}, kAngle, 64, 64};
   glm::dmat3 rotation = view::dimetric_rotation(kAngle), back = glm::transpose(rotation);
-  std::printf("| offset encoding | bound per axis (px) | measured max per axis (px) | mean / max distance (px) | bound distance (px) |\n");
+  std::printf(
+      "| offset encoding | bound per axis (px) | measured max per axis (px) | mean / max distance (px) | bound "
+      "distance (px) |\n");
   std::printf("| --- | --- | --- | --- | --- |\n");
   for (OffsetEncoding e : {OffsetEncoding::rgb8_box, OffsetEncoding::rgb16_box, OffsetEncoding::depth16}) {
     Rng rng(99);
@@ -619,7 +631,8 @@ TEST(Offsets, DISABLED_ErrorTable128) {
           if (e == OffsetEncoding::depth16) {
             // depth16 stores the point seen at this pixel's centre: keep t, take (sx, sy) from the
             // pixel (the box only provides the t-range here).
-            p = back * glm::dvec3(double(x) + 0.5 - space.origin_x, space.origin_y - (double(y) + 0.5), (rotation * p).z);
+            p = back *
+                glm::dvec3(double(x) + 0.5 - space.origin_x, space.origin_y - (double(y) + 0.5), (rotation * p).z);
           }
           position.at(x, y) = glm::vec4(glm::vec3(p), 1.0f);
         }
@@ -659,7 +672,8 @@ TEST(Layers, DepthLayerIsTheDepth16Image) {
   CpuImage depth = encode_depth(v.position, space);
   EXPECT_EQ(depth.pixels, encode_offsets(v.position, OffsetEncoding::depth16, space).pixels);
   for (uint32_t y = 0; y < 16; ++y)
-    for (uint32_t x = 0; x < 16; ++x) EXPECT_EQ(decode_depth(depth, space, x, y).has_value(), v.position.at(x, y).w > 0.0f);
+    for (uint32_t x = 0; x < 16; ++x)
+      EXPECT_EQ(decode_depth(depth, space, x, y).has_value(), v.position.at(x, y).w > 0.0f);
 }
 
 TEST(Layers, GlossRoundTripsWithinHalfACode) {

@@ -5,8 +5,8 @@
 #include <random>
 #include <vector>
 
-#include <glm/geometric.hpp>
 #include <gtest/gtest.h>
+#include <glm/geometric.hpp>
 
 #include "engine/lighting/light_binning.h"
 #include "engine/lighting/lights.h"
@@ -210,7 +210,8 @@ TEST(Extended, SpecularPeaksAtTheMirrorOfTheRealViewDirection) {
   const glm::dvec3 v = view_direction(o.view_angle_deg);
   Surface s;
   s.normal = glm::normalize(glm::dvec3(0.3, 0.1, 1.0));
-  s.gloss = 1.0;  // shininess 2048 (shading::kShininessMax): the N.L factor shifts the peak by far less than the probes below
+  s.gloss =
+      1.0;  // shininess 2048 (shading::kShininessMax): the N.L factor shifts the peak by far less than the probes below
   const glm::dvec3 n = s.normal;
   const glm::dvec3 mirror = 2.0 * glm::dot(n, v) * n - v;
   auto spec = [&](glm::dvec3 toward) {
@@ -316,8 +317,8 @@ TEST(InfluenceRadius, RoundTripsToTheThreshold) {
     }
   }
   // docs/MEASURED.md: paper linear, k = 0.01, I = 1: 50,900 px; unwindowed inverse square: ~226 px.
-  EXPECT_NEAR(influence_radius(point({}, Falloff::paper_linear, 0.01f), kDefaultThreshold),
-              509.0 / double(0.01f), 1e-6);
+  EXPECT_NEAR(influence_radius(point({}, Falloff::paper_linear, 0.01f), kDefaultThreshold), 509.0 / double(0.01f),
+              1e-6);
   EXPECT_NEAR(influence_radius(point({}, Falloff::inverse_square, 0.01f), kDefaultThreshold), 225.6, 0.1);
   // Too dim to ever matter, and never dimming at all.
   PointLight dim = point({}, Falloff::paper_linear, 0.01f);
@@ -359,8 +360,8 @@ std::vector<PointLight> random_lights(const View& v, int count, unsigned seed) {
     p.range = kind == 3 ? float(5.0 + 40.0 * u(rng)) : 0.0f;  // kind 2: unwindowed inverse square
     p.intensity = float(0.2 + 2.0 * u(rng));
     p.colour = {float(u(rng)), float(u(rng)), float(u(rng))};
-    p.position = unproject(v, -60.0 + (v.width + 120.0) * u(rng), -60.0 + (v.height + 120.0) * u(rng),
-                           -300.0 + 600.0 * u(rng));
+    p.position =
+        unproject(v, -60.0 + (v.width + 120.0) * u(rng), -60.0 + (v.height + 120.0) * u(rng), -300.0 + 600.0 * u(rng));
     out.push_back(p);
   }
   return out;
@@ -375,7 +376,8 @@ TEST(Binning, ToScreenFollowsTheDesignConvention) {
   v.angle_deg = 45.0;
   glm::dvec3 p{10.0, 30.0, 5.0};
   glm::dvec2 s = to_screen(v, p);
-  double sx = (10.0 + 30.0) / std::sqrt(2.0), sy = (30.0 - 10.0) / std::sqrt(2.0) * std::sin(M_PI / 4) + 5.0 * std::cos(M_PI / 4);
+  double sx = (10.0 + 30.0) / std::sqrt(2.0),
+         sy = (30.0 - 10.0) / std::sqrt(2.0) * std::sin(M_PI / 4) + 5.0 * std::cos(M_PI / 4);
   EXPECT_NEAR(s.x, 100.0 + sx, 1e-12);
   EXPECT_NEAR(s.y, 50.0 - sy, 1e-12);
 }
@@ -403,8 +405,7 @@ TEST(Binning, UnlistedLightsStayBelowTheThresholdAndListsMatchBruteForce) {
         glm::dvec2 c = to_screen(v, lights[i].position);
         double dx = std::max({double(tx * ts) - c.x, 0.0, c.x - double((tx + 1) * ts)});
         double dy = std::max({double(ty * ts) - c.y, 0.0, c.y - double((ty + 1) * ts)});
-        if (std::hypot(dx, dy) <= binning_radius(lights[i], kDefaultThreshold) * v.zoom)
-          want.push_back(uint32_t(i));
+        if (std::hypot(dx, dy) <= binning_radius(lights[i], kDefaultThreshold) * v.zoom) want.push_back(uint32_t(i));
       }
       EXPECT_EQ(std::vector<uint32_t>(list.begin(), list.end()), want) << tx << "," << ty;
 
@@ -476,12 +477,12 @@ TEST(Binning, ThousandsOfLightsDeterministic) {
   std::uniform_real_distribution<double> u(0.0, 1.0);
   std::vector<PointLight> lights;
   for (int i = 0; i < 10000; ++i) {
-    PointLight p = point(unproject(v, v.width * u(rng), v.height * u(rng), 200.0 * u(rng)),
-                         Falloff::inverse_square, 0.001f, float(20.0 + 100.0 * u(rng)));
+    PointLight p = point(unproject(v, v.width * u(rng), v.height * u(rng), 200.0 * u(rng)), Falloff::inverse_square,
+                         0.001f, float(20.0 + 100.0 * u(rng)));
     lights.push_back(p);
   }
   TileLists first = bin_point_lights(lights, v, 16);  // warm-up, and the reference for determinism
-  TileLists reused;  // a frame loop reuses one TileLists
+  TileLists reused;                                   // a frame loop reuses one TileLists
   for (int i = 0; i < 3; ++i) bin_point_lights(lights, v, reused, 16);
   EXPECT_EQ(reused.offsets, first.offsets);
   EXPECT_EQ(reused.indices, first.indices);
@@ -501,7 +502,7 @@ TEST(Binning, ThousandsOfLightsDeterministic) {
 }
 
 TEST(Binning, DegenerateInputs) {
-  View v;  // 0 x 0 screen
+  View v;                                                                  // 0 x 0 screen
   std::vector<PointLight> lights{point({}, Falloff::paper_linear, 0.0f)};  // infinite radius
   TileLists empty = bin_point_lights(lights, v);
   EXPECT_EQ(empty.offsets.size(), 1u);

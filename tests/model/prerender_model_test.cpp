@@ -1,8 +1,8 @@
 // The glTF loader: the shared sample models load with the right contents and pose; every malformed
 // file is refused with a ModelError; file access stays inside the model's folder. No GPU needed.
 #include <cmath>
-#include <cstring>
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <iterator>
 #include <random>
@@ -39,9 +39,7 @@ struct TempDir {
   }
 };
 
-void write_file(const fs::path& path, const std::string& text) {
-  std::ofstream(path, std::ios::binary) << text;
-}
+void write_file(const fs::path& path, const std::string& text) { std::ofstream(path, std::ios::binary) << text; }
 
 std::string base64(const std::string& bytes) {
   static const char* kDigits = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
@@ -67,9 +65,9 @@ void append(std::string& bin, std::initializer_list<T> values) {
 // `bin` receives the buffer's bytes for tests that store it as a file instead.
 json triangle_model(std::string* bin_out = nullptr) {
   std::string bin;
-  append<float>(bin, {0, 0, 0, 1, 0, 0, 0, 1, 0});        // POSITION, offset 0
-  append<float>(bin, {0, 0, 1, 0, 0, 1, 0, 0, 1});        // NORMAL, offset 36
-  append<float>(bin, {0, 0, 1, 0, 0, 1});                 // TEXCOORD_0, offset 72
+  append<float>(bin, {0, 0, 0, 1, 0, 0, 0, 1, 0});           // POSITION, offset 0
+  append<float>(bin, {0, 0, 1, 0, 0, 1, 0, 0, 1});           // NORMAL, offset 36
+  append<float>(bin, {0, 0, 1, 0, 0, 1});                    // TEXCOORD_0, offset 72
   append<float>(bin, {0.5f, 0.5f, 0.5f, 0.5f, 0.5f, 0.5f});  // TEXCOORD_1, offset 96
   if (bin_out) *bin_out = bin;
   json views = json::array(), accessors = json::array();
@@ -85,7 +83,8 @@ json triangle_model(std::string* bin_out = nullptr) {
       {"asset", {{"version", "2.0"}}},
       {"scenes", {{{"nodes", {0}}}}},
       {"nodes", {{{"mesh", 0}}}},
-      {"meshes", {{{"primitives", {{{"attributes", {{"POSITION", 0}, {"NORMAL", 1}, {"TEXCOORD_0", 2}, {"TEXCOORD_1", 3}}}}}}}}},
+      {"meshes",
+       {{{"primitives", {{{"attributes", {{"POSITION", 0}, {"NORMAL", 1}, {"TEXCOORD_0", 2}, {"TEXCOORD_1", 3}}}}}}}}},
       {"buffers", {{{"byteLength", bin.size()}, {"uri", "data:application/octet-stream;base64," + base64(bin)}}}},
       {"bufferViews", views},
       {"accessors", accessors},
@@ -248,7 +247,9 @@ TEST(ModelContents, BoxInAllThreeForms) {
     }
     // A closed box: every face's vertex normals point the way its winding does (CCW front faces).
     for (size_t t = 0; t < 12; ++t)
-      EXPECT_GT(glm::dot(geometric_normal(posed.batches[0], t), posed.batches[0].vertices[posed.batches[0].indices[t * 3]].normal), 0.99f);
+      EXPECT_GT(glm::dot(geometric_normal(posed.batches[0], t),
+                         posed.batches[0].vertices[posed.batches[0].indices[t * 3]].normal),
+                0.99f);
     EXPECT_TRUE(model->warnings().empty());
   }
 }
@@ -290,7 +291,8 @@ TEST(ModelContents, TriangleGetsAFlatNormalAndTheUpAxisConversion) {
 }
 
 TEST(ModelContents, TriangleWithoutIndices) {
-  PosedModel posed = load_gltf(kModels / "TriangleWithoutIndices/glTF/TriangleWithoutIndices.gltf")->pose(std::nullopt, 0.0);
+  PosedModel posed =
+      load_gltf(kModels / "TriangleWithoutIndices/glTF/TriangleWithoutIndices.gltf")->pose(std::nullopt, 0.0);
   ASSERT_EQ(posed.batches.size(), 1u);
   EXPECT_EQ(posed.batches[0].vertices.size(), 3u);
   EXPECT_EQ(posed.batches[0].indices, (std::vector<uint32_t>{0, 1, 2}));
@@ -299,7 +301,8 @@ TEST(ModelContents, TriangleWithoutIndices) {
 TEST(ModelContents, SparseAccessorValuesAreApplied) {
   LoadOptions z_up;
   z_up.up_axis = UpAxis::z;
-  PosedModel posed = load_gltf(kModels / "SimpleSparseAccessor/glTF-Embedded/SimpleSparseAccessor.gltf", z_up)->pose(std::nullopt, 0.0);
+  PosedModel posed = load_gltf(kModels / "SimpleSparseAccessor/glTF-Embedded/SimpleSparseAccessor.gltf", z_up)
+                         ->pose(std::nullopt, 0.0);
   // The base data lies in y 0..1; the sparse values move vertices 8, 10 and 12 to (1,2), (3,3), (5,4).
   EXPECT_EQ(posed.bounds_max, glm::vec3(6.0f, 4.0f, 0.0f));
   std::set<std::pair<float, float>> points;
@@ -420,8 +423,9 @@ TEST(ModelBuilt, NegativeScaleKeepsFrontFacesCounterClockwise) {
       if (!normals) m["meshes"][0]["primitives"][0]["attributes"].erase("NORMAL");
       PosedModel posed = load_gltf(write_model(dir.path, m), z_up)->pose(std::nullopt, 0.0);
       const DrawBatch& b = posed.batches[0];
-      glm::vec3 expected = glm::normalize(glm::vec3(1.0f / scale[0].get<float>(), 1.0f / scale[1].get<float>(),
-                                                    1.0f / scale[2].get<float>()) * glm::vec3(0, 0, 1));
+      glm::vec3 expected = glm::normalize(
+          glm::vec3(1.0f / scale[0].get<float>(), 1.0f / scale[1].get<float>(), 1.0f / scale[2].get<float>()) *
+          glm::vec3(0, 0, 1));
       for (const MeshVertex& v : b.vertices) EXPECT_NEAR(glm::dot(v.normal, expected), 1.0f, 1e-5f);
       EXPECT_NEAR(glm::dot(geometric_normal(b, 0), b.vertices[b.indices[0]].normal), 1.0f, 1e-5f);
     }
@@ -526,8 +530,9 @@ TEST(ModelBuilt, GlbContainers) {
   EXPECT_EQ(load(glb(m, nullptr)), "(no error)");  // everything in a data URI, no BIN chunk
   std::string empty;
   EXPECT_EQ(load(glb(m, &empty)), "(no error)");  // an empty BIN chunk SHOULD be left out, but may be there
-  EXPECT_NE(load(glb(in_bin, &empty)).find("buffers[0].byteLength: 120 is more than the GLB's BIN chunk holds (0 bytes)"),
-            std::string::npos);
+  EXPECT_NE(
+      load(glb(in_bin, &empty)).find("buffers[0].byteLength: 120 is more than the GLB's BIN chunk holds (0 bytes)"),
+      std::string::npos);
   EXPECT_NE(load(glb(in_bin, nullptr)).find("buffers[0].byteLength: 120 is more than"), std::string::npos);
   EXPECT_NE(load(glb(in_bin, &bin, 1)).find("m.glb: GLB: container version 1 is not supported"), std::string::npos);
   std::string truncated = glb(in_bin, &bin);
@@ -544,8 +549,8 @@ TEST(ModelBuilt, NormalizedIntegerAttributesAndQuantization) {
   TempDir dir;
   std::string bin;
   append<int16_t>(bin, {0, 0, 0, 0, 32767, 0, 0, 0, 0, 32767, 0, 0});  // POSITION as SHORT normalized (padded VEC3)
-  append<uint8_t>(bin, {255, 0, 0, 0, 0, 255, 0, 0, 0, 0, 255, 0});     // COLOR_0 as VEC3 UNSIGNED_BYTE normalized
-  append<uint16_t>(bin, {0, 0, 65535, 0, 0, 65535});                    // TEXCOORD_0 as UNSIGNED_SHORT normalized
+  append<uint8_t>(bin, {255, 0, 0, 0, 0, 255, 0, 0, 0, 0, 255, 0});    // COLOR_0 as VEC3 UNSIGNED_BYTE normalized
+  append<uint16_t>(bin, {0, 0, 65535, 0, 0, 65535});                   // TEXCOORD_0 as UNSIGNED_SHORT normalized
   json m = triangle_model();
   m["buffers"][0] = {{"byteLength", bin.size()}, {"uri", "data:application/octet-stream;base64," + base64(bin)}};
   m["bufferViews"] = {{{"buffer", 0}, {"byteLength", 24}, {"byteStride", 8}},
@@ -556,7 +561,8 @@ TEST(ModelBuilt, NormalizedIntegerAttributesAndQuantization) {
                     {{"bufferView", 2}, {"componentType", 5123}, {"normalized", true}, {"count", 3}, {"type", "VEC2"}}};
   m["meshes"][0]["primitives"][0] = {{"attributes", {{"POSITION", 0}, {"COLOR_0", 1}, {"TEXCOORD_0", 2}}}};
   fs::path file = write_model(dir.path, m);
-  EXPECT_NE(load_error(file).find("attributes.POSITION: accessor 0 has componentType 5122 (normalized)"), std::string::npos);
+  EXPECT_NE(load_error(file).find("attributes.POSITION: accessor 0 has componentType 5122 (normalized)"),
+            std::string::npos);
 
   m["extensionsUsed"] = {"KHR_mesh_quantization"};
   m["extensionsRequired"] = {"KHR_mesh_quantization"};
@@ -578,8 +584,9 @@ TEST(ModelBuilt, UnknownRequiredExtensionIsAnError) {
   json m = triangle_model();
   m["extensionsUsed"] = {"KHR_draco_mesh_compression"};
   m["extensionsRequired"] = {"KHR_draco_mesh_compression"};
-  EXPECT_NE(load_error(write_model(dir.path, m)).find("extensionsRequired: KHR_draco_mesh_compression is not supported"),
-            std::string::npos);
+  EXPECT_NE(
+      load_error(write_model(dir.path, m)).find("extensionsRequired: KHR_draco_mesh_compression is not supported"),
+      std::string::npos);
 }
 
 TEST(ModelBuilt, UnknownOptionalExtensionIsAWarning) {
@@ -600,24 +607,41 @@ TEST(ModelBuilt, ErrorsNameTheGltfPath) {
   std::vector<Case> cases = {
       {[](json& m) { m["accessors"][1]["count"] = 4; },
        "meshes[0].primitives[0].attributes.NORMAL: accessor 1 reads past the end of bufferView 1"},
-      {[](json& m) { m["accessors"][0]["byteOffset"] = 4; }, "attributes.POSITION: accessor 0 reads past the end of bufferView 0"},
-      {[](json& m) { m["bufferViews"][3]["byteLength"] = 25; }, "bufferViews[3]: bytes 96..96+25 run past the end of buffer 0"},
+      {[](json& m) { m["accessors"][0]["byteOffset"] = 4; },
+       "attributes.POSITION: accessor 0 reads past the end of bufferView 0"},
+      {[](json& m) { m["bufferViews"][3]["byteLength"] = 25; },
+       "bufferViews[3]: bytes 96..96+25 run past the end of buffer 0"},
       {[](json& m) { m["accessors"][0]["componentType"] = 5121; }, "which this attribute does not allow"},
       {[](json& m) { m["accessors"][2]["type"] = "SCALAR"; }, "TEXCOORD_0: accessor 2 has type SCALAR, expected VEC2"},
       {[](json& m) { m["meshes"][0]["primitives"][0]["material"] = 3; }, "material: material 3 does not exist"},
       {[](json& m) { m["nodes"][0]["mesh"] = 1; }, "nodes[0].mesh: mesh 1 does not exist"},
-      {[](json& m) { m["scenes"][0]["nodes"] = {0, 0}; }, "is listed twice"},
-      {[](json& m) { m["nodes"] = {{{"children", {1}}}, {{"children", {0}}, {"mesh", 0}}}; m["scenes"] = json::array(); },
+      {[](json& m) {
+         m["scenes"][0]["nodes"] = {0, 0};
+       },
+       "is listed twice"},
+      {[](json& m) {
+         m["nodes"] = {{{"children", {1}}}, {{"children", {0}}, {"mesh", 0}}};
+         m["scenes"] = json::array();
+       },
        "cycle"},
-      {[](json& m) { m["nodes"] = {{{"children", {2}}}, {{"children", {2}}}, {{"mesh", 0}}}; }, "already has parent node 0"},
+      {[](json& m) {
+         m["nodes"] = {{{"children", {2}}}, {{"children", {2}}}, {{"mesh", 0}}};
+       },
+       "already has parent node 0"},
       {[](json& m) { m["nodes"][0]["children"] = {0}; }, "nodes[0]: is part of a cycle"},
       {[](json& m) { m["bufferViews"][0]["byteStride"] = 6; }, "byteStride"},
       {[](json& m) { m["bufferViews"][0]["byteStride"] = 8; }, "smaller than its element size"},
       {[](json& m) { m["meshes"][0]["primitives"][0]["attributes"].erase("POSITION"); }, "no triangles to render"},
       {[](json& m) { m["asset"]["version"] = "1.0"; }, "asset.version"},
       {[](json& m) { m["buffers"][0]["byteLength"] = 121; }, "cannot parse"},
-      {[](json& m) { m["nodes"][0]["matrix"] = {1, 0, 0}; }, "nodes[0].matrix: 3 values"},
-      {[](json& m) { m["materials"] = {{{"alphaMode", "SOMETIMES"}}}; m["meshes"][0]["primitives"][0]["material"] = 0; },
+      {[](json& m) {
+         m["nodes"][0]["matrix"] = {1, 0, 0};
+       },
+       "nodes[0].matrix: 3 values"},
+      {[](json& m) {
+         m["materials"] = {{{"alphaMode", "SOMETIMES"}}};
+         m["meshes"][0]["primitives"][0]["material"] = 0;
+       },
        "alphaMode"},
   };
   for (const Case& c : cases) {
@@ -634,7 +658,7 @@ TEST(ModelBuilt, IndexAndSparseValuesAreChecked) {
   std::string bin;
   append<float>(bin, {0, 0, 0, 1, 0, 0, 0, 1, 0});
   append<uint16_t>(bin, {0, 1, 3, 0});  // index 3 is past the 3 vertices
-  append<uint16_t>(bin, {2, 1});         // sparse indices that do not increase
+  append<uint16_t>(bin, {2, 1});        // sparse indices that do not increase
   append<float>(bin, {5, 5, 5, 6, 6, 6});
   auto model = [&](bool sparse) {
     json m = triangle_model();
@@ -647,14 +671,14 @@ TEST(ModelBuilt, IndexAndSparseValuesAreChecked) {
                       {{"bufferView", 1}, {"componentType", 5123}, {"count", 3}, {"type", "SCALAR"}}};
     m["meshes"][0]["primitives"][0] = {{"attributes", {{"POSITION", 0}}}};
     if (sparse)
-      m["accessors"][0]["sparse"] = {{"count", 2},
-                                     {"indices", {{"bufferView", 2}, {"componentType", 5123}}},
-                                     {"values", {{"bufferView", 3}}}};
+      m["accessors"][0]["sparse"] = {
+          {"count", 2}, {"indices", {{"bufferView", 2}, {"componentType", 5123}}}, {"values", {{"bufferView", 3}}}};
     else
       m["meshes"][0]["primitives"][0]["indices"] = 1;
     return m;
   };
-  EXPECT_NE(load_error(write_model(dir.path, model(false))).find("indices: index 3 at position 2 is not below the vertex count 3"),
+  EXPECT_NE(load_error(write_model(dir.path, model(false)))
+                .find("indices: index 3 at position 2 is not below the vertex count 3"),
             std::string::npos);
   EXPECT_NE(load_error(write_model(dir.path, model(true))).find("sparse index 1 at position 1 does not increase"),
             std::string::npos);
@@ -664,23 +688,26 @@ TEST(ModelBuilt, AnimationSamplingAndClamping) {
   TempDir dir;
   std::string bin;
   append<float>(bin, {0, 0, 0, 1, 0, 0, 0, 1, 0});
-  append<float>(bin, {1, 3});                  // times
-  append<float>(bin, {0, 0, 0, 10, 0, 0});     // LINEAR translations
+  append<float>(bin, {1, 3});                    // times
+  append<float>(bin, {0, 0, 0, 10, 0, 0});       // LINEAR translations
   append<float>(bin, {0, 0, 0, 1, 1, 0, 0, 0});  // rotations: identity -> 180 deg about X
   json m = triangle_model();
   m["buffers"][0] = {{"byteLength", bin.size()}, {"uri", "data:application/octet-stream;base64," + base64(bin)}};
-  m["bufferViews"] = {{{"buffer", 0}, {"byteLength", 36}}, {{"buffer", 0}, {"byteOffset", 36}, {"byteLength", 8}},
-                      {{"buffer", 0}, {"byteOffset", 44}, {"byteLength", 24}}, {{"buffer", 0}, {"byteOffset", 68}, {"byteLength", 32}}};
+  m["bufferViews"] = {{{"buffer", 0}, {"byteLength", 36}},
+                      {{"buffer", 0}, {"byteOffset", 36}, {"byteLength", 8}},
+                      {{"buffer", 0}, {"byteOffset", 44}, {"byteLength", 24}},
+                      {{"buffer", 0}, {"byteOffset", 68}, {"byteLength", 32}}};
   m["accessors"] = {{{"bufferView", 0}, {"componentType", 5126}, {"count", 3}, {"type", "VEC3"}},
                     {{"bufferView", 1}, {"componentType", 5126}, {"count", 2}, {"type", "SCALAR"}},
                     {{"bufferView", 2}, {"componentType", 5126}, {"count", 2}, {"type", "VEC3"}},
                     {{"bufferView", 3}, {"componentType", 5126}, {"count", 2}, {"type", "VEC4"}}};
   m["meshes"][0]["primitives"][0] = {{"attributes", {{"POSITION", 0}}}};
-  m["animations"] = {{{"name", "move"},
-                      {"samplers", {{{"input", 1}, {"output", 2}}, {{"input", 1}, {"output", 3}, {"interpolation", "STEP"}}}},
-                      {"channels", {{{"sampler", 0}, {"target", {{"node", 0}, {"path", "translation"}}}}}}},
-                     {{"samplers", {{{"input", 1}, {"output", 3}}}},
-                      {"channels", {{{"sampler", 0}, {"target", {{"node", 0}, {"path", "rotation"}}}}}}}};
+  m["animations"] = {
+      {{"name", "move"},
+       {"samplers", {{{"input", 1}, {"output", 2}}, {{"input", 1}, {"output", 3}, {"interpolation", "STEP"}}}},
+       {"channels", {{{"sampler", 0}, {"target", {{"node", 0}, {"path", "translation"}}}}}}},
+      {{"samplers", {{{"input", 1}, {"output", 3}}}},
+       {"channels", {{{"sampler", 0}, {"target", {{"node", 0}, {"path", "rotation"}}}}}}}};
   LoadOptions z_up;
   z_up.up_axis = UpAxis::z;
   std::unique_ptr<Model> model = load_gltf(write_model(dir.path, m), z_up);
@@ -688,8 +715,8 @@ TEST(ModelBuilt, AnimationSamplingAndClamping) {
   EXPECT_EQ(model->animations()[0].name, "move");
   EXPECT_EQ(model->animations()[1].name, "animation1");
   EXPECT_EQ(model->animations()[0].duration_s, 3.0);
-  EXPECT_NEAR(model->pose(0, 2.0).bounds_min.x, 5.0f, 1e-5f);   // halfway between the keys
-  EXPECT_NEAR(model->pose(0, 0.5).bounds_min.x, 0.0f, 1e-5f);   // before the first key
+  EXPECT_NEAR(model->pose(0, 2.0).bounds_min.x, 5.0f, 1e-5f);    // halfway between the keys
+  EXPECT_NEAR(model->pose(0, 0.5).bounds_min.x, 0.0f, 1e-5f);    // before the first key
   EXPECT_NEAR(model->pose(0, 99.0).bounds_min.x, 10.0f, 1e-5f);  // clamped to the duration
   EXPECT_NEAR(model->pose(0, -5.0).bounds_min.x, 0.0f, 1e-5f);
   // Slerp halfway to 180 degrees about X: +Y turns to +Z, flipping the triangle into the XZ plane.
@@ -702,19 +729,22 @@ TEST(ModelBuilt, AnimationSamplingAndClamping) {
 TEST(ModelBuilt, CubicSplineMorphWeightsAndSkinning) {
   TempDir dir;
   std::string bin;
-  append<float>(bin, {0, 0, 0, 1, 0, 0, 0, 1, 0});           // 0: POSITION
-  append<float>(bin, {0, 0, 1, 0, 0, 1, 0, 0, 1});           // 36: morph target POSITION deltas
-  append<float>(bin, {0, 1});                                // 72: times
-  append<float>(bin, {0, 0, 0, 0, 0, 0, 8, 0, 0,             // 80: CUBICSPLINE translation: in, value, out
+  append<float>(bin, {0, 0, 0, 1, 0, 0, 0, 1, 0});  // 0: POSITION
+  append<float>(bin, {0, 0, 1, 0, 0, 1, 0, 0, 1});  // 36: morph target POSITION deltas
+  append<float>(bin, {0, 1});                       // 72: times
+  append<float>(bin, {0, 0, 0, 0, 0, 0, 8, 0, 0,    // 80: CUBICSPLINE translation: in, value, out
                       0, 0, 0, 10, 0, 0, 0, 0, 0});
-  append<float>(bin, {0, 1});                                // 152: LINEAR weights
+  append<float>(bin, {0, 1});                                  // 152: LINEAR weights
   append<uint8_t>(bin, {0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0});  // 160: JOINTS_0
-  append<float>(bin, {1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0});  // 172: WEIGHTS_0
+  append<float>(bin, {1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0});    // 172: WEIGHTS_0
   json m = triangle_model();
   m["buffers"][0] = {{"byteLength", bin.size()}, {"uri", "data:application/octet-stream;base64," + base64(bin)}};
-  m["bufferViews"] = {{{"buffer", 0}, {"byteLength", 36}},  {{"buffer", 0}, {"byteOffset", 36}, {"byteLength", 36}},
-                      {{"buffer", 0}, {"byteOffset", 72}, {"byteLength", 8}}, {{"buffer", 0}, {"byteOffset", 80}, {"byteLength", 72}},
-                      {{"buffer", 0}, {"byteOffset", 152}, {"byteLength", 8}}, {{"buffer", 0}, {"byteOffset", 160}, {"byteLength", 12}},
+  m["bufferViews"] = {{{"buffer", 0}, {"byteLength", 36}},
+                      {{"buffer", 0}, {"byteOffset", 36}, {"byteLength", 36}},
+                      {{"buffer", 0}, {"byteOffset", 72}, {"byteLength", 8}},
+                      {{"buffer", 0}, {"byteOffset", 80}, {"byteLength", 72}},
+                      {{"buffer", 0}, {"byteOffset", 152}, {"byteLength", 8}},
+                      {{"buffer", 0}, {"byteOffset", 160}, {"byteLength", 12}},
                       {{"buffer", 0}, {"byteOffset", 172}, {"byteLength", 48}}};
   m["accessors"] = {{{"bufferView", 0}, {"componentType", 5126}, {"count", 3}, {"type", "VEC3"}},
                     {{"bufferView", 1}, {"componentType", 5126}, {"count", 3}, {"type", "VEC3"}},
@@ -729,9 +759,11 @@ TEST(ModelBuilt, CubicSplineMorphWeightsAndSkinning) {
   // Morph target plus a CUBICSPLINE translation on a plain node.
   m["meshes"][0] = {{"primitives", {{{"attributes", {{"POSITION", 0}}}, {"targets", {{{"POSITION", 1}}}}}}},
                     {"weights", {0.25}}};
-  m["animations"] = {{{"samplers", {{{"input", 2}, {"output", 3}, {"interpolation", "CUBICSPLINE"}}, {{"input", 2}, {"output", 4}}}},
-                      {"channels", {{{"sampler", 0}, {"target", {{"node", 0}, {"path", "translation"}}}},
-                                    {{"sampler", 1}, {"target", {{"node", 0}, {"path", "weights"}}}}}}}};
+  m["animations"] = {
+      {{"samplers", {{{"input", 2}, {"output", 3}, {"interpolation", "CUBICSPLINE"}}, {{"input", 2}, {"output", 4}}}},
+       {"channels",
+        {{{"sampler", 0}, {"target", {{"node", 0}, {"path", "translation"}}}},
+         {{"sampler", 1}, {"target", {{"node", 0}, {"path", "weights"}}}}}}}};
   std::unique_ptr<Model> model = load_gltf(write_model(dir.path, m), z_up);
   EXPECT_NEAR(model->pose(std::nullopt, 0.0).bounds_min.z, 0.25f, 1e-6f);  // the mesh's default weight
   PosedModel half = model->pose(0, 0.5);
@@ -742,7 +774,8 @@ TEST(ModelBuilt, CubicSplineMorphWeightsAndSkinning) {
   // Skinned: the mesh node's own transform is ignored, the joint's applies.
   m.erase("animations");
   m["meshes"][0] = {{"primitives", {{{"attributes", {{"POSITION", 0}, {"JOINTS_0", 5}, {"WEIGHTS_0", 6}}}}}}};
-  m["nodes"] = {{{"mesh", 0}, {"skin", 0}, {"translation", {100, 0, 0}}}, {{"translation", {0, 0, 5}}, {"scale", {2, 2, 2}}}};
+  m["nodes"] = {{{"mesh", 0}, {"skin", 0}, {"translation", {100, 0, 0}}},
+                {{"translation", {0, 0, 5}}, {"scale", {2, 2, 2}}}};
   m["scenes"][0]["nodes"] = {0, 1};
   m["skins"] = {{{"joints", {1}}}};
   PosedModel skinned = load_gltf(write_model(dir.path, m), z_up)->pose(std::nullopt, 0.0);
@@ -754,7 +787,8 @@ TEST(ModelBuilt, CubicSplineMorphWeightsAndSkinning) {
             std::string::npos);
   m["meshes"][0]["primitives"][0]["attributes"]["JOINTS_0"] = 5;
   m["skins"] = {{{"joints", {1}}, {"inverseBindMatrices", 6}}};
-  EXPECT_NE(load_error(write_model(dir.path, m)).find("skins[0].inverseBindMatrices: accessor 6 has type VEC4, expected MAT4"),
+  EXPECT_NE(load_error(write_model(dir.path, m))
+                .find("skins[0].inverseBindMatrices: accessor 6 has type VEC4, expected MAT4"),
             std::string::npos);
 }
 
@@ -819,10 +853,11 @@ TEST(Confinement, OnlyFilesInTheModelsFolderAreRead) {
   EXPECT_NO_THROW(load_gltf(with_uri("tri.bin")));
   EXPECT_NO_THROW(load_gltf(with_uri("./tri.bin")));
   std::string abs = (dir.path / "secret.bin").string();
-  for (std::string uri : {std::string("../secret.bin"), abs, "file://" + abs, std::string("http://example.com/secret.bin"),
-                          std::string("subdir"), std::string("tri.bin%00.png"), std::string("%2e%2e/secret.bin"),
-                          std::string("subdir/../../secret.bin"), std::string("link.bin"), std::string("missing.bin"),
-                          std::string("..%2Fsecret.bin"), std::string("%zz.bin"), std::string("C:\\secret.bin")}) {
+  for (std::string uri :
+       {std::string("../secret.bin"), abs, "file://" + abs, std::string("http://example.com/secret.bin"),
+        std::string("subdir"), std::string("tri.bin%00.png"), std::string("%2e%2e/secret.bin"),
+        std::string("subdir/../../secret.bin"), std::string("link.bin"), std::string("missing.bin"),
+        std::string("..%2Fsecret.bin"), std::string("%zz.bin"), std::string("C:\\secret.bin")}) {
     std::string error = load_error(with_uri(uri));
     EXPECT_NE(error.find("model.gltf: buffers[0].uri: '" + uri + "'"), std::string::npos) << uri << " -> " << error;
   }
@@ -834,9 +869,11 @@ TEST(Confinement, OnlyFilesInTheModelsFolderAreRead) {
   json m = good;
   m["images"] = {{{"uri", "../secret.png"}}};
   m["textures"] = {{{"source", 0}}};
-  EXPECT_NE(load_error(write_model(model_dir, m)).find("images[0].uri: '../secret.png' contains '..'"), std::string::npos);
+  EXPECT_NE(load_error(write_model(model_dir, m)).find("images[0].uri: '../secret.png' contains '..'"),
+            std::string::npos);
   m["images"] = {{{"uri", "%!QAAAQAAA5"}}};  // tinygltf issue 416: decodes to a NUL and a directory
-  EXPECT_NE(load_error(write_model(model_dir, m)).find("images[0].uri: '%!QAAAQAAA5' invalid percent-escape"), std::string::npos);
+  EXPECT_NE(load_error(write_model(model_dir, m)).find("images[0].uri: '%!QAAAQAAA5' invalid percent-escape"),
+            std::string::npos);
 }
 
 TEST(Confinement, TheWorkingDirectoryIsNeverSearched) {
@@ -873,8 +910,9 @@ TEST(Confinement, ImagesAreCheckedBeforeDecoding) {
   // An image bufferView past its buffer is refused before tinygltf touches it.
   m["images"] = {{{"bufferView", 0}, {"mimeType", "image/png"}}};
   m["bufferViews"][0]["byteOffset"] = 100;
-  EXPECT_NE(load_error(write_model(dir.path, m)).find("images[0].bufferView: bufferView 0 runs past the end of buffer 0"),
-            std::string::npos);
+  EXPECT_NE(
+      load_error(write_model(dir.path, m)).find("images[0].bufferView: bufferView 0 runs past the end of buffer 0"),
+      std::string::npos);
 }
 
 // Damaged copies of real files: every load either succeeds (and poses) or throws ModelError; run
@@ -886,12 +924,14 @@ TEST(Mutations, NeverCrashOrThrowAnythingButModelError) {
   const char* seed_env = std::getenv("RELUME_MUTATION_SEED");
   int rounds = rounds_env ? std::atoi(rounds_env) : 250;
   std::mt19937 random(seed_env ? uint32_t(std::atoi(seed_env)) : 12345u);
-  const char* kNumbers[] = {"0", "1", "2", "-1", "3.5", "255", "65536", "4294967295", "4294967296", "99999999999999", "1e300"};
+  const char* kNumbers[] = {"0",    "1", "2", "-1", "3.5", "255", "65536", "4294967295", "4294967296", "99999999999999",
+                            "1e300"};
   size_t loaded = 0, refused = 0;
-  for (const char* seed : {"Box/glTF-Binary/Box.glb", "Box/glTF-Embedded/Box.gltf", "BoxTextured/glTF-Binary/BoxTextured.glb",
-                           "SimpleSparseAccessor/glTF-Embedded/SimpleSparseAccessor.gltf",
-                           "AnimatedMorphCube/glTF-Binary/AnimatedMorphCube.glb", "RiggedSimple/glTF-Binary/RiggedSimple.glb",
-                           "BoxAnimated/glTF-Binary/BoxAnimated.glb"}) {
+  for (const char* seed :
+       {"Box/glTF-Binary/Box.glb", "Box/glTF-Embedded/Box.gltf", "BoxTextured/glTF-Binary/BoxTextured.glb",
+        "SimpleSparseAccessor/glTF-Embedded/SimpleSparseAccessor.gltf",
+        "AnimatedMorphCube/glTF-Binary/AnimatedMorphCube.glb", "RiggedSimple/glTF-Binary/RiggedSimple.glb",
+        "BoxAnimated/glTF-Binary/BoxAnimated.glb"}) {
     std::ifstream in(kModels / seed, std::ios::binary);
     std::string original((std::istreambuf_iterator<char>(in)), {});
     fs::path file = dir.path / fs::path(seed).filename();
@@ -913,8 +953,8 @@ TEST(Mutations, NeverCrashOrThrowAnythingButModelError) {
             for (json& child : *v) todo.push_back(&child);
         }
         json* target = values[random() % values.size()];
-        const json kValues[] = {-1, 0, 1, 3, 1000000000, 4294967296.0, "x", nullptr, json::array(), json::object(), true,
-                                {0, 0}};
+        const json kValues[] = {
+            -1, 0, 1, 3, 1000000000, 4294967296.0, "x", nullptr, json::array(), json::object(), true, {0, 0}};
         if (target->is_object() && !target->empty() && random() % 2) {
           auto it = target->begin();
           std::advance(it, long(random() % target->size()));
@@ -981,7 +1021,8 @@ TEST(DecodeImageMemory, ChecksMagicBytesAndLimits) {
   std::string gif = "GIF89a\x01\x00\x01\x00";
   EXPECT_THROW(decode_image_memory(std::as_bytes(std::span(gif.data(), gif.size())), "x", {}), ImageFileError);
   std::string truncated = "\x89PNG\r\n\x1a\n";
-  EXPECT_THROW(decode_image_memory(std::as_bytes(std::span(truncated.data(), truncated.size())), "x", {}), ImageFileError);
+  EXPECT_THROW(decode_image_memory(std::as_bytes(std::span(truncated.data(), truncated.size())), "x", {}),
+               ImageFileError);
   std::string jpeg = "\xff\xd8\xff\xe0 broken";
   EXPECT_THROW(decode_image_memory(std::as_bytes(std::span(jpeg.data(), jpeg.size())), "x", {}), ImageFileError);
 }

@@ -49,12 +49,12 @@ std::vector<std::string> drawing(char c) {
 }
 
 TEST(FontData, DigitsAndReplacementMatchTheirDrawings) {
-  EXPECT_EQ(drawing('1'), (std::vector<std::string>{"..#..", ".##..", "..#..", "..#..", "..#..", "..#..", ".###.",
-                                                    "....."}));
-  EXPECT_EQ(drawing('8'), (std::vector<std::string>{".###.", "#...#", "#...#", ".###.", "#...#", "#...#", ".###.",
-                                                    "....."}));
-  EXPECT_EQ(drawing('?'), (std::vector<std::string>{".###.", "#...#", "....#", "...#.", "..#..", ".....", "..#..",
-                                                    "....."}));
+  EXPECT_EQ(drawing('1'),
+            (std::vector<std::string>{"..#..", ".##..", "..#..", "..#..", "..#..", "..#..", ".###.", "....."}));
+  EXPECT_EQ(drawing('8'),
+            (std::vector<std::string>{".###.", "#...#", "#...#", ".###.", "#...#", "#...#", ".###.", "....."}));
+  EXPECT_EQ(drawing('?'),
+            (std::vector<std::string>{".###.", "#...#", "....#", "...#.", "..#..", ".....", "..#..", "....."}));
   EXPECT_EQ(drawing('g')[7], ".###.") << "descender row";
   EXPECT_EQ(glyph_pixels('1'), 10);
   EXPECT_EQ(glyph_pixels('8'), 17);
@@ -75,9 +75,11 @@ TEST(FontData, EveryGlyphFitsItsCellAndIsDistinct) {
 TEST(Printable, UnprintableBytesAndUtf8SequencesBecomeOneQuestionMark) {
   EXPECT_EQ(overlay::printable("0123456789 ms"), "0123456789 ms");
   EXPECT_EQ(overlay::printable(std::string("a\x01\tb\n\x7f", 6)), "a??b??");
-  EXPECT_EQ(overlay::printable("16.7 \xC2\xB5s"), "16.7 ?s");           // U+00B5 micro sign, 2 bytes
-  EXPECT_EQ(overlay::printable("\xE2\x86\x92x"), "?x");                 // U+2192 arrow, 3 bytes
-  EXPECT_EQ(overlay::printable("a\x80" "b"), "a?b");                    // a stray continuation byte
+  EXPECT_EQ(overlay::printable("16.7 \xC2\xB5s"), "16.7 ?s");  // U+00B5 micro sign, 2 bytes
+  EXPECT_EQ(overlay::printable("\xE2\x86\x92x"), "?x");        // U+2192 arrow, 3 bytes
+  EXPECT_EQ(overlay::printable("a\x80"
+                               "b"),
+            "a?b");  // a stray continuation byte
   EXPECT_EQ(overlay::printable(std::string("\0", 1)), "?");
 }
 
@@ -146,8 +148,8 @@ int count_mismatches(const CpuImage& image, Canvas& expected, int tolerance = 1)
       for (size_t c = 0; c < 4; ++c) same = same && std::abs(int(got[c]) - int(want[c])) <= tolerance;
       if (!same && ++mismatches <= 5)
         ADD_FAILURE() << "pixel (" << x << ", " << y << "): got " << int(got[0]) << "," << int(got[1]) << ","
-                      << int(got[2]) << "," << int(got[3]) << " expected " << int(want[0]) << "," << int(want[1])
-                      << "," << int(want[2]) << "," << int(want[3]);
+                      << int(got[2]) << "," << int(got[3]) << " expected " << int(want[0]) << "," << int(want[1]) << ","
+                      << int(want[2]) << "," << int(want[3]);
     }
   return mismatches;
 }
@@ -183,9 +185,8 @@ TEST_F(OverlayTest, TextPixelsAppearOnlyInsideTheGlyphBox) {
   CpuImage image = render(200, 40, {line});
   // Glyphs start one font pixel inside the line box and span 13 cells of 6, 8 rows tall.
   const uint32_t x0 = 12, x1 = x0 + 2 * (12 * 6 + 5), y0 = 7, y1 = y0 + 2 * 8;
-  int outside = count_pixels(image, [&](uint32_t x, uint32_t y, Rgba p) {
-    return p != kClear && !(x >= x0 && x < x1 && y >= y0 && y < y1);
-  });
+  int outside = count_pixels(
+      image, [&](uint32_t x, uint32_t y, Rgba p) { return p != kClear && !(x >= x0 && x < x1 && y >= y0 && y < y1); });
   EXPECT_EQ(outside, 0);
   int lit = count_pixels(image, [](uint32_t, uint32_t, Rgba p) { return p == kWhite; });
   int expected_lit = 0;
@@ -201,8 +202,8 @@ TEST_F(OverlayTest, DigitLitPixelCountsScaleWithTheSquareOfScale) {
     SCOPED_TRACE(std::string("digit ") + digit);
     const int expected = digit == '1' ? 10 : 17;  // the drawings in FontData
     for (uint32_t scale : {1u, 2u}) {
-      CpuImage image = render(32, 32, {{.text = std::string(1, digit), .x = 3, .y = 4, .scale = scale,
-                                        .background = false}});
+      CpuImage image =
+          render(32, 32, {{.text = std::string(1, digit), .x = 3, .y = 4, .scale = scale, .background = false}});
       int lit = count_pixels(image, [](uint32_t, uint32_t, Rgba p) { return p == kWhite; });
       int other = count_pixels(image, [](uint32_t, uint32_t, Rgba p) { return p != kWhite && p != kClear; });
       EXPECT_EQ(lit, expected * int(scale * scale)) << "scale " << scale;
@@ -268,9 +269,17 @@ TEST_F(OverlayTest, LongLineIsSplitAcrossDrawsAndDrawnCompletely) {
 
 TEST_F(OverlayTest, UnprintableCharactersRenderAsQuestionMarks) {
   // Same x, different rows: the "\x01" and "?" lines must look the same, and so must the micro sign.
-  std::vector<TextLine> lines = {{.text = "a\x01" "b", .x = 0, .y = 0, .scale = 2},
+  std::vector<TextLine> lines = {{.text = "a\x01"
+                                          "b",
+                                  .x = 0,
+                                  .y = 0,
+                                  .scale = 2},
                                  {.text = "a?b", .x = 0, .y = 20, .scale = 2},
-                                 {.text = "a\xC2\xB5" "b", .x = 0, .y = 40, .scale = 2}};
+                                 {.text = "a\xC2\xB5"
+                                          "b",
+                                  .x = 0,
+                                  .y = 40,
+                                  .scale = 2}};
   CpuImage image = render(48, 60, lines);
   int differ = 0;
   for (uint32_t y = 0; y < 20; ++y)
@@ -290,8 +299,8 @@ TEST_F(OverlayTest, SeveralLinesColoursAndClippingMatchTheReference) {
       {.text = "frame 16.7 ms", .x = 4, .y = 4, .scale = 1, .color = {0, 1, 0, 1}},
       {.text = "lights: 128", .x = 4, .y = 4 + int(overlay::line_height(1)), .scale = 1},
       {.text = "[H] help  [Q] quit", .x = -7, .y = 30, .scale = 2, .color = {1, 0, 1, 1}},  // clipped left
-      {.text = "bottom right", .x = 60, .y = 52, .scale = 3, .background = false},        // clipped right, bottom
-      {.text = "", .x = 0, .y = 0},                                                        // nothing at all
+      {.text = "bottom right", .x = 60, .y = 52, .scale = 3, .background = false},          // clipped right, bottom
+      {.text = "", .x = 0, .y = 0},                                                         // nothing at all
   };
   CpuImage image = render(100, 64, lines);
   Canvas expected = reference(100, 64, kClear, lines);

@@ -69,8 +69,13 @@ TEST_F(LayerRendererTest, CubeLayersAgreeWithTheCamera) {
   for (double angle : {30.0, 90.0})
     for (double facing : {0.0, 30.0}) {
       SCOPED_TRACE("angle " + std::to_string(angle) + " facing " + std::to_string(facing));
-      prerender::SpriteCamera camera{.angle_deg = angle, .facing_deg = facing, .pixels_per_unit = 40,
-                                     .width = 96, .height = 96, .origin_x = 48.5, .origin_y = 48.5};
+      prerender::SpriteCamera camera{.angle_deg = angle,
+                                     .facing_deg = facing,
+                                     .pixels_per_unit = 40,
+                                     .width = 96,
+                                     .height = 96,
+                                     .origin_x = 48.5,
+                                     .origin_y = 48.5};
       prerender::LayerRenderer renderer(device(), cube, {.width = 96, .height = 96});
       prerender::ViewLayers layers = renderer.render(cube.pose({}, 0), camera);
       ASSERT_EQ(layers.position.width, 96u);
@@ -88,14 +93,16 @@ TEST_F(LayerRendererTest, CubeLayersAgreeWithTheCamera) {
           ++covered;
           // The stored point projects back onto the centre of its own pixel.
           glm::dvec2 image = prerender::world_to_image(camera, glm::dvec3(p));
-          worst_reprojection = std::max({worst_reprojection, std::abs(image.x - (x + 0.5)), std::abs(image.y - (y + 0.5))});
+          worst_reprojection =
+              std::max({worst_reprojection, std::abs(image.x - (x + 0.5)), std::abs(image.y - (y + 0.5))});
           EXPECT_NEAR(glm::length(glm::vec3(n)), 1.0f, 1e-5f);
           // Back faces are culled: every visible normal faces the camera.
           EXPECT_GT(view::toward_camera(angle, glm::dvec3(n)), -1e-6);
           // The point lies on the surface of the (rotated, scaled) cube.
           glm::dvec3 model = glm::dvec3(p) / 40.0;
           double f = -facing * M_PI / 180.0;
-          glm::dvec3 unrotated(model.x * std::cos(f) - model.y * std::sin(f), model.x * std::sin(f) + model.y * std::cos(f), model.z);
+          glm::dvec3 unrotated(model.x * std::cos(f) - model.y * std::sin(f),
+                               model.x * std::sin(f) + model.y * std::cos(f), model.z);
           double extent = std::max({std::abs(unrotated.x), std::abs(unrotated.y), std::abs(unrotated.z)});
           EXPECT_NEAR(extent, 0.5, 1e-4);
           EXPECT_NEAR(a.x, 0.5f, 1e-6f);
@@ -110,8 +117,8 @@ TEST_F(LayerRendererTest, CubeLayersAgreeWithTheCamera) {
 
 TEST_F(LayerRendererTest, SupersampledTargetsKeepTheSameCamera) {
   CubeModel cube;
-  prerender::SpriteCamera camera{.angle_deg = 30, .pixels_per_unit = 40, .width = 64, .height = 64,
-                                 .origin_x = 32, .origin_y = 32};
+  prerender::SpriteCamera camera{
+      .angle_deg = 30, .pixels_per_unit = 40, .width = 64, .height = 64, .origin_x = 32, .origin_y = 32};
   prerender::LayerRenderer renderer(device(), cube, {.width = 64, .height = 64, .supersample = 4});
   prerender::ViewLayers layers = renderer.render(cube.pose({}, 0), camera);
   ASSERT_EQ(layers.position.width, 256u);

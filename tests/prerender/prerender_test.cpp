@@ -75,8 +75,11 @@ size_t check_sprite(const sprite::SpriteMeta& meta, const DecodedSprite& sprite)
   size_t covered_total = 0;
   for (const DecodedView& view : sprite.views) {
     SCOPED_TRACE("facing " + std::to_string(view.facing_deg));
-    prerender::SpriteCamera camera{.angle_deg = sprite.view_angle_deg, .width = view.width, .height = view.height,
-                                   .origin_x = sprite.origin_x, .origin_y = sprite.origin_y};
+    prerender::SpriteCamera camera{.angle_deg = sprite.view_angle_deg,
+                                   .width = view.width,
+                                   .height = view.height,
+                                   .origin_x = sprite.origin_x,
+                                   .origin_y = sprite.origin_y};
     int coverage_mismatch = 0, off_pixel = 0, outside_box = 0;
     for (uint32_t y = 0; y < view.height; ++y)
       for (uint32_t x = 0; x < view.width; ++x) {
@@ -111,8 +114,8 @@ TEST_P(EveryModel, EightFacingsAtAngles30And90WithAndWithoutSupersampling) {
   // Every encoding is exercised on every model: the defaults, the paper's, and the others.
   for (Config config : {Config{30, 1, N::octahedral16, O::rgb16_box}, Config{90, 1, N::rgb8, O::rgb8_box},
                         Config{30, 4, N::rgb16, O::depth16}, Config{90, 4, N::octahedral8, O::rgb16_box}}) {
-    SCOPED_TRACE("angle " + std::to_string(config.angle) + " supersample " + std::to_string(config.supersample) +
-                 " " + std::string(to_string(config.normals)) + " " + std::string(to_string(config.offsets)));
+    SCOPED_TRACE("angle " + std::to_string(config.angle) + " supersample " + std::to_string(config.supersample) + " " +
+                 std::string(to_string(config.normals)) + " " + std::string(to_string(config.offsets)));
     prerender::PrerenderOptions options;
     options.model = kModels / GetParam();
     options.out = scratch("every-model");

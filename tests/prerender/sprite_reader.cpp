@@ -3,8 +3,8 @@
 #include <cstring>
 #include <stdexcept>
 
-#include <glm/geometric.hpp>
 #include <yaml-cpp/yaml.h>
+#include <glm/geometric.hpp>
 
 #include "engine/image/cpu_image.h"
 
@@ -36,9 +36,11 @@ DecodedSprite read_relume_sprite(const std::filesystem::path& folder, sprite::Sp
   auto normal_encoding = sprite::parse_normal_encoding(meta.layers.at("normal").encoding);
   auto offset_encoding = sprite::parse_offset_encoding(meta.layers.at("offset").encoding);
   if (!normal_encoding || !offset_encoding) throw std::runtime_error("unknown encodings in " + folder.string());
-  sprite::OffsetSpace space{{{meta.box_min[0], meta.box_min[1], meta.box_min[2]},
-                                {meta.box_max[0], meta.box_max[1], meta.box_max[2]}},
-                               meta.view_angle_deg, meta.origin[0], meta.origin[1]};
+  sprite::OffsetSpace space{
+      {{meta.box_min[0], meta.box_min[1], meta.box_min[2]}, {meta.box_max[0], meta.box_max[1], meta.box_max[2]}},
+      meta.view_angle_deg,
+      meta.origin[0],
+      meta.origin[1]};
   DecodedSprite out;
   out.view_angle_deg = meta.view_angle_deg;
   out.origin_x = meta.origin[0];
@@ -60,7 +62,8 @@ DecodedSprite read_relume_sprite(const std::filesystem::path& folder, sprite::Sp
         p.covered = d.w > 0.0f;
         p.diffuse = glm::vec3(d);
         p.normal = sprite::decode_normal(*normal_encoding, normal, x, y);
-        p.raw_normal = glm::dvec3(channel(normal, x, y, 0), channel(normal, x, y, 1), channel(normal, x, y, 2)) * 2.0 - 1.0;
+        p.raw_normal =
+            glm::dvec3(channel(normal, x, y, 0), channel(normal, x, y, 1), channel(normal, x, y, 2)) * 2.0 - 1.0;
         p.position = sprite::decode_offset(*offset_encoding, offset, space, x, y);
         decoded.pixels.push_back(p);
       }
@@ -93,7 +96,8 @@ DecodedSprite read_seed_sprite(const std::filesystem::path& folder) {
         DecodedPixel p;
         p.alpha = float(channel(diffuse, x, y, 3));
         p.covered = p.alpha > 0.0f;
-        p.raw_normal = glm::dvec3(channel(normal, x, y, 0), channel(normal, x, y, 1), channel(normal, x, y, 2)) * 2.0 - 1.0;
+        p.raw_normal =
+            glm::dvec3(channel(normal, x, y, 0), channel(normal, x, y, 1), channel(normal, x, y, 2)) * 2.0 - 1.0;
         p.normal = glm::length(p.raw_normal) > 0 ? glm::normalize(p.raw_normal) : p.raw_normal;
         glm::dvec3 o(channel(offset, x, y, 0), channel(offset, x, y, 1), channel(offset, x, y, 2));
         if (o != glm::dvec3(0.0)) p.position = out.box_min + (out.box_max - out.box_min) * o;

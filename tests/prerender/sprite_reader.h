@@ -8,18 +8,18 @@
 
 #include <glm/vec3.hpp>
 
-#include "engine/sprite/sprite_meta.h"
 #include "engine/sprite/encoding.h"
+#include "engine/sprite/sprite_meta.h"
 
 namespace relume::test {
 
 struct DecodedPixel {
-  bool covered = false;        // diffuse alpha > 0
+  bool covered = false;  // diffuse alpha > 0
   float alpha = 0.0f;
-  glm::dvec3 normal{0.0};      // decoded (unit length for octahedral; raw rgb*2-1 for rgb encodings)
-  glm::dvec3 raw_normal{0.0};  // before any renormalisation
+  glm::dvec3 normal{0.0};              // decoded (unit length for octahedral; raw rgb*2-1 for rgb encodings)
+  glm::dvec3 raw_normal{0.0};          // before any renormalisation
   std::optional<glm::dvec3> position;  // world px relative to the origin; nullopt = background
-  glm::vec3 diffuse{0.0f};     // linear
+  glm::vec3 diffuse{0.0f};             // linear
 };
 
 struct DecodedView {

@@ -11,8 +11,8 @@
 
 #include <unistd.h>
 
-#include <glm/geometric.hpp>
 #include <gtest/gtest.h>
+#include <glm/geometric.hpp>
 #include <nlohmann/json.hpp>
 
 #include "engine/image/cpu_image.h"
@@ -68,11 +68,14 @@ bool is_tile(const DemoModel& m) { return m.name.starts_with("tile-"); }
 // What each model is made of, independently of how the generator counts.
 size_t expected_triangles(const std::string& name) {
   static const std::map<std::string, size_t> kTriangles = {
-      {"tile-flat", 12},                        // 6 quads
-      {"tile-slope-ne", 8}, {"tile-slope-se", 8}, {"tile-slope-sw", 8}, {"tile-slope-nw", 8},  // 3 quads, 2 ends
-      {"pillar", 24 * 2 + 2 * 24},              // side quads, two fans
-      {"sphere", 32 * 2 + 32 * 14 * 2},         // two pole fans, 14 bands of quads
-      {"crate", 6 * 9 * 2},                     // 3 x 3 quads a face
+      {"tile-flat", 12},  // 6 quads
+      {"tile-slope-ne", 8},
+      {"tile-slope-se", 8},
+      {"tile-slope-sw", 8},
+      {"tile-slope-nw", 8},              // 3 quads, 2 ends
+      {"pillar", 24 * 2 + 2 * 24},       // side quads, two fans
+      {"sphere", 32 * 2 + 32 * 14 * 2},  // two pole fans, 14 bands of quads
+      {"crate", 6 * 9 * 2},              // 3 x 3 quads a face
       {"ring", 32 * 16 * 2},
   };
   auto it = kTriangles.find(name);
@@ -180,7 +183,8 @@ TEST_P(EveryDemoModel, LoadsWithOutwardUnitNormalsInsideItsBounds) {
   const DemoModel& model = GetParam();
   TempDir dir;
   prerender::write_demo_models(dir.path);
-  std::unique_ptr<prerender::Model> loaded = prerender::load_gltf(dir.path / model.file_name, {.up_axis = model.up_axis});
+  std::unique_ptr<prerender::Model> loaded =
+      prerender::load_gltf(dir.path / model.file_name, {.up_axis = model.up_axis});
   for (const std::string& w : loaded->warnings()) ADD_FAILURE() << "loader warning: " << w;
   prerender::PosedModel posed = loaded->pose(std::nullopt, 0.0);
   ASSERT_FALSE(posed.batches.empty());
@@ -226,7 +230,8 @@ TEST_P(EveryDemoModel, LoadsWithOutwardUnitNormalsInsideItsBounds) {
   int not_unit = 0, inward = 0, winding = 0;
   for (const prerender::DrawBatch& b : posed.batches)
     for (size_t t = 0; t < b.indices.size(); t += 3) {
-      const prerender::MeshVertex* v[3] = {&b.vertices[b.indices[t]], &b.vertices[b.indices[t + 1]], &b.vertices[b.indices[t + 2]]};
+      const prerender::MeshVertex* v[3] = {&b.vertices[b.indices[t]], &b.vertices[b.indices[t + 1]],
+                                           &b.vertices[b.indices[t + 2]]};
       glm::vec3 centroid = (v[0]->position + v[1]->position + v[2]->position) / 3.0f;
       glm::vec3 out = centroid - inside(centroid);
       glm::vec3 cross = glm::cross(v[1]->position - v[0]->position, v[2]->position - v[0]->position);
@@ -249,7 +254,8 @@ TEST_P(EveryDemoModel, HasItsMaterial) {
   const DemoModel& model = GetParam();
   TempDir dir;
   prerender::write_demo_models(dir.path);
-  std::unique_ptr<prerender::Model> loaded = prerender::load_gltf(dir.path / model.file_name, {.up_axis = model.up_axis});
+  std::unique_ptr<prerender::Model> loaded =
+      prerender::load_gltf(dir.path / model.file_name, {.up_axis = model.up_axis});
   prerender::PosedModel posed = loaded->pose(std::nullopt, 0.0);
   const std::vector<prerender::Material>& materials = loaded->materials();
   auto material_of = [&](const prerender::DrawBatch& b) { return materials.at(b.material); };

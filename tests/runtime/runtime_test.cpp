@@ -2,27 +2,27 @@
 // reference (engine/lighting/reference.h) evaluated in double precision on the very texels the pages
 // hold, occlusion from reconstructed depth, sprite pages, both object-data paths.
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
-#include <cctype>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <map>
 
+#include <gtest/gtest.h>
 #include <glm/common.hpp>
 #include <glm/geometric.hpp>
 #include <glm/vector_relational.hpp>
-#include <gtest/gtest.h>
 
 #include "engine/gpu/context.h"
 #include "engine/gpu/target.h"
 #include "engine/runtime/renderer.h"
 #include "engine/runtime/scene_runtime.h"
-#include "engine/scene/scene_lights.h"
 #include "engine/runtime/sprite_pages.h"
 #include "engine/runtime/sprite_source.h"
+#include "engine/scene/scene_lights.h"
 #include "relume/runtime.h"
 #include "tests/gpu_fixture.h"
 #include "tests/runtime/synthetic_sprites.h"
@@ -41,7 +41,7 @@ struct Comparison {
   double max_error = 0.0;              // 8-bit units, pixels a sprite covers with alpha 255
   double max_error_translucent = 0.0;  // pixels blended by the forward pass
   double max_error_background = 0.0;
-  double share_over_half = 0.0;        // of the covered pixels' channels
+  double share_over_half = 0.0;  // of the covered pixels' channels
   size_t covered = 0;
   uint32_t worst_x = 0, worst_y = 0;  // where the opaque maximum is, for the failure message
   double worst_gpu = 0.0, worst_expected = 0.0;
@@ -83,7 +83,8 @@ class RuntimeTest : public test::GpuTest {
         if (!t.covered) continue;
         if (object.clip) {
           glm::dvec3 rel = t.offset;
-          if (glm::any(glm::lessThan(rel, object.clip->min)) || glm::any(glm::greaterThan(rel, object.clip->max))) continue;
+          if (glm::any(glm::lessThan(rel, object.clip->min)) || glm::any(glm::greaterThan(rel, object.clip->max)))
+            continue;
         }
         lighting::Surface s;
         s.albedo = t.albedo_code;
@@ -110,8 +111,12 @@ class RuntimeTest : public test::GpuTest {
         c.covered += covered[i] != 0;
         for (int ch = 0; ch < 3; ++ch) {
           double e = std::abs(double(image.u8(x, y, uint32_t(ch))) - expected[i][ch]);
-          double& worst = covered[i] == 1 ? c.max_error : covered[i] == 2 ? c.max_error_translucent : c.max_error_background;
-          if (covered[i] == 1 && e > c.max_error) c.worst_x = x, c.worst_y = y, c.worst_gpu = image.u8(x, y, uint32_t(ch)), c.worst_expected = expected[i][ch];
+          double& worst = covered[i] == 1   ? c.max_error
+                          : covered[i] == 2 ? c.max_error_translucent
+                                            : c.max_error_background;
+          if (covered[i] == 1 && e > c.max_error)
+            c.worst_x = x, c.worst_y = y, c.worst_gpu = image.u8(x, y, uint32_t(ch)),
+            c.worst_expected = expected[i][ch];
           worst = std::max(worst, e);
           if (covered[i] && e > 0.5) ++over;
         }
@@ -136,10 +141,11 @@ class RuntimeTest : public test::GpuTest {
       write_image_file(stem + "-diff.png", diff);
       std::printf("  wrote %s-{actual,expected,diff}.png\n", stem.c_str());
     }
-    std::printf("%-40s max error %.3f opaque, %.3f translucent, %.3f background (8-bit units); %.3f%% of covered "
-                "channels off by > 0.5; %zu px covered\n",
-                name.c_str(), c.max_error, c.max_error_translucent, c.max_error_background, 100.0 * c.share_over_half,
-                c.covered);
+    std::printf(
+        "%-40s max error %.3f opaque, %.3f translucent, %.3f background (8-bit units); %.3f%% of covered "
+        "channels off by > 0.5; %zu px covered\n",
+        name.c_str(), c.max_error, c.max_error_translucent, c.max_error_background, 100.0 * c.share_over_half,
+        c.covered);
     return c;
   }
 
@@ -162,10 +168,10 @@ class RuntimeTest : public test::GpuTest {
     Comparison result;
     for (ObjectPath path : {ObjectPath::push_constants, ObjectPath::instance_buffer}) {
       CpuImage image = render(pages, frame, path);
-      result = compare(image, expected, covered,
-                       name + (path == ObjectPath::push_constants ? " (push)" : " (instance)"));
-      EXPECT_LE(result.max_error, 1.0) << name << " at pixel (" << result.worst_x << ", " << result.worst_y
-                                       << "): GPU " << result.worst_gpu << ", reference " << result.worst_expected;
+      result =
+          compare(image, expected, covered, name + (path == ObjectPath::push_constants ? " (push)" : " (instance)"));
+      EXPECT_LE(result.max_error, 1.0) << name << " at pixel (" << result.worst_x << ", " << result.worst_y << "): GPU "
+                                       << result.worst_gpu << ", reference " << result.worst_expected;
       // Blending runs in the fixed-function unit, which on llvmpipe rounds the shaded colour to 8 bits
       // before it blends (as GL does on an 8-bit target): half a unit more than a shader output.
       EXPECT_LE(result.max_error_translucent, 1.5) << name;
@@ -286,7 +292,8 @@ TEST_F(RuntimeTest, ScenesFarFromTheOriginLightTheSame) {
 
 TEST_F(RuntimeTest, ClipBoxDiscardsTexelsOutsideIt) {
   runtime::ClipBox clip{{-100.0, -100.0, -5.0}, {100.0, 100.0, 100.0}};  // the dome's top only
-  Comparison c = expect_matches_reference(test::make_dome({}), ambient_only(0.9f), {}, "clip box", glm::dvec3(0.0), clip);
+  Comparison c =
+      expect_matches_reference(test::make_dome({}), ambient_only(0.9f), {}, "clip box", glm::dvec3(0.0), clip);
   // The unclipped dome covers 5,024 px (the other tests); z >= -5 keeps its upper part only.
   EXPECT_LT(c.covered, 4500u);
   EXPECT_GT(c.covered, 3000u);
@@ -326,13 +333,16 @@ TEST_F(RuntimeTest, CrossingDepthsOccludeCorrectly) {
         for (int k = 0; k < 2; ++k) {
           const runtime::SpriteTexels& s = k == 0 ? red : blue;
           glm::dvec2 o = lighting::to_screen(lv, glm::dvec3(0.0));
-          int64_t c = int64_t(std::floor(s.origin_x + px + 0.5 - o.x)), rr = int64_t(std::floor(s.origin_y + py + 0.5 - o.y));
+          int64_t c = int64_t(std::floor(s.origin_x + px + 0.5 - o.x)),
+                  rr = int64_t(std::floor(s.origin_y + py + 0.5 - o.y));
           if (c < 0 || rr < 0 || c >= s.width || rr >= s.height) continue;
           runtime::DecodedTexel t = runtime::decode_texel(s, s.facings[0], uint32_t(c), uint32_t(rr));
           if (!t.covered) continue;
           double depth = glm::dot(t.offset, v);
-          if (depth > best_t + 1e-3) best_t = depth, winner = k;
-          else if (std::abs(depth - best_t) <= 1e-3) winner = -2;  // a tie: the crossing line itself
+          if (depth > best_t + 1e-3)
+            best_t = depth, winner = k;
+          else if (std::abs(depth - best_t) <= 1e-3)
+            winner = -2;  // a tie: the crossing line itself
         }
         if (winner < 0) continue;
         ++checked;
@@ -374,7 +384,7 @@ TEST_F(RuntimeTest, PagesPackFacingsWithoutOverlapAndKeepPadding) {
   EXPECT_GE(pages.page_count(), 2u);  // 40 domes do not fit one 512 px page: more pages opened
   std::map<uint32_t, std::vector<atlas::Rect>> rects;
   for (runtime::SpriteId id : ids)
-    for (const runtime::PagedFacing& f : pages.sprite(id).facings) rects[f.page].push_back(f.rect);
+    for (const runtime::PagedFacing& f : pages.sprite(id).facings) rects[f.page.index].push_back(f.rect);
   for (auto& [page, list] : rects) {
     for (size_t i = 0; i < list.size(); ++i) {
       const atlas::Rect& a = list[i];
@@ -418,8 +428,8 @@ TEST_F(RuntimeTest, UniformTilesFillAPage) {
       ++added;
     }
     std::printf("128x96 tiles, padding %u: %u fit one 1024 page, occupancy %.4f\n", padding, added - 1,
-                pages.occupancy(0));
-    EXPECT_GE(pages.occupancy(0), padding == 0 ? 0.93 : 0.82);
+                pages.occupancy(runtime::PageId{0}));
+    EXPECT_GE(pages.occupancy(runtime::PageId{0}), padding == 0 ? 0.93 : 0.82);
   }
 }
 
@@ -443,7 +453,6 @@ TEST_F(RuntimeTest, ObjectPathsAndPageBindsAgree) {
   EXPECT_EQ(push_stats.objects_drawn, 12u);
   EXPECT_LT(instance_stats.draws, push_stats.draws);  // instanced runs per page
 }
-
 
 TEST_F(RuntimeTest, ZoomedViewMatchesReference) {
   // Zoom 2: each texel covers 2x2 screen pixels (nearest texel, as the reference maps them).
@@ -535,7 +544,8 @@ TEST_F(RuntimeTest, ASceneWhoseSpriteHasAnotherViewAngleIsRefusedAtLoad) {
     FAIL() << "expected a SceneFormatError";
   } catch (const scene::SceneFormatError& e) {
     std::string what = e.what();
-    EXPECT_NE(what.find("scene.json: sprites[0]: sprite \"flat\" was pre-rendered at a view angle of 30"), std::string::npos)
+    EXPECT_NE(what.find("scene.json: sprites[0]: sprite \"flat\" was pre-rendered at a view angle of 30"),
+              std::string::npos)
         << what;
   }
 }
@@ -543,13 +553,13 @@ TEST_F(RuntimeTest, ASceneWhoseSpriteHasAnotherViewAngleIsRefusedAtLoad) {
 TEST(NearestFacing, PicksTheClosestFacingAcrossTheWrap) {
   runtime::PagedSprite sprite;
   for (double f : {0.0, 90.0, 180.0, 270.0}) sprite.facings.push_back({.facing_deg = f});
-  EXPECT_EQ(runtime::nearest_facing(sprite, 10.0), 0u);
-  EXPECT_EQ(runtime::nearest_facing(sprite, 350.0), 0u);
-  EXPECT_EQ(runtime::nearest_facing(sprite, -30.0), 0u);
-  EXPECT_EQ(runtime::nearest_facing(sprite, 100.0), 1u);
-  EXPECT_EQ(runtime::nearest_facing(sprite, 225.0 + 1e-6), 3u);
-  EXPECT_EQ(runtime::nearest_facing(sprite, 225.0), 2u);  // a tie goes to the first listed
-  EXPECT_EQ(runtime::nearest_facing(sprite, 720.0 + 181.0), 2u);
+  EXPECT_EQ(runtime::nearest_facing(sprite, 10.0).index, 0u);
+  EXPECT_EQ(runtime::nearest_facing(sprite, 350.0).index, 0u);
+  EXPECT_EQ(runtime::nearest_facing(sprite, -30.0).index, 0u);
+  EXPECT_EQ(runtime::nearest_facing(sprite, 100.0).index, 1u);
+  EXPECT_EQ(runtime::nearest_facing(sprite, 225.0 + 1e-6).index, 3u);
+  EXPECT_EQ(runtime::nearest_facing(sprite, 225.0).index, 2u);  // a tie goes to the first listed
+  EXPECT_EQ(runtime::nearest_facing(sprite, 720.0 + 181.0).index, 2u);
 }
 
 // Hostile sprite folders: each refused with the file and the field, never a crash or a wrong image.
@@ -667,7 +677,8 @@ TEST_F(RuntimeTest, PaperMapMatchesReferenceAndIsStable) {
       for (uint32_t x = 0; x < f.width; ++x) {
         runtime::DecodedTexel t = runtime::decode_texel(s, f, x, y);
         if (!t.covered) continue;
-        double px = std::floor(origin.x + (f.x + x + 0.5 - s.origin_x)), py = std::floor(origin.y + (f.y + y + 0.5 - s.origin_y));
+        double px = std::floor(origin.x + (f.x + x + 0.5 - s.origin_x)),
+               py = std::floor(origin.y + (f.y + y + 0.5 - s.origin_y));
         if (px < 0 || py < 0 || px >= w || py >= h) continue;
         layers[size_t(py) * w + size_t(px)].push_back(
             {glm::dot(o.position - frame.view.centre + t.offset, v), t, o.position + t.offset});
@@ -733,11 +744,12 @@ TEST_F(RuntimeTest, PaperMapMatchesReferenceAndIsStable) {
       if (main < 0.0 && other < 0.0) away_sum += luminance / albedo, ++away_n;
     }
   const double share = double(within) / double(covered - ambiguous);
-  std::printf("paper map: %zu px covered (%zu under one translucent texel), %zu ambiguous, %.4f%% of the rest "
-              "within tolerance of the reference; "
-              "brightness/albedo facing the main light %.1f (%zu px), facing away from both %.1f (%zu px)\n",
-              covered, translucent, ambiguous, 100.0 * share, toward_sum / double(std::max<size_t>(toward_n, 1)), toward_n,
-              away_sum / double(std::max<size_t>(away_n, 1)), away_n);
+  std::printf(
+      "paper map: %zu px covered (%zu under one translucent texel), %zu ambiguous, %.4f%% of the rest "
+      "within tolerance of the reference; "
+      "brightness/albedo facing the main light %.1f (%zu px), facing away from both %.1f (%zu px)\n",
+      covered, translucent, ambiguous, 100.0 * share, toward_sum / double(std::max<size_t>(toward_n, 1)), toward_n,
+      away_sum / double(std::max<size_t>(away_n, 1)), away_n);
   EXPECT_GT(covered, size_t(w) * h / 3);
   EXPECT_GE(share, 0.999);
   ASSERT_GT(toward_n, 1000u);

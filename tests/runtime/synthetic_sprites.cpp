@@ -85,8 +85,9 @@ runtime::SpriteTexels make_wall(double length, double height, double axis_deg, c
   const double half = length / 2.0;
   const uint32_t w = uint32_t(2 * std::ceil(half) + 4), h = uint32_t(2 * std::ceil(half + height) + 4);
   const glm::dvec3 facing_normal = glm::dot(normal_dir, v) >= 0.0 ? normal_dir : -normal_dir;
-  return rasterise(w, h, angle, glm::dvec3(-half - 0.5, -half - 0.5, -0.5), glm::dvec3(half + 0.5, half + 0.5, height + 0.5),
-                   code, 0.0, 0.0, [&](double sx, double sy) -> std::optional<Hit> {
+  return rasterise(w, h, angle, glm::dvec3(-half - 0.5, -half - 0.5, -0.5),
+                   glm::dvec3(half + 0.5, half + 0.5, height + 0.5), code, 0.0, 0.0,
+                   [&](double sx, double sy) -> std::optional<Hit> {
                      // Point on the ray R^T (sx, sy, t) that lies in the wall's plane dot(p, n) = 0.
                      glm::dvec3 p0 = glm::transpose(rot) * glm::dvec3(sx, sy, 0.0);
                      double dn = glm::dot(v, normal_dir);

@@ -8,11 +8,11 @@
 namespace relume::test {
 
 struct DomeDesc {
-  double radius = 40.0;           // world px; a sphere centred on the object origin, seen from the camera
+  double radius = 40.0;  // world px; a sphere centred on the object origin, seen from the camera
   double view_angle_deg = 30.0;
   glm::dvec3 albedo_code{0.8, 0.6, 0.4};  // stored sRGB codes / 255
   double gloss = 0.0, metallic = 0.0;
-  double edge_alpha = 1.0;        // alpha of texels whose centre lies within 1 px of the silhouette
+  double edge_alpha = 1.0;  // alpha of texels whose centre lies within 1 px of the silhouette
 };
 
 // One facing (0 degrees), image (2r+4)^2 with the origin at its centre (a pixel corner).

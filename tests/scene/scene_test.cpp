@@ -13,9 +13,9 @@
 #include <glm/geometric.hpp>
 
 #include "engine/image/cpu_image.h"
+#include "engine/scene/paper_map.h"
 #include "engine/scene/scene.h"
 #include "engine/scene/scene_lights.h"
-#include "engine/scene/paper_map.h"
 #include "engine/sprite/paper_sprite.h"
 #include "engine/view/dimetric.h"
 
@@ -72,7 +72,8 @@ const char* kFlatYaml =
     "    diffuse: flat_diffuse_0.png\n    normal: flat_normal_0.png\n    offset: flat_offset_0.png\n";
 
 // The world point (relative to the object origin) stored in one pixel of a facing's offset layer.
-std::optional<glm::dvec3> decode_offset(const sprite::SpriteMeta& meta, const CpuImage& offset, uint32_t x, uint32_t y) {
+std::optional<glm::dvec3> decode_offset(const sprite::SpriteMeta& meta, const CpuImage& offset, uint32_t x,
+                                        uint32_t y) {
   uint8_t rgb[3] = {offset.u8(x, y, 0), offset.u8(x, y, 1), offset.u8(x, y, 2)};
   if (rgb[0] == 0 && rgb[1] == 0 && rgb[2] == 0) return std::nullopt;  // background (README "Decoding")
   glm::dvec3 p;
@@ -241,7 +242,9 @@ TEST(PaperMap, TestMapLoadsWithItsStacks) {
 
 TEST(PaperMap, StaggeredLayoutSteps64By32ScreenPixels) {
   PaperMap map = read_paper_map_yaml(kSeed / "maps/testMap.yaml");
-  auto screen = [](uint32_t c, uint32_t r, uint32_t l = 0) { return view::project(30.0, paper_cell_position(c, r, l)); };
+  auto screen = [](uint32_t c, uint32_t r, uint32_t l = 0) {
+    return view::project(30.0, paper_cell_position(c, r, l));
+  };
   for (uint32_t r = 0; r < map.height; ++r)
     for (uint32_t c = 0; c < map.width; ++c) {
       glm::dvec2 s = screen(c, r);
@@ -289,16 +292,22 @@ TEST(PaperMap, StaggeredLayoutSteps64By32ScreenPixels) {
 }
 
 TEST(PaperMap, ErrorsNameTheFileAndTheField) {
-  std::string good = "meta:\n  formatVersion: 0\n  width: 2\n  height: 1\ntiles:\n  - a\nrows:\n  - - [0]\n    - [0, 0]\n";
+  std::string good =
+      "meta:\n  formatVersion: 0\n  width: 2\n  height: 1\ntiles:\n  - a\nrows:\n  - - [0]\n    - [0, 0]\n";
   EXPECT_EQ(parse_paper_map_yaml(good, "m.yaml").placed.size(), 3u);
-  EXPECT_EQ(error_of([&] { parse_paper_map_yaml("meta:\n  width: 2\n  height: 1\ntiles: [a]\nrows: [[[0], [0, 1]]]\n", "m.yaml"); }),
+  EXPECT_EQ(error_of([&] {
+              parse_paper_map_yaml("meta:\n  width: 2\n  height: 1\ntiles: [a]\nrows: [[[0], [0, 1]]]\n", "m.yaml");
+            }),
             "m.yaml: rows[0][1][1]: out of range [0, 0]");
-  EXPECT_EQ(error_of([&] { parse_paper_map_yaml("meta:\n  width: 2\n  height: 2\ntiles: [a]\nrows: [[[0], [0]]]\n", "m.yaml"); }),
+  EXPECT_EQ(error_of([&] {
+              parse_paper_map_yaml("meta:\n  width: 2\n  height: 2\ntiles: [a]\nrows: [[[0], [0]]]\n", "m.yaml");
+            }),
             "m.yaml: rows: has 1 rows, meta.height says 2");
   EXPECT_EQ(error_of([&] { parse_paper_map_yaml("meta:\n  width: two\n", "m.yaml"); }),
             "m.yaml: meta.width: expected a whole number, got 'two'");
-  EXPECT_EQ(error_of([&] { parse_paper_map_yaml("meta:\n  width: 1\n  height: 1\ntiles: [a]\nrows: [[[x]]]\n", "m.yaml"); }),
-            "m.yaml: rows[0][0][0]: expected a whole number, got 'x'");
+  EXPECT_EQ(
+      error_of([&] { parse_paper_map_yaml("meta:\n  width: 1\n  height: 1\ntiles: [a]\nrows: [[[x]]]\n", "m.yaml"); }),
+      "m.yaml: rows[0][0][0]: expected a whole number, got 'x'");
   EXPECT_EQ(error_of([&] { parse_paper_map_yaml("meta: {width: 1, height: 1}\nrows: []\n", "m.yaml"); }),
             "m.yaml: tiles: expected a list of sprite folders");
   EXPECT_NE(error_of([&] { parse_paper_map_yaml("meta: [\n", "m.yaml"); }).find("m.yaml: line "), std::string::npos);
@@ -318,16 +327,35 @@ Scene sample_scene() {
   s.lights.ambient = {0.1, 0.1, 0.1};
   s.lights.directional.push_back({{1.0, 0.0, 0.8}, {0.75, 0.75, 0.94}, 1.0, std::nullopt});
   s.lights.directional.push_back({{0.3, -0.4, 1.0}, {0.5, 0.25, 0.125}, 0.7, LightSpin{12.5}});
-  s.lights.point.push_back({{40.0, 200.0, 70.0}, {1.0, 0.0, 0.0}, Falloff::paper_linear, 0.01, std::nullopt, 1.0, std::nullopt});
-  s.lights.point.push_back({{1e6, 1e6, 70.0}, {1.0, 1.0, 0.0}, Falloff::inverse_square, 1e-4, 512.0, 2.5, std::nullopt});
+  s.lights.point.push_back(
+      {{40.0, 200.0, 70.0}, {1.0, 0.0, 0.0}, Falloff::paper_linear, 0.01, std::nullopt, 1.0, std::nullopt});
+  s.lights.point.push_back(
+      {{1e6, 1e6, 70.0}, {1.0, 1.0, 0.0}, Falloff::inverse_square, 1e-4, 512.0, 2.5, std::nullopt});
   // Orbiting lights: the position is the orbit's at t = 0 (what parsing derives; the file has none).
   LightOrbit orbit{{1e6 + 0.1, -2e6 / 3.0, 70.0}, 333.25, 7.5, 12.345};
-  s.lights.point.push_back({orbit_position(orbit, 0.0), {0.0, 1.0, 0.5}, Falloff::paper_squared, 1.1, std::nullopt, 3.0, orbit});
-  s.lights.spot.push_back({{0.0, 0.0, 300.0}, {0.0, 0.0, -1.0}, {2.0, 2.0, 2.0}, Falloff::paper_squared, 1.1, 800.0, 15.0, 25.0,
-                           0.25, std::nullopt});
+  s.lights.point.push_back(
+      {orbit_position(orbit, 0.0), {0.0, 1.0, 0.5}, Falloff::paper_squared, 1.1, std::nullopt, 3.0, orbit});
+  s.lights.spot.push_back({{0.0, 0.0, 300.0},
+                           {0.0, 0.0, -1.0},
+                           {2.0, 2.0, 2.0},
+                           Falloff::paper_squared,
+                           1.1,
+                           800.0,
+                           15.0,
+                           25.0,
+                           0.25,
+                           std::nullopt});
   LightOrbit spot_orbit{{0.0, 0.0, 250.0}, 0.0, 1e-3, -90.0};
-  s.lights.spot.push_back({orbit_position(spot_orbit, 0.0), {1.0, -1.0, -1.0}, {0.5, 0.5, 0.5}, Falloff::inverse_square, 2e-4,
-                           600.0, 0.0, 10.0, 0.0, spot_orbit});
+  s.lights.spot.push_back({orbit_position(spot_orbit, 0.0),
+                           {1.0, -1.0, -1.0},
+                           {0.5, 0.5, 0.5},
+                           Falloff::inverse_square,
+                           2e-4,
+                           600.0,
+                           0.0,
+                           10.0,
+                           0.0,
+                           spot_orbit});
   s.lighting = {LightingModel::extended, 1.5, ToneMap::aces_fitted, false};
   return s;
 }
@@ -345,7 +373,8 @@ TEST(SceneJson, RoundTripIsExactAndDeterministic) {
   EXPECT_EQ(back.objects[0].position.x, 1e6 + 1.0 / 3.0);
   EXPECT_EQ(back.objects[0].position.z, 1234567.890123456);
   EXPECT_EQ(back.view.center_y, -2e6 / 3.0);
-  EXPECT_EQ(text.rfind("{\n  \"format\": \"relume-scene\",\n  \"version\": 1,\n  \"view\"", 0), 0u) << text.substr(0, 80);
+  EXPECT_EQ(text.rfind("{\n  \"format\": \"relume-scene\",\n  \"version\": 1,\n  \"view\"", 0), 0u)
+      << text.substr(0, 80);
   // Every new field survives bit for bit.
   EXPECT_EQ(back.output.background, glm::dvec3(0.02, 0.03, 0.05));
   EXPECT_EQ(back.output.fps, 60.0);
@@ -403,21 +432,29 @@ TEST(SceneJson, ErrorsNameTheFileAndTheJsonPath) {
   auto broken = [&](const std::string& from, const std::string& to) {
     return error_of([&] { parse_scene_json(edited(base, from, to), "scene.json"); });
   };
-  EXPECT_EQ(broken("\"sprite\": \"player\"", "\"sprite\": \"tree\""), "scene.json: objects[1].sprite: no sprite named \"tree\"");
+  EXPECT_EQ(broken("\"sprite\": \"player\"", "\"sprite\": \"tree\""),
+            "scene.json: objects[1].sprite: no sprite named \"tree\"");
   EXPECT_EQ(broken("\"version\": 1", "\"version\": 2"), "scene.json: version: only version 1 is known");
   EXPECT_EQ(broken("\"format\": \"relume-scene\"", "\"format\": \"relume-sprite\""),
             "scene.json: format: expected \"relume-scene\"");
-  EXPECT_EQ(broken("\"rotation_deg\": 95.5", "\"rotation_deg\": \"95.5\""), "scene.json: objects[1].rotation_deg: expected a number");
-  EXPECT_EQ(broken("\"rotation_deg\": 95.5", "\"rotaton_deg\": 95.5"), "scene.json: objects[1].rotaton_deg: unknown key");
-  EXPECT_EQ(broken("\"falloff\": \"paper-linear\"", "\"falloff\": \"linear\""),
-            "scene.json: lights.point[0].falloff: expected one of \"paper-linear\", \"paper-squared\", \"inverse-square\"");
+  EXPECT_EQ(broken("\"rotation_deg\": 95.5", "\"rotation_deg\": \"95.5\""),
+            "scene.json: objects[1].rotation_deg: expected a number");
+  EXPECT_EQ(broken("\"rotation_deg\": 95.5", "\"rotaton_deg\": 95.5"),
+            "scene.json: objects[1].rotaton_deg: unknown key");
+  EXPECT_EQ(
+      broken("\"falloff\": \"paper-linear\"", "\"falloff\": \"linear\""),
+      "scene.json: lights.point[0].falloff: expected one of \"paper-linear\", \"paper-squared\", \"inverse-square\"");
   EXPECT_EQ(broken("\"range\": 512.0", "\"range\": -1"), "scene.json: lights.point[1].range: expected a number > 0");
   EXPECT_EQ(broken("\"tonemap\": \"aces\"", "\"tonemap\": \"filmic\""),
             "scene.json: lighting.tonemap: expected one of \"none\", \"reinhard\", \"aces\"");
-  EXPECT_EQ(broken("\"name\": \"player\"", "\"name\": \"tile\""), "scene.json: sprites[1].name: \"tile\" is named twice");
-  EXPECT_EQ(broken("\"width\": 1920", "\"width\": 0"), "scene.json: output.width: expected a whole number in [1, 65536]");
+  EXPECT_EQ(broken("\"name\": \"player\"", "\"name\": \"tile\""),
+            "scene.json: sprites[1].name: \"tile\" is named twice");
+  EXPECT_EQ(broken("\"width\": 1920", "\"width\": 0"),
+            "scene.json: output.width: expected a whole number in [1, 65536]");
   EXPECT_EQ(broken("\"zoom\": 1.25", "\"zoom\": 0"), "scene.json: view.zoom: expected a number > 0");
-  EXPECT_EQ(error_of([] { parse_scene_json("{\"format\": ", "scene.json"); }).rfind("scene.json: (document): not JSON", 0), 0u);
+  EXPECT_EQ(
+      error_of([] { parse_scene_json("{\"format\": ", "scene.json"); }).rfind("scene.json: (document): not JSON", 0),
+      0u);
   // inverse-square without a range reaches every pixel: refused.
   Scene no_range = sample_scene();
   no_range.lights.point[1].range.reset();
@@ -443,8 +480,10 @@ TEST(SceneJson, MotionIntensityOutputAndSpecularErrorsNameTheFileAndTheJsonPath)
             f + "lights.directional[1].motion.spin.period_s: expected a number > 0");
   EXPECT_EQ(refused([](Scene& s) { s.lights.directional[0].intensity = -0.5; }),
             f + "lights.directional[0].intensity: expected a number >= 0");
-  EXPECT_EQ(refused([](Scene& s) { s.lights.point[1].intensity = -1.0; }), f + "lights.point[1].intensity: expected a number >= 0");
-  EXPECT_EQ(refused([](Scene& s) { s.lights.spot[0].intensity = -1e-9; }), f + "lights.spot[0].intensity: expected a number >= 0");
+  EXPECT_EQ(refused([](Scene& s) { s.lights.point[1].intensity = -1.0; }),
+            f + "lights.point[1].intensity: expected a number >= 0");
+  EXPECT_EQ(refused([](Scene& s) { s.lights.spot[0].intensity = -1e-9; }),
+            f + "lights.spot[0].intensity: expected a number >= 0");
   EXPECT_EQ(refused([](Scene& s) { s.output.fps = 0.0; }), f + "output.fps: expected a number > 0");
   EXPECT_EQ(refused([](Scene& s) { s.output.background.g = -0.1; }), f + "output.background: colours are not negative");
 
@@ -455,9 +494,12 @@ TEST(SceneJson, MotionIntensityOutputAndSpecularErrorsNameTheFileAndTheJsonPath)
   };
   // JSON has no infinity; a number too large for a double is refused as the document's, naming the file.
   EXPECT_EQ(broken("\"period_s\": 7.5", "\"period_s\": 1e999").rfind(f + "(document): not JSON", 0), 0u);
-  EXPECT_EQ(broken("\"phase_deg\": 12.345", "\"phase_deg\": \"12\""), f + "lights.point[2].motion.orbit.phase_deg: expected a number");
-  EXPECT_EQ(broken("\"phase_deg\": 12.345", "\"phase\": 12.345"), f + "lights.point[2].motion.orbit.phase: unknown key");
-  EXPECT_EQ(broken("\"radius\": 333.25", "\"radius\": null"), f + "lights.point[2].motion.orbit.radius: expected a number");
+  EXPECT_EQ(broken("\"phase_deg\": 12.345", "\"phase_deg\": \"12\""),
+            f + "lights.point[2].motion.orbit.phase_deg: expected a number");
+  EXPECT_EQ(broken("\"phase_deg\": 12.345", "\"phase\": 12.345"),
+            f + "lights.point[2].motion.orbit.phase: unknown key");
+  EXPECT_EQ(broken("\"radius\": 333.25", "\"radius\": null"),
+            f + "lights.point[2].motion.orbit.radius: expected a number");
   EXPECT_EQ(broken("\"radius\": 333.25,", ""), f + "lights.point[2].motion.orbit.radius: missing");
   EXPECT_EQ(broken("\"center\": [\n              1000000.1", "\"centre\": [\n              1000000.1"),
             f + "lights.point[2].motion.orbit.centre: unknown key");
@@ -467,7 +509,8 @@ TEST(SceneJson, MotionIntensityOutputAndSpecularErrorsNameTheFileAndTheJsonPath)
   EXPECT_EQ(broken("\"spin\": {", "\"orbit\": {"), f + "lights.directional[1].motion.orbit: unknown key");
   EXPECT_EQ(broken("\"spin\": {\n            \"period_s\": 12.5\n          }", "\"spin\": {}"),
             f + "lights.directional[1].motion.spin.period_s: missing");
-  EXPECT_EQ(broken("\"motion\": {\n          \"spin\": {\n            \"period_s\": 12.5\n          }\n        }", "\"motion\": 5"),
+  EXPECT_EQ(broken("\"motion\": {\n          \"spin\": {\n            \"period_s\": 12.5\n          }\n        }",
+                   "\"motion\": 5"),
             f + "lights.directional[1].motion: expected an object");
   // Either a position or an orbit: both is refused rather than one silently ignored.
   EXPECT_EQ(broken("\"intensity\": 3.0", "\"intensity\": 3.0, \"position\": [0, 0, 0]"),
@@ -477,11 +520,13 @@ TEST(SceneJson, MotionIntensityOutputAndSpecularErrorsNameTheFileAndTheJsonPath)
   EXPECT_EQ(broken("\"intensity\": 2.5", "\"intensity\": \"2.5\""), f + "lights.point[1].intensity: expected a number");
   auto with_lights = [](const std::string& lights) {
     return error_of([&] {
-      parse_scene_json(R"({"format": "relume-scene", "version": 1, "sprites": [], "objects": [], "lights": )" + lights + "}",
-                       "dir/scene.json");
+      parse_scene_json(
+          R"({"format": "relume-scene", "version": 1, "sprites": [], "objects": [], "lights": )" + lights + "}",
+          "dir/scene.json");
     });
   };
-  EXPECT_EQ(with_lights(R"({"point": [{"color": [1, 1, 1], "motion": {}}]})"), f + "lights.point[0].motion.orbit: missing");
+  EXPECT_EQ(with_lights(R"({"point": [{"color": [1, 1, 1], "motion": {}}]})"),
+            f + "lights.point[0].motion.orbit: missing");
   EXPECT_EQ(with_lights(R"({"point": [{"color": [1, 1, 1]}]})"), f + "lights.point[0].position: missing");
   EXPECT_EQ(with_lights(R"({"spot": [{"direction": [0, 0, -1], "color": [1, 1, 1], "range": 9,
                                       "motion": {"orbit": {"center": [0, 0, 0], "radius": 1}}}]})"),
@@ -493,7 +538,6 @@ TEST(SceneJson, MotionIntensityOutputAndSpecularErrorsNameTheFileAndTheJsonPath)
   EXPECT_EQ(broken("\"fps\": 60.0", "\"frame_rate\": 60.0"), f + "output.frame_rate: unknown key");
   EXPECT_EQ(broken("\"background\": [", "\"background\": [1, "), f + "output.background: expected [r, g, b]");
 }
-
 
 TEST(SceneJson, PositionPrecisionHoldsAtAMillionPixels) {
   Scene s;
@@ -648,7 +692,7 @@ TEST(SceneLights, LightsAtMovesOrbitsAndSpinsAndConvertsEveryField) {
   EXPECT_EQ(q.point[2].position, glm::dvec3(100.0, 250.0, 70.0));
   EXPECT_EQ(q.point[0].position, glm::dvec3(40.0, 200.0, 70.0));
   EXPECT_EQ(lights_at(s, 1.0).spot[1].light.position, glm::dvec3(-10.0, -10.0, 250.0));  // 180 + 90 degrees
-  EXPECT_EQ(lights_at(s, 1.0).spot[1].direction, glm::dvec3(1.0, -1.0, -1.0));         // the cone does not turn
+  EXPECT_EQ(lights_at(s, 1.0).spot[1].direction, glm::dvec3(1.0, -1.0, -1.0));           // the cone does not turn
   EXPECT_EQ(lights_at(s, 3.0).directional[1].toward, glm::dvec3(0.0, 1.0, 0.8));
   EXPECT_EQ(lights_at(s, 6.0).directional[1].toward, glm::dvec3(-1.0, 0.0, 0.8));
   EXPECT_EQ(lights_at(s, 9.0).directional[1].toward, glm::dvec3(0.0, -1.0, 0.8));

@@ -18,8 +18,7 @@ static_assert(sub_bar_vert_push_constant_size == 0);
 
 const ReflectedBinding* find_binding(const ShaderBlob& blob, std::string_view name) {
   for (const ReflectedBinding& b : blob.reflected_bindings())
-    if (name == b.name)
-      return &b;
+    if (name == b.name) return &b;
   return nullptr;
 }
 

@@ -29,8 +29,7 @@ std::string read_file(const fs::path& path) {
 
 std::string shell_quote(const std::string& s) {
   std::string out = "'";
-  for (char c : s)
-    out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
   return out + "'";
 }
 
@@ -43,8 +42,7 @@ struct RunResult {
 RunResult run(const fs::path& program, const std::vector<std::string>& args, const fs::path& log_dir) {
   fs::path out = log_dir / "stdout.txt", err = log_dir / "stderr.txt";
   std::string command = shell_quote(program.string());
-  for (const std::string& a : args)
-    command += " " + shell_quote(a);
+  for (const std::string& a : args) command += " " + shell_quote(a);
   command += " >" + shell_quote(out.string()) + " 2>" + shell_quote(err.string());
   int status = std::system(command.c_str());
   RunResult r;
@@ -75,17 +73,19 @@ class ShadercCli : public ::testing::Test {
   RunResult compile(const std::string& name, std::vector<std::string> extra = {}) {
     std::string id = name;
     for (char& c : id)
-      if (!std::isalnum(static_cast<unsigned char>(c)))
-        c = '_';
+      if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
     header = gen / "relume_shaders" / (id + ".h");
     source = gen / "relume_shaders" / (id + ".cpp");
     depfile = gen / (id + ".d");
     spv = gen / (id + ".spv");
     std::vector<std::string> args = {
-        "--input",      (kData / name).string(), "--name",       name,
-        "--include-dir", (kData / "include").string(), "--out-header", header.string(),
-        "--out-source", source.string(),          "--depfile",    depfile.string(),
-        "--spv",        spv.string(),
+        "--input",       (kData / name).string(),
+        "--name",        name,
+        "--include-dir", (kData / "include").string(),
+        "--out-header",  header.string(),
+        "--out-source",  source.string(),
+        "--depfile",     depfile.string(),
+        "--spv",         spv.string(),
     };
     args.insert(args.end(), extra.begin(), extra.end());
     return run(kShaderc, args, work / "logs");
@@ -93,8 +93,7 @@ class ShadercCli : public ::testing::Test {
 
   // Failures must not leave outputs (or temp files) behind.
   void expect_no_outputs() {
-    if (!fs::exists(gen))
-      return;
+    if (!fs::exists(gen)) return;
     for (const fs::directory_entry& e : fs::recursive_directory_iterator(gen))
       EXPECT_FALSE(e.is_regular_file()) << "left behind: " << e.path();
   }
@@ -223,8 +222,9 @@ TEST_F(ShadercCli, FailedRebuildKeepsPreviousOutputsIntact) {
   ASSERT_EQ(compile("good.frag").exit_code, 0);
   std::string before = read_file(source);
   // Same outputs, broken input: nothing may be half-overwritten.
-  std::vector<std::string> args = {"--input",      (kData / "broken.frag").string(), "--name",
-                                   "good.frag",    "--out-header",                   header.string(),
+  std::vector<std::string> args = {"--input",      (kData / "broken.frag").string(),
+                                   "--name",       "good.frag",
+                                   "--out-header", header.string(),
                                    "--out-source", source.string()};
   EXPECT_EQ(run(kShaderc, args, work / "logs").exit_code, 1);
   EXPECT_EQ(read_file(source), before);
@@ -244,9 +244,9 @@ TEST_F(ShadercCli, UnchangedCppOutputsAreNotRewritten) {
 
 TEST_F(ShadercCli, DepfileTargetIsHeaderWithoutSpv) {
   fs::path h = gen / "x.h", d = gen / "x.d";
-  std::vector<std::string> args = {"--input",      (kData / "sub/bar.vert").string(), "--name", "sub/bar.vert",
-                                   "--out-header", h.string(), "--out-source", (gen / "x.cpp").string(),
-                                   "--depfile",    d.string()};
+  std::vector<std::string> args = {
+      "--input",      (kData / "sub/bar.vert").string(), "--name",    "sub/bar.vert", "--out-header", h.string(),
+      "--out-source", (gen / "x.cpp").string(),          "--depfile", d.string()};
   ASSERT_EQ(run(kShaderc, args, work / "logs").exit_code, 0);
   EXPECT_EQ(read_file(d).rfind(h.string() + ":", 0), 0u) << read_file(d);
 }
@@ -273,7 +273,8 @@ TEST_F(ShadercCli, SpirvValAcceptsEveryGoodShader) {
     std::string name;
     std::vector<std::string> extra;
   };
-  const Case cases[] = {{"good.frag", {}}, {"vertex.vert", {}}, {"compute.comp", {"-DWORKGROUP=64"}}, {"sub/bar.vert", {}}};
+  const Case cases[] = {
+      {"good.frag", {}}, {"vertex.vert", {}}, {"compute.comp", {"-DWORKGROUP=64"}}, {"sub/bar.vert", {}}};
   for (const Case& c : cases) {
     RunResult r = compile(c.name, c.extra);
     ASSERT_EQ(r.exit_code, 0) << c.name << ": " << r.err;

@@ -22,8 +22,7 @@ constexpr size_t kMaxIncludeDepth = 32;
 
 bool read_text_file(const fs::path& path, std::string& text) {
   std::ifstream file(path, std::ios::binary);
-  if (!file)
-    return false;
+  if (!file) return false;
   std::ostringstream contents;
   contents << file.rdbuf();
   text = contents.str();
@@ -43,8 +42,7 @@ class FileIncluder : public glslang::TShader::Includer {
   explicit FileIncluder(const std::vector<fs::path>& include_dirs) : include_dirs_(include_dirs) {}
 
   IncludeResult* includeLocal(const char* header_name, const char* includer_name, size_t depth) override {
-    if (depth > kMaxIncludeDepth)
-      return nullptr;  // includeSystem reports it
+    if (depth > kMaxIncludeDepth) return nullptr;  // includeSystem reports it
     fs::path candidate = fs::path(includer_name).parent_path() / header_name;
     return file_exists(candidate) ? open(candidate) : nullptr;
   }
@@ -54,19 +52,16 @@ class FileIncluder : public glslang::TShader::Includer {
       return failure("include depth exceeds " + std::to_string(kMaxIncludeDepth) + " (recursive #include?)");
     for (const fs::path& dir : include_dirs_) {
       fs::path candidate = dir / header_name;
-      if (file_exists(candidate))
-        return open(candidate);
+      if (file_exists(candidate)) return open(candidate);
     }
     std::string dirs;
-    for (const fs::path& dir : include_dirs_)
-      dirs += (dirs.empty() ? "" : ", ") + dir.string();
+    for (const fs::path& dir : include_dirs_) dirs += (dirs.empty() ? "" : ", ") + dir.string();
     return failure(std::string("cannot find include file \"") + header_name +
                    "\" next to the including file or in the include dirs (" + (dirs.empty() ? "none" : dirs) + ")");
   }
 
   void releaseInclude(IncludeResult* result) override {
-    if (!result)
-      return;
+    if (!result) return;
     delete static_cast<std::string*>(result->userData);
     delete result;
   }
@@ -77,13 +72,10 @@ class FileIncluder : public glslang::TShader::Includer {
   IncludeResult* open(const fs::path& candidate) {
     fs::path path = fs::absolute(candidate).lexically_normal();
     auto text = std::make_unique<std::string>();
-    if (!read_text_file(path, *text))
-      return failure("cannot read include file " + path.string());
+    if (!read_text_file(path, *text)) return failure("cannot read include file " + path.string());
     bool seen = false;
-    for (const fs::path& p : opened_)
-      seen = seen || p == path;
-    if (!seen)
-      opened_.push_back(path);
+    for (const fs::path& p : opened_) seen = seen || p == path;
+    if (!seen) opened_.push_back(path);
     std::string* data = text.release();
     return new IncludeResult(path.string(), data->data(), data->size(), data);
   }
@@ -115,15 +107,12 @@ bool starts_with(std::string_view s, std::string_view prefix) { return s.substr(
 bool split_location(std::string_view text, std::string_view& file, std::string_view& line, std::string_view& message) {
   for (size_t colon = text.find(':'); colon != std::string_view::npos; colon = text.find(':', colon + 1)) {
     size_t digits = colon + 1;
-    while (digits < text.size() && std::isdigit(static_cast<unsigned char>(text[digits])))
-      ++digits;
-    if (colon == 0 || digits == colon + 1 || digits >= text.size() || text[digits] != ':')
-      continue;
+    while (digits < text.size() && std::isdigit(static_cast<unsigned char>(text[digits]))) ++digits;
+    if (colon == 0 || digits == colon + 1 || digits >= text.size() || text[digits] != ':') continue;
     file = text.substr(0, colon);
     line = text.substr(colon + 1, digits - colon - 1);
     message = text.substr(digits + 1);
-    while (!message.empty() && message.front() == ' ')
-      message.remove_prefix(1);
+    while (!message.empty() && message.front() == ' ') message.remove_prefix(1);
     return true;
   }
   return false;
@@ -136,10 +125,8 @@ bool print_info_log(const char* log, const fs::path& main_file, bool failed) {
   std::istringstream lines(log ? log : "");
   for (std::string raw; std::getline(lines, raw);) {
     std::string_view text = raw;
-    while (!text.empty() && (text.back() == '\r' || text.back() == ' '))
-      text.remove_suffix(1);
-    if (text.empty())
-      continue;
+    while (!text.empty() && (text.back() == '\r' || text.back() == ' ')) text.remove_suffix(1);
+    if (text.empty()) continue;
 
     std::string_view severity = failed ? "error" : "warning";
     if (starts_with(text, "ERROR: ")) {
@@ -183,13 +170,20 @@ void print_error(const fs::path& file, const std::string& message) {
 
 bool stage_from_path(const fs::path& path, VkShaderStageFlagBits& stage) {
   std::string ext = path.extension().string();
-  if (ext == ".vert") stage = VK_SHADER_STAGE_VERTEX_BIT;
-  else if (ext == ".frag") stage = VK_SHADER_STAGE_FRAGMENT_BIT;
-  else if (ext == ".comp") stage = VK_SHADER_STAGE_COMPUTE_BIT;
-  else if (ext == ".geom") stage = VK_SHADER_STAGE_GEOMETRY_BIT;
-  else if (ext == ".tesc") stage = VK_SHADER_STAGE_TESSELLATION_CONTROL_BIT;
-  else if (ext == ".tese") stage = VK_SHADER_STAGE_TESSELLATION_EVALUATION_BIT;
-  else return false;
+  if (ext == ".vert")
+    stage = VK_SHADER_STAGE_VERTEX_BIT;
+  else if (ext == ".frag")
+    stage = VK_SHADER_STAGE_FRAGMENT_BIT;
+  else if (ext == ".comp")
+    stage = VK_SHADER_STAGE_COMPUTE_BIT;
+  else if (ext == ".geom")
+    stage = VK_SHADER_STAGE_GEOMETRY_BIT;
+  else if (ext == ".tesc")
+    stage = VK_SHADER_STAGE_TESSELLATION_CONTROL_BIT;
+  else if (ext == ".tese")
+    stage = VK_SHADER_STAGE_TESSELLATION_EVALUATION_BIT;
+  else
+    return false;
   return true;
 }
 
@@ -215,8 +209,7 @@ bool compile_glsl(const CompileOptions& options, VkShaderStageFlagBits stage, Co
 
   // Shaders get #include without spelling out the extension; -D defines follow it.
   std::string preamble = "#extension GL_GOOGLE_include_directive : require\n";
-  for (const Define& d : options.defines)
-    preamble += "#define " + d.name + " " + d.value + "\n";
+  for (const Define& d : options.defines) preamble += "#define " + d.name + " " + d.value + "\n";
 
   EShLanguage lang = glslang_stage(stage);
   glslang::TShader shader(lang);
@@ -234,8 +227,7 @@ bool compile_glsl(const CompileOptions& options, VkShaderStageFlagBits stage, Co
   auto messages = EShMessages(EShMsgSpvRules | EShMsgVulkanRules);
   FileIncluder includer(options.include_dirs);
   bool parsed = shader.parse(GetDefaultResources(), 100, false, messages, includer);
-  if (print_info_log(shader.getInfoLog(), input, !parsed) || !parsed)
-    return false;
+  if (print_info_log(shader.getInfoLog(), input, !parsed) || !parsed) return false;
 
   const glslang::TIntermediate* parsed_ir = shader.getIntermediate();
   if (parsed_ir->getProfile() == EEsProfile || parsed_ir->getVersion() < 450) {
@@ -246,8 +238,7 @@ bool compile_glsl(const CompileOptions& options, VkShaderStageFlagBits stage, Co
   glslang::TProgram program;
   program.addShader(&shader);
   bool linked = program.link(messages);
-  if (print_info_log(program.getInfoLog(), input, !linked) || !linked)
-    return false;
+  if (print_info_log(program.getInfoLog(), input, !linked) || !linked) return false;
 
   // No optimizer and no stripping: OpName survives so validation-layer messages name variables.
   glslang::SpvOptions spv_options;
@@ -257,8 +248,7 @@ bool compile_glsl(const CompileOptions& options, VkShaderStageFlagBits stage, Co
   out.spirv.clear();
   glslang::GlslangToSpv(*program.getIntermediate(lang), out.spirv, &logger, &spv_options);
   std::string spv_messages = logger.getAllMessages();
-  if (!spv_messages.empty())
-    print_info_log(spv_messages.c_str(), input, false);
+  if (!spv_messages.empty()) print_info_log(spv_messages.c_str(), input, false);
 
   // Validate here so a bad module fails the build instead of the first vkCreateShaderModule.
   bool valid = true;
@@ -269,13 +259,11 @@ bool compile_glsl(const CompileOptions& options, VkShaderStageFlagBits stage, Co
                  message);
     valid = valid && !is_error;
   });
-  if (!tools.Validate(out.spirv) || !valid)
-    return false;
+  if (!tools.Validate(out.spirv) || !valid) return false;
 
   out.dependencies.clear();
   out.dependencies.push_back(input);
-  for (const fs::path& header : includer.opened())
-    out.dependencies.push_back(header);
+  for (const fs::path& header : includer.opened()) out.dependencies.push_back(header);
   return true;
 }
 

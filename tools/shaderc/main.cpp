@@ -61,21 +61,17 @@ int usage_error(const std::string& message) {
 }
 
 bool is_identifier(const std::string& s) {
-  if (s.empty() || std::isdigit(static_cast<unsigned char>(s[0])))
-    return false;
+  if (s.empty() || std::isdigit(static_cast<unsigned char>(s[0]))) return false;
   for (char c : s)
-    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '_')
-      return false;
+    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '_') return false;
   return true;
 }
 
 // Same rule as CMake's string(MAKE_C_IDENTIFIER), which the registry generator uses.
 std::string c_identifier(const std::string& s) {
   std::string id;
-  if (!s.empty() && std::isdigit(static_cast<unsigned char>(s[0])))
-    id += '_';
-  for (char c : s)
-    id += std::isalnum(static_cast<unsigned char>(c)) ? c : '_';
+  if (!s.empty() && std::isdigit(static_cast<unsigned char>(s[0]))) id += '_';
+  for (char c : s) id += std::isalnum(static_cast<unsigned char>(c)) ? c : '_';
   return id;
 }
 
@@ -103,13 +99,11 @@ int parse_args(int argc, char** argv, Args& args) {
     if (arg.rfind("-D", 0) == 0) {
       std::string text = arg.substr(2);
       if (text.empty()) {
-        if (i + 1 >= argc)
-          return usage_error("-D needs NAME[=VALUE]");
+        if (i + 1 >= argc) return usage_error("-D needs NAME[=VALUE]");
         text = argv[++i];
       }
       Define define;
-      if (!parse_define(text, define))
-        return usage_error("bad define '" + text + "': NAME must be an identifier");
+      if (!parse_define(text, define)) return usage_error("bad define '" + text + "': NAME must be an identifier");
       args.defines.push_back(define);
       continue;
     }
@@ -123,10 +117,8 @@ int parse_args(int argc, char** argv, Args& args) {
       has_value = true;
     }
     auto take_value = [&]() -> bool {
-      if (has_value)
-        return true;
-      if (i + 1 >= argc)
-        return false;
+      if (has_value) return true;
+      if (i + 1 >= argc) return false;
       value = argv[++i];
       return true;
     };
@@ -144,24 +136,23 @@ int parse_args(int argc, char** argv, Args& args) {
       fs::path* path;
     };
     const PathOption path_options[] = {
-        {"--input", &args.input},     {"--out-header", &args.out_header}, {"--out-source", &args.out_source},
-        {"--depfile", &args.depfile}, {"--spv", &args.spv},
+        {"--input", &args.input},
+        {"--out-header", &args.out_header},
+        {"--out-source", &args.out_source},
+        {"--depfile", &args.depfile},
+        {"--spv", &args.spv},
     };
     bool matched = false;
     for (const PathOption& p : path_options) {
-      if (option != p.flag)
-        continue;
-      if (!take_value() || value.empty())
-        return usage_error(option + " needs a value");
+      if (option != p.flag) continue;
+      if (!take_value() || value.empty()) return usage_error(option + " needs a value");
       *p.path = value;
       matched = true;
     }
-    if (matched)
-      continue;
+    if (matched) continue;
 
     if (option == "--name" || option == "--source-label" || option == "--include-dir") {
-      if (!take_value() || value.empty())
-        return usage_error(option + " needs a value");
+      if (!take_value() || value.empty()) return usage_error(option + " needs a value");
       if (option == "--name")
         args.name = value;
       else if (option == "--source-label")
@@ -173,22 +164,18 @@ int parse_args(int argc, char** argv, Args& args) {
     return usage_error("unknown argument '" + arg + "'");
   }
 
-  if (args.input.empty())
-    return usage_error("--input is required");
-  if (args.name.empty())
-    return usage_error("--name is required");
+  if (args.input.empty()) return usage_error("--input is required");
+  if (args.name.empty()) return usage_error("--name is required");
   if (args.out_header.empty() || args.out_source.empty())
     return usage_error("--out-header and --out-source are required");
-  if (args.source_label.empty())
-    args.source_label = "shaders/glsl/" + args.name;
+  if (args.source_label.empty()) args.source_label = "shaders/glsl/" + args.name;
   return 0;
 }
 
 std::string quoted(const std::string& s) {
   std::string out = "\"";
   for (char c : s) {
-    if (c == '"' || c == '\\')
-      out += '\\';
+    if (c == '"' || c == '\\') out += '\\';
     out += c;
   }
   return out + "\"";
@@ -208,29 +195,25 @@ std::string generate_header(const Args& args, const std::string& id, const Refle
   std::vector<std::string> emitted;
   auto emit = [&](const std::string& constant, uint32_t value) {
     for (const std::string& e : emitted)
-      if (e == constant)
-        return;  // two resources that sanitize to one name: keep the first
+      if (e == constant) return;  // two resources that sanitize to one name: keep the first
     emitted.push_back(constant);
     h << "inline constexpr uint32_t " << constant << " = " << value << ";\n";
   };
   for (const Binding& b : r.bindings) {
-    if (b.name.empty())
-      continue;
+    if (b.name.empty()) continue;
     std::string var = c_identifier(b.name);
     emit(id + "_set_" + var, b.set);
     emit(id + "_binding_" + var, b.binding);
   }
   for (const SpecConstant& s : r.spec_constants)
-    if (!s.name.empty())
-      emit(id + "_spec_" + c_identifier(s.name), s.id);
+    if (!s.name.empty()) emit(id + "_spec_" + c_identifier(s.name), s.id);
 
   h << "\n}  // namespace relume::shaders\n";
   return h.str();
 }
 
 std::string generate_source(const Args& args, const std::string& id, const fs::path& header_include,
-                            VkShaderStageFlagBits stage, const std::vector<uint32_t>& words,
-                            const Reflection& r) {
+                            VkShaderStageFlagBits stage, const std::vector<uint32_t>& words, const Reflection& r) {
   std::ostringstream s;
   s << banner(args) << "#include " << quoted(header_include.generic_string()) << "\n\n";
   s << "namespace relume::shaders {\nnamespace {\n\n";
@@ -252,8 +235,7 @@ std::string generate_source(const Args& args, const std::string& id, const fs::p
   }
   if (!r.spec_constants.empty()) {
     s << "\nconst ReflectedSpecConstant " << id << "_spec_constants[" << r.spec_constants.size() << "] = {\n";
-    for (const SpecConstant& c : r.spec_constants)
-      s << "    {" << c.id << ", " << quoted(c.name) << "},\n";
+    for (const SpecConstant& c : r.spec_constants) s << "    {" << c.id << ", " << quoted(c.name) << "},\n";
     s << "};\n";
   }
   s << "\n}  // namespace\n\n";
@@ -278,10 +260,8 @@ std::string generate_source(const Args& args, const std::string& id, const fs::p
 std::string depfile_escape(const std::string& path) {
   std::string out;
   for (char c : path) {
-    if (c == ' ' || c == '#')
-      out += '\\';
-    if (c == '$')
-      out += '$';
+    if (c == ' ' || c == '#') out += '\\';
+    if (c == '$') out += '$';
     out += c;
   }
   return out;
@@ -289,15 +269,13 @@ std::string depfile_escape(const std::string& path) {
 
 std::string generate_depfile(const fs::path& target, const std::vector<fs::path>& deps) {
   std::string d = depfile_escape(target.string()) + ":";
-  for (const fs::path& dep : deps)
-    d += " \\\n  " + depfile_escape(dep.string());
+  for (const fs::path& dep : deps) d += " \\\n  " + depfile_escape(dep.string());
   return d + "\n";
 }
 
 bool file_has_contents(const fs::path& path, const std::string& contents) {
   std::ifstream file(path, std::ios::binary);
-  if (!file)
-    return false;
+  if (!file) return false;
   std::ostringstream existing;
   existing << file.rdbuf();
   return existing.str() == contents;
@@ -307,11 +285,9 @@ bool file_has_contents(const fs::path& path, const std::string& contents) {
 // With `keep_identical`, an identical file is left untouched so its includers do not recompile
 // (Ninja runs custom commands with restat and prunes what depends on unchanged outputs).
 bool write_file(const fs::path& path, const std::string& contents, bool keep_identical) {
-  if (keep_identical && file_has_contents(path, contents))
-    return true;
+  if (keep_identical && file_has_contents(path, contents)) return true;
   std::error_code ec;
-  if (path.has_parent_path())
-    fs::create_directories(path.parent_path(), ec);
+  if (path.has_parent_path()) fs::create_directories(path.parent_path(), ec);
   fs::path temp = path;
   temp += ".tmp-" + std::to_string(getpid());
   {
@@ -337,8 +313,7 @@ bool write_file(const fs::path& path, const std::string& contents, bool keep_ide
 
 int main(int argc, char** argv) {
   Args args;
-  if (int rc = parse_args(argc, argv, args))
-    return rc;
+  if (int rc = parse_args(argc, argv, args)) return rc;
 
   VkShaderStageFlagBits stage;
   if (!stage_from_path(args.input, stage))
@@ -354,8 +329,7 @@ int main(int argc, char** argv) {
   CompileOutput compiled;
   bool ok = compile_glsl(options, stage, compiled);
   glslang::FinalizeProcess();
-  if (!ok)
-    return kExitCompileError;
+  if (!ok) return kExitCompileError;
 
   Reflection reflection;
   std::string error;

@@ -24,7 +24,7 @@ struct SpecConstant {
 };
 
 struct Reflection {
-  std::vector<Binding> bindings;  // sorted by (set, binding)
+  std::vector<Binding> bindings;             // sorted by (set, binding)
   std::vector<SpecConstant> spec_constants;  // sorted by id
   uint32_t push_constant_size = 0;
 };

@@ -25,7 +25,7 @@ struct ReflectedSpecConstant {
 };
 
 struct ShaderBlob {
-  const char* name;         // path relative to shaders/glsl, e.g. "textured_quad.frag"
+  const char* name;  // path relative to shaders/glsl, e.g. "textured_quad.frag"
   VkShaderStageFlagBits stage;
   const char* entry_point;  // always "main" for GLSL
   const uint32_t* code;
