@@ -227,13 +227,7 @@ void upload_image(const Device& device, const Image& image, std::span<const std:
                     .dst_access = VK_ACCESS_2_TRANSFER_WRITE_BIT});
         VkBufferImageCopy region = whole_image_copy(image);
         vkCmdCopyBufferToImage(cmd, staging.get(), image.get(), VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &region);
-        transition(cmd, image.get(), image.aspect,
-                   {.from = VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
-                    .to = VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
-                    .src_stage = VK_PIPELINE_STAGE_2_COPY_BIT,
-                    .src_access = VK_ACCESS_2_TRANSFER_WRITE_BIT,
-                    .dst_stage = VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
-                    .dst_access = VK_ACCESS_2_SHADER_SAMPLED_READ_BIT});
+        transition(cmd, image.get(), image.aspect, kCopiedToShaderRead);
       },
       "uploading an image");
 }

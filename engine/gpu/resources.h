@@ -81,6 +81,23 @@ struct ImageTransition {
 };
 void transition(VkCommandBuffer cmd, VkImage image, VkImageAspectFlags aspect, const ImageTransition& t);
 
+// The transitions several passes share, spelled once.
+// A copy into the image is done; fragment shaders sample it from now on.
+inline constexpr ImageTransition kCopiedToShaderRead{.from = VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
+                                                     .to = VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
+                                                     .src_stage = VK_PIPELINE_STAGE_2_COPY_BIT,
+                                                     .src_access = VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                                                     .dst_stage = VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
+                                                     .dst_access = VK_ACCESS_2_SHADER_SAMPLED_READ_BIT};
+// A depth attachment whose old contents are discarded, after whatever last used it.
+inline constexpr ImageTransition kFreshDepthAttachment{
+    .from = VK_IMAGE_LAYOUT_UNDEFINED,
+    .to = VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL,
+    .src_stage = VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT,
+    .src_access = VK_ACCESS_2_NONE,
+    .dst_stage = VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
+    .dst_access = VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT | VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT};
+
 // Copies `texels` (tightly packed rows) into the image through a staging buffer and leaves the image
 // in SHADER_READ_ONLY_OPTIMAL for fragment shaders.
 void upload_image(const Device& device, const Image& image, std::span<const std::byte> texels);

@@ -70,16 +70,7 @@ void OffscreenTarget::render(const RecordFrame& record) {
                     .src_access = VK_ACCESS_2_NONE,
                     .dst_stage = VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
                     .dst_access = VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT | VK_ACCESS_2_COLOR_ATTACHMENT_READ_BIT});
-        if (depth_.get())
-          transition(
-              cmd, depth_.get(), depth_.aspect,
-              {.from = VK_IMAGE_LAYOUT_UNDEFINED,
-               .to = VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL,
-               .src_stage = VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT,
-               .src_access = VK_ACCESS_2_NONE,
-               .dst_stage = VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
-               .dst_access =
-                   VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT | VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT});
+        if (depth_.get()) transition(cmd, depth_.get(), depth_.aspect, kFreshDepthAttachment);
         record(cmd, frame);
       },
       "rendering an offscreen frame");

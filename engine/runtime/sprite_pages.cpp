@@ -184,13 +184,7 @@ SpriteId SpritePages::add(const std::string& name, const SpriteTexels& texels) {
                              .dst_access = VK_ACCESS_2_TRANSFER_WRITE_BIT});
             vkCmdCopyBufferToImage(cmd, staging.get(), image.get(), VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
                                    uint32_t(regions[t].size()), regions[t].data());
-            gpu::transition(cmd, image.get(), image.aspect,
-                            {.from = VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
-                             .to = VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
-                             .src_stage = VK_PIPELINE_STAGE_2_COPY_BIT,
-                             .src_access = VK_ACCESS_2_TRANSFER_WRITE_BIT,
-                             .dst_stage = VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
-                             .dst_access = VK_ACCESS_2_SHADER_SAMPLED_READ_BIT});
+            gpu::transition(cmd, image.get(), image.aspect, gpu::kCopiedToShaderRead);
           }
         },
         "uploading sprite texels to a page");
