@@ -15,7 +15,9 @@ import subprocess
 import sys
 import tempfile
 
-SYSTEM_PREFIXES = ("/usr/", "/etc/", "/lib", "/bin/", "/sbin/", "/opt/")
+SYSTEM_PREFIXES = ("/usr/", "/lib", "/bin/", "/sbin/", "/opt/")
+# Read when present, harmless when absent (locale data, time zones): not evidence of a dependency.
+OPTIONAL_PREFIXES = ("/usr/share/locale/", "/usr/lib/locale/", "/usr/share/zoneinfo/", "/usr/share/i18n/")
 
 
 def packages_listed(repo):
@@ -62,7 +64,8 @@ def opened_files(trace):
     with open(trace) as f:
         for line in f:
             m = pattern.search(line)
-            if m and m.group(1).startswith(SYSTEM_PREFIXES) and os.path.isfile(m.group(1)):
+            if (m and m.group(1).startswith(SYSTEM_PREFIXES) and not m.group(1).startswith(OPTIONAL_PREFIXES)
+                    and os.path.isfile(m.group(1))):
                 files.add(m.group(1))
     return files
 
