@@ -10,9 +10,10 @@
 # so is a ccache folder for the root's compiler (a cache hit needs identical preprocessed input, so it
 # cannot hide a missing header). The Debian archive comes from this machine's own apt sources.
 #
-# Without root, mount or debootstrap it says so loudly and exits 75; .ci/run then runs command 2 here
-# and .ci/dependency-check.py, which maps every file the build, the demo and the viewer open to its
-# Debian package (strace) and fails when one lies outside the install list's dependency closure.
+# Without root, mount or debootstrap it says so loudly and exits 75; .ci/run (which has already run
+# command 2 on this machine) then runs .ci/dependency-check.py, which maps every file the build, the
+# demo and the viewer open to its Debian package (strace) and fails when one lies outside the install
+# list's dependency closure.
 set -eu
 repo=$(cd "$(dirname "$0")/.." && pwd)
 cache=${RELUME_CI_CACHE:-/var/cache/relume-ci}
@@ -35,6 +36,8 @@ readme_command() {
 command1=$(readme_command 1)
 command2=$(readme_command 2)
 [ -n "$command1" ] && [ -n "$command2" ] || { say "README.md lacks its two commands"; exit 1; }
+# CI runs README's test command itself; the two must not drift apart.
+grep -qxF "$command2" "$repo/.ci/run" || { say ".ci/run does not run README command 2 verbatim: $command2"; exit 1; }
 
 [ "$(id -u)" -eq 0 ] || fallback "not running as root"
 if ! command -v debootstrap >/dev/null; then
