@@ -70,13 +70,26 @@ def opened_files(trace):
     return files
 
 
+def spellings(path):
+    """The names dpkg may have recorded for a file: as opened, resolved, and before the /usr merge."""
+    return list(dict.fromkeys([path, os.path.realpath(path), re.sub(r"^/usr/(lib|bin|sbin)", r"/\1", path)]))
+
+
 def owners(files):
+    """Package of each file, from one dpkg-query call; a file no package owns is missing from the result."""
+    names = sorted({name for path in files for name in spellings(path)})
+    owner_of_name = {}
+    for chunk in (names[i:i + 2000] for i in range(0, len(names), 2000)):
+        out = subprocess.run(["dpkg-query", "-S"] + chunk, capture_output=True, text=True).stdout
+        for line in out.splitlines():
+            packages, _, name = line.partition(": ")
+            if name and "diversion" not in packages:
+                owner_of_name[name.strip()] = packages.split(",")[0].split(":")[0].strip()
     owner = {}
-    for path in sorted(files):
-        for candidate in (path, os.path.realpath(path), re.sub(r"^/usr/(lib|bin|sbin)", r"/\1", path)):
-            result = subprocess.run(["dpkg-query", "-S", candidate], capture_output=True, text=True)
-            if result.returncode == 0:
-                owner[path] = result.stdout.split(":")[0].split(",")[0].strip()
+    for path in files:
+        for name in spellings(path):
+            if name in owner_of_name:
+                owner[path] = owner_of_name[name]
                 break
     return owner
 
@@ -103,23 +116,28 @@ def main():
     if shutil.which("xvfb-run"):
         steps.append(["xvfb-run", "-a", os.path.join(build, "cli", "relume"), "view",
                       os.path.join(work, "out", "demo", "scene.json"), "--frames", "2"])
-    for i, step in enumerate(steps):
-        traces.append(os.path.join(work, "trace-%d.txt" % i))
-        traced(step, traces[-1], work, env)
-
     files = set()
-    for trace in traces:
-        files |= opened_files(trace)
+    try:
+        for i, step in enumerate(steps):
+            traces.append(os.path.join(work, "trace-%d.txt" % i))
+            traced(step, traces[-1], work, env)
+        for trace in traces:
+            files |= opened_files(trace)
+    finally:
+        shutil.rmtree(work, ignore_errors=True)
     owner = owners(files)
     outside = sorted((pkg, path) for path, pkg in owner.items() if pkg not in allowed)
+    # A file no package owns (/usr/local, pip, a hand copy) cannot be installed by the script either.
+    unowned = sorted(path for path in files if path not in owner)
     print("dependency-check: %d system files opened, %d in packages, %d packages" %
           (len(files), len(owner), len(set(owner.values()))), file=sys.stderr)
-    shutil.rmtree(work, ignore_errors=True)
-    if outside:
-        for pkg, path in outside:
-            print("dependency-check: %s (package %s) is outside tools/install-deps.sh's closure" % (path, pkg),
-                  file=sys.stderr)
-        sys.exit("dependency-check: FAILED: add the packages above to tools/install-deps.sh")
+    for pkg, path in outside:
+        print("dependency-check: %s (package %s) is outside tools/install-deps.sh's closure" % (path, pkg),
+              file=sys.stderr)
+    for path in unowned:
+        print("dependency-check: %s belongs to no Debian package" % path, file=sys.stderr)
+    if outside or unowned:
+        sys.exit("dependency-check: FAILED: install the files above through tools/install-deps.sh")
     print("dependency-check: every file opened belongs to the install list's dependency closure", file=sys.stderr)
 
 

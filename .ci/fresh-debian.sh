@@ -22,6 +22,16 @@ removed_package=glslang-tools  # the negative control: configure needs /usr/bin/
 
 say() { printf '%s\n' "fresh-debian: $*" >&2; }
 
+# Deletes a scratch tree, but never through a mount point: a bind mount of ../shared or the cache sits
+# on the same file system, so --one-file-system alone would not stop rm at it.
+remove_tree() {
+  if awk -v root="$1/" 'index($2 "/", root) == 1 { found = 1 } END { exit !found }' /proc/self/mounts; then
+    say "something is still mounted under $1; leaving it in place"
+    return 1
+  fi
+  rm -rf --one-file-system "$1"
+}
+
 fallback() {
   say "################################################################################"
   say "CANNOT BUILD A FRESH DEBIAN ROOT: $1"
@@ -69,27 +79,27 @@ if [ ! -s "$pristine" ] || [ -n "$(find "$pristine" -mtime +30)" ]; then
   build=$(mktemp -d /var/tmp/relume-debootstrap.XXXXXX)
   if ! debootstrap --variant=minbase "$suite" "$build" "$mirror" >"$cache/debootstrap.log" 2>&1; then
     tail -n 20 "$cache/debootstrap.log" >&2
-    rm -rf "$build"
+    remove_tree "$build" || true
     fallback "debootstrap failed (log above)"
   fi
   tar -C "$build" -cf "$pristine.partial" . && mv "$pristine.partial" "$pristine"
-  rm -rf "$build"
+  remove_tree "$build"
 fi
 
 root=$(mktemp -d /var/tmp/relume-fresh.XXXXXX)
 mounted=""
 cleanup() {
   for m in $mounted; do umount -R -l "$root/$m" 2>/dev/null || true; done
-  for m in $mounted; do
-    if mountpoint -q "$root/$m"; then say "$root/$m is still mounted; leaving $root in place"; return; fi
-  done
-  rm -rf --one-file-system "$root"
+  remove_tree "$root" || true
 }
-trap cleanup EXIT INT TERM
+trap cleanup EXIT
+trap 'exit 130' INT TERM  # the EXIT trap cleans up; nothing runs on in a half-removed root
 tar -C "$root" -xf "$pristine"
+# Each mount is recorded the moment it exists, so cleanup unmounts it whatever fails next.
 for m in proc sys dev; do  # recursive: /dev/shm, /dev/pts and the rest come along
-  mount --rbind "/$m" "$root/$m" && mount --make-rslave "$root/$m" || fallback "cannot bind-mount /$m into the root"
+  mount --rbind "/$m" "$root/$m" || fallback "cannot bind-mount /$m into the root"
   mounted="$m $mounted"
+  mount --make-rslave "$root/$m" || fallback "cannot make the root's /$m a slave mount"
 done
 mkdir -p "$root/root/.cache/ccache"
 mount --bind "$cache/ccache" "$root/root/.cache/ccache" || fallback "cannot bind-mount the ccache folder"
@@ -111,9 +121,9 @@ cp /etc/resolv.conf "$root/etc/resolv.conf"
 git clone --quiet --no-local "$repo" "$root/work/relume"
 if [ -d "$repo/../shared" ]; then
   mkdir -p "$root/work/shared"
-  mount --bind "$repo/../shared" "$root/work/shared" && mount -o remount,bind,ro "$root/work/shared" ||
-    fallback "cannot bind-mount ../shared into the root"
+  mount --bind "$repo/../shared" "$root/work/shared" || fallback "cannot bind-mount ../shared into the root"
   mounted="work/shared $mounted"
+  mount -o remount,bind,ro "$root/work/shared" || fallback "cannot make ../shared read-only in the root"
 fi
 say "clone of $(git -C "$root/work/relume" rev-parse --short HEAD) in a fresh $suite root"
 
