@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 
 #include <CLI/CLI.hpp>
 
@@ -122,8 +123,6 @@ int run_demo(const GlobalOptions& global, const DemoOptions& options) {
   // Everything the demo writes is checked before anything is: the still, the work folder (which holds
   // the frames) and the viewer's screenshot.
   check_output({.path = options.out, .kind = OutputKind::image_file, .force = options.flags.force});
-  if (options.out.extension() != ".png" && options.out.extension() != ".PNG")
-    throw Error(ErrorKind::usage, "--out " + options.out.string() + ": the demo writes a PNG; name a .png file");
   check_output({.path = work,
                 .kind = OutputKind::demo_folder,
                 .force = options.flags.force,
@@ -139,10 +138,15 @@ int run_demo(const GlobalOptions& global, const DemoOptions& options) {
   platform::tune_allocator_for(device);
   ProgressReporter progress(command_prefix(), !options.flags.quiet);
 
-  // 1. The scene, as a JSON file anyone can open with `relume render` / `relume view`. Written first: it
-  // marks the folder as the demo's, so a run that stops half way can be repeated.
-  const fs::path scene_file = work / "scene.json";
+  // 1. The folder's marker first, so a run that stops half way can be repeated; then the scene, as a JSON
+  // file anyone can open with `relume render` / `relume view`.
   fs::create_directories(work);
+  {
+    std::ofstream marker(work / kDemoFolderMarker, std::ios::binary | std::ios::trunc);
+    marker << "Written by relume demo: the next run of relume demo replaces what this folder holds.\n";
+    if (!marker.flush()) throw Error(ErrorKind::io, (work / kDemoFolderMarker).string() + ": cannot be written");
+  }
+  const fs::path scene_file = work / "scene.json";
   scene::write_scene_json(demo_scene(options.width, options.height), scene_file);
 
   // 2. Models, written as glTF files and pre-rendered exactly as `relume prerender` would.
@@ -160,7 +164,7 @@ int run_demo(const GlobalOptions& global, const DemoOptions& options) {
     p.supersample = m.facings > 1 ? 3 : 1;
     p.replace_file = options.flags.force;
     for (const std::string& warning : prerender::prerender_sprite(device, p).warnings)
-      warn(options.flags.no_warnings, m.name + ": " + warning);
+      progress.warn(options.flags.no_warnings, m.name + ": " + warning);
     progress({"pre-rendering", i + 1, list.size(), "models"});
   }
   const double prerender_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

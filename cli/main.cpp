@@ -1,5 +1,4 @@
 #include <cstdio>
-#include <cstring>
 #include <exception>
 #include <filesystem>
 #include <new>
@@ -24,17 +23,16 @@ int exit_code(relume::ErrorKind kind) {
   return kInternalError;
 }
 
-// The subcommand a command line names (its first word that is not an option or an option's value), or ""
-// when there is none. Known before parsing, so that even a parse error names the command it is about.
-std::string named_command(int argc, char** argv) {
+// The word of a command line that names the subcommand: the first that is neither a global option nor
+// the value of one (CLI11's own option table says which options take a value), or "" if none. Known
+// before parsing, so that even a parse error names the command it is about.
+std::string named_command(const CLI::App& app, int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
-    const char* arg = argv[i];
-    if (std::strcmp(arg, "--device") == 0) {  // the one global option that takes a separate value
-      ++i;
-      continue;
-    }
-    if (arg[0] == '-') continue;
-    return arg;
+    const std::string arg = argv[i];
+    if (arg.empty() || arg[0] != '-') return arg;
+    if (arg.find('=') != std::string::npos) continue;  // --device=1
+    const CLI::Option* option = app.get_option_no_throw(arg);
+    if (option && option->get_items_expected_min() > 0) ++i;  // --device 1: skip the value
   }
   return "";
 }
@@ -66,7 +64,7 @@ int main(int argc, char** argv) {
   PrerenderCommand prerender;
   add_prerender_command(app, prerender);
 
-  const std::string command = named_command(argc, argv);
+  const std::string command = named_command(app, argc, argv);
   set_command_name(command);
   bool known = command.empty();
   for (const CLI::App* sub : app.get_subcommands({})) known |= sub->get_name() == command;
@@ -80,11 +78,7 @@ int main(int argc, char** argv) {
 
   try {
     app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::CallForAllHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::CallForVersion& e) {
+  } catch (const CLI::Success& e) {  // --help, --help-all, --version
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
     std::fprintf(stderr, "%s: %s (relume %s--help lists the options)\n", command_prefix().c_str(), e.what(),

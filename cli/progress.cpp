@@ -4,6 +4,8 @@
 
 #include <unistd.h>
 
+#include "cli/commands.h"
+
 namespace relume::cli {
 
 namespace {
@@ -45,6 +47,13 @@ void ProgressReporter::operator()(const prerender::ProgressStep& step) {
     last_draw_ = now;
     draw(false);
   }
+}
+
+void ProgressReporter::warn(bool no_warnings, const std::string& text) {
+  const bool drawing = enabled_ && terminal_ && !phase_.empty();
+  if (drawing && !no_warnings) std::fprintf(stderr, "\r\033[K");
+  cli::warn(no_warnings, text);
+  if (drawing && !no_warnings) draw(false);
 }
 
 void ProgressReporter::finish() {

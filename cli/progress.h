@@ -23,6 +23,8 @@ class ProgressReporter {
   prerender::Progress callback() {
     return [this](const prerender::ProgressStep& step) { (*this)(step); };
   }
+  // A warning on a line of its own: a bar being drawn is cleared first and redrawn after it.
+  void warn(bool no_warnings, const std::string& text);
   // Ends the current phase (its line is printed) without starting another; a phase also ends by itself
   // when its last step arrives.
   void finish();

@@ -34,17 +34,6 @@ void add_render_command(CLI::App& app, RenderOptions& render) {
   add_output_flags(*cmd, render.flags);
 }
 
-void check_frame_outputs(const std::filesystem::path& out, uint32_t first_frame, uint32_t frames, bool force,
-                         const std::vector<std::filesystem::path>& inputs) {
-  for (uint32_t i = 0; i < frames; ++i)
-    check_output({.path = frame_file(out, first_frame + i, frames),
-                  .kind = OutputKind::image_file,
-                  .force = force,
-                  .inputs = inputs});
-  if (out.extension() != ".png" && out.extension() != ".PNG")
-    throw Error(ErrorKind::usage, "--out " + out.string() + ": frames are written as PNG; name a .png file");
-}
-
 std::filesystem::path frame_file(const std::filesystem::path& out, uint32_t frame, uint32_t frames) {
   if (frames <= 1) return out;
   char suffix[32];
@@ -95,7 +84,10 @@ std::vector<std::filesystem::path> render_frames(const gpu::Device& device, runt
 }
 
 int run_render(const GlobalOptions& global, const RenderOptions& options) {
-  check_frame_outputs(options.out, options.first_frame, options.frames, options.flags.force, {options.scene});
+  std::vector<std::filesystem::path> files;
+  for (uint32_t i = 0; i < options.frames; ++i)
+    files.push_back(frame_file(options.out, options.first_frame + i, options.frames));
+  check_outputs({.kind = OutputKind::image_file, .force = options.flags.force, .inputs = {options.scene}}, files);
   gpu::Instance instance({.validation = global.validation, .message_prefix = command_prefix()});
   gpu::Device device(instance, {.request = global.device});
   platform::tune_allocator_for(device);

@@ -16,16 +16,6 @@ enum class ErrorKind : uint8_t {
   io,     // reading or writing a file failed for reasons outside the data (permissions, disk full)
 };
 
-constexpr const char* to_string(ErrorKind kind) {
-  switch (kind) {
-    case ErrorKind::usage: return "usage error";
-    case ErrorKind::input: return "bad input";
-    case ErrorKind::gpu: return "GPU or driver error";
-    case ErrorKind::io: return "I/O error";
-  }
-  return "error";
-}
-
 class Error : public std::runtime_error {
  public:
   Error(ErrorKind kind, const std::string& message) : std::runtime_error(message), kind_(kind) {}

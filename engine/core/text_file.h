@@ -1,39 +1,59 @@
 // Reading a whole text file for a format parser, with a size bound (a hostile or mistaken input cannot
-// make a parser hold gigabytes). The caller turns a failure into its format's error, naming the file.
+// make a parser hold gigabytes).
 #pragma once
 
+#include <cerrno>
 #include <cstddef>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <optional>
 #include <string>
 
+#include "engine/core/error.h"
+
 namespace relume {
 
 inline constexpr size_t kMaxTextFileBytes = size_t(64) << 20;  // far beyond any scene or sprite description
 
-enum class TextFileProblem { cannot_open, too_large };
+enum class TextFileStatus { ok, missing, too_large, unreadable };
 
 struct TextFile {
-  std::optional<std::string> text;
-  TextFileProblem problem = TextFileProblem::cannot_open;
-  // "cannot be opened" or "is larger than 64 MiB", for the caller's error message.
-  std::string describe() const {
-    return problem == TextFileProblem::too_large ? "is larger than " + std::to_string(kMaxTextFileBytes >> 20) + " MiB"
-                                                 : "cannot be opened";
-  }
+  TextFileStatus status = TextFileStatus::missing;
+  std::string text;
 };
 
-inline TextFile read_text_file(const std::filesystem::path& file, size_t max_bytes = kMaxTextFileBytes) {
+inline TextFile load_text_file(const std::filesystem::path& file, size_t max_bytes = kMaxTextFileBytes) {
   std::error_code ec;
-  if (!std::filesystem::is_regular_file(file, ec)) return {std::nullopt, TextFileProblem::cannot_open};
-  if (std::filesystem::file_size(file, ec) > max_bytes) return {std::nullopt, TextFileProblem::too_large};
+  if (!std::filesystem::is_regular_file(file, ec)) return {TextFileStatus::missing, {}};
+  if (std::filesystem::file_size(file, ec) > max_bytes) return {TextFileStatus::too_large, {}};
   std::ifstream in(file, std::ios::binary);
-  if (!in) return {std::nullopt, TextFileProblem::cannot_open};
+  if (!in) return {TextFileStatus::unreadable, {}};
   std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-  if (in.bad()) return {std::nullopt, TextFileProblem::cannot_open};
-  return {std::move(text), TextFileProblem::cannot_open};
+  if (in.bad()) return {TextFileStatus::unreadable, {}};
+  return {TextFileStatus::ok, std::move(text)};
+}
+
+// For probes that only ask "is this one of ours?": the text, or nothing.
+inline std::optional<std::string> try_read_text_file(const std::filesystem::path& file) {
+  TextFile f = load_text_file(file);
+  return f.status == TextFileStatus::ok ? std::optional<std::string>(std::move(f.text)) : std::nullopt;
+}
+
+// For a format's reader: a missing or oversized file is the user's input, reported as the format's
+// error (built from file, field "(file)", problem); one that exists but cannot be read is I/O.
+template <typename FormatError>
+std::string read_text_file(const std::filesystem::path& file, size_t max_bytes = kMaxTextFileBytes) {
+  TextFile f = load_text_file(file, max_bytes);
+  switch (f.status) {
+    case TextFileStatus::ok: return std::move(f.text);
+    case TextFileStatus::missing: throw FormatError(file, "(file)", "cannot be opened");
+    case TextFileStatus::too_large:
+      throw FormatError(file, "(file)", "is larger than " + std::to_string(max_bytes >> 20) + " MiB");
+    case TextFileStatus::unreadable: break;
+  }
+  throw Error(ErrorKind::io, file.string() + ": cannot be read: " + std::strerror(errno));
 }
 
 }  // namespace relume

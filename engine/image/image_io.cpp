@@ -78,13 +78,25 @@ void write_image_file(const std::filesystem::path& path, const CpuImage& image) 
   }
 }
 
-bool is_png_written_by_relume(const std::filesystem::path& path) {
+namespace {
+
+constexpr std::array<unsigned char, 8> kPngSignature = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+
+enum class PngSignature { unopenable, wrong, right };
+
+// Checked by us before OpenImageIO's PNG reader sees the file (it is never asked to sniff formats).
+PngSignature png_signature(const std::filesystem::path& path) {
   std::ifstream file(path, std::ios::binary);
+  if (!file) return PngSignature::unopenable;
   std::array<unsigned char, 8> signature{};
   file.read(reinterpret_cast<char*>(signature.data()), signature.size());
-  static constexpr std::array<unsigned char, 8> kPng = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
-  if (!file || signature != kPng) return false;
-  file.close();
+  return file.gcount() == 8 && signature == kPngSignature ? PngSignature::right : PngSignature::wrong;
+}
+
+}  // namespace
+
+bool is_png_written_by_relume(const std::filesystem::path& path) {
+  if (png_signature(path) != PngSignature::right) return false;
   std::unique_ptr<OIIO::ImageInput> in = OIIO::ImageInput::create("png");
   OIIO::ImageSpec spec;
   if (!in || !in->open(path.string(), spec)) return false;  // the header alone: no pixels are decoded
@@ -92,13 +104,11 @@ bool is_png_written_by_relume(const std::filesystem::path& path) {
 }
 
 CpuImage read_png_file(const std::filesystem::path& path, const ReadLimits& limits) {
-  std::ifstream file(path, std::ios::binary);
-  if (!file) throw ImageFileError(path, "cannot open");
-  std::array<unsigned char, 8> signature{};
-  file.read(reinterpret_cast<char*>(signature.data()), signature.size());
-  static constexpr std::array<unsigned char, 8> kPng = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
-  if (file.gcount() != 8 || signature != kPng) throw ImageFileError(path, "not a PNG file (bad signature)");
-  file.close();
+  switch (png_signature(path)) {
+    case PngSignature::unopenable: throw ImageFileError(path, "cannot open");
+    case PngSignature::wrong: throw ImageFileError(path, "not a PNG file (bad signature)");
+    case PngSignature::right: break;
+  }
 
   OIIO::ImageSpec config;
   config.attribute("oiio:UnassociatedAlpha", 1);  // keep straight alpha as stored
@@ -124,12 +134,11 @@ CpuImage decode_image_memory(std::span<const std::byte> bytes, const std::string
   // other readers (several have open CVEs in 2.4, see docs/MEASURED.md).
   static const bool no_fallback = OIIO::attribute("try_all_readers", 0);
   (void)no_fallback;
-  static constexpr std::array<unsigned char, 8> kPng = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
   static constexpr std::array<unsigned char, 3> kJpeg = {0xff, 0xd8, 0xff};
   auto starts_with = [&](const auto& magic) {
     return bytes.size() >= magic.size() && std::memcmp(bytes.data(), magic.data(), magic.size()) == 0;
   };
-  const char* format = starts_with(kPng) ? "png" : starts_with(kJpeg) ? "jpeg" : nullptr;
+  const char* format = starts_with(kPngSignature) ? "png" : starts_with(kJpeg) ? "jpeg" : nullptr;
   if (!format) throw ImageFileError(label, "not a PNG or JPEG image (bad signature)");
 
   OIIO::Filesystem::IOMemReader proxy(bytes.data(), bytes.size());

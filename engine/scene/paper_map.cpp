@@ -97,9 +97,7 @@ PaperMap parse_paper_map_yaml(const std::string& text, const std::filesystem::pa
 }
 
 PaperMap read_paper_map_yaml(const std::filesystem::path& file, const PaperMapGeometry& geometry) {
-  TextFile in = read_text_file(file);
-  if (!in.text) throw SpriteFormatError(file, "(file)", in.describe());
-  return parse_paper_map_yaml(*in.text, file, geometry);
+  return parse_paper_map_yaml(read_text_file<SpriteFormatError>(file), file, geometry);
 }
 
 }  // namespace relume::scene

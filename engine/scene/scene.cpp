@@ -355,9 +355,7 @@ Scene parse_scene_json(const std::string& text, const std::filesystem::path& fil
 }
 
 Scene read_scene_json(const std::filesystem::path& file) {
-  TextFile in = read_text_file(file);
-  if (!in.text) throw SceneFormatError(file, "(file)", in.describe());
-  return parse_scene_json(*in.text, file);
+  return parse_scene_json(read_text_file<SceneFormatError>(file), file);
 }
 
 std::filesystem::path sprite_folder(const std::filesystem::path& scene_file, const SceneSprite& sprite) {

@@ -119,9 +119,7 @@ SpriteMeta parse_paper_sprite_yaml(const std::string& text, const std::filesyste
 }
 
 SpriteMeta read_paper_sprite_yaml(const std::filesystem::path& file) {
-  TextFile in = read_text_file(file);
-  if (!in.text) throw SpriteFormatError(file, "(file)", in.describe());
-  return parse_paper_sprite_yaml(*in.text, file);
+  return parse_paper_sprite_yaml(read_text_file<SpriteFormatError>(file), file);
 }
 
 SpriteMeta read_sprite_folder(const std::filesystem::path& folder) {

@@ -84,7 +84,9 @@ SpriteMeta parse_sprite_json(const std::string& text, const std::filesystem::pat
     throw SpriteFormatError(file, "view.angle_deg", "must lie in 0..90");
   meta.pixels_per_unit = r.number(view, "pixels_per_unit", "view");
   meta.up_axis = r.string(view, "up_axis", "view");
-  auto size = r.wholes<2>(r.at(j, "size", ""), "size");
+  const Json& size_json = r.at(j, "size", "");
+  if (!size_json.is_array() || size_json.size() != 2) throw SpriteFormatError(file, "size", "expected [width, height]");
+  const std::array<uint32_t, 2> size = {r.size(size_json[0], "size[0]"), r.size(size_json[1], "size[1]")};
   meta.width = size[0];
   meta.height = size[1];
   if (meta.width == 0 || meta.height == 0) throw SpriteFormatError(file, "size", "must be positive");
@@ -143,9 +145,7 @@ SpriteMeta parse_sprite_json(const std::string& text, const std::filesystem::pat
 }
 
 SpriteMeta read_sprite_json(const std::filesystem::path& file) {
-  TextFile in = read_text_file(file);
-  if (!in.text) throw SpriteFormatError(file, "(file)", in.describe());
-  return parse_sprite_json(*in.text, file);
+  return parse_sprite_json(read_text_file<SpriteFormatError>(file), file);
 }
 
 }  // namespace relume::sprite
