@@ -12,6 +12,7 @@
 #include "engine/gpu/error.h"
 #include "engine/gpu/pipeline.h"
 #include "engine/gpu/resources.h"
+#include "engine/gpu/retire_list.h"
 #include "engine/image/cpu_image.h"
 #include "engine/platform/swapchain.h"
 #include "engine/view/dimetric.h"
@@ -199,6 +200,32 @@ namespace {
 
 // Straight alpha must survive a PNG write/read unchanged (OpenImageIO would otherwise divide by alpha),
 // and 16-bit images keep all their bits.
+// An object retired while slot s is recorded lives until slot s is recorded again, and no longer.
+TEST(RetireList, KeepsObjectsUntilTheirSlotComesRoundAgain) {
+  struct Counted {
+    explicit Counted(int* counter) : destroyed(counter) {}
+    Counted(const Counted&) = delete;
+    ~Counted() { ++*destroyed; }
+    int* destroyed;
+  };
+  int destroyed = 0;
+  {
+    gpu::RetireList list(2);
+    list.begin_frame(0);
+    list.retire(std::make_unique<Counted>(&destroyed));
+    list.begin_frame(1);  // the other slot's frame may still be in flight
+    EXPECT_EQ(destroyed, 0);
+    list.retire(std::make_unique<Counted>(&destroyed));
+    list.begin_frame(0);  // slot 0's fence was waited on: its frame, and every earlier one, is done
+    EXPECT_EQ(destroyed, 1);
+    list.begin_frame(1);
+    EXPECT_EQ(destroyed, 2);
+    list.retire(std::make_unique<Counted>(&destroyed));
+    EXPECT_THROW(list.begin_frame(2), std::invalid_argument);
+  }
+  EXPECT_EQ(destroyed, 3);  // what is left goes with the list
+}
+
 TEST(ImageFiles, PngRoundTripKeepsStraightAlphaAnd16Bits) {
   std::filesystem::path dir = std::filesystem::temp_directory_path() / ("relume-png-" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);

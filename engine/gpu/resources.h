@@ -89,14 +89,26 @@ inline constexpr ImageTransition kCopiedToShaderRead{.from = VK_IMAGE_LAYOUT_TRA
                                                      .src_access = VK_ACCESS_2_TRANSFER_WRITE_BIT,
                                                      .dst_stage = VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
                                                      .dst_access = VK_ACCESS_2_SHADER_SAMPLED_READ_BIT};
-// A depth attachment whose old contents are discarded, after whatever last used it.
-inline constexpr ImageTransition kFreshDepthAttachment{
+// A colour attachment whose old contents are discarded, after whatever last used it (an earlier pass,
+// or the acquire semaphore's wait at COLOR_ATTACHMENT_OUTPUT).
+inline constexpr ImageTransition kFreshColorAttachment{
     .from = VK_IMAGE_LAYOUT_UNDEFINED,
-    .to = VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL,
+    .to = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
     .src_stage = VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT,
     .src_access = VK_ACCESS_2_NONE,
-    .dst_stage = VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
-    .dst_access = VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT | VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT};
+    .dst_stage = VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
+    .dst_access = VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT | VK_ACCESS_2_COLOR_ATTACHMENT_READ_BIT};
+// A depth attachment whose old contents are discarded, after the depth tests of whatever last used it.
+inline constexpr VkPipelineStageFlags2 kDepthTestStages =
+    VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT;
+inline constexpr VkAccessFlags2 kDepthAttachmentAccess =
+    VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT | VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT;
+inline constexpr ImageTransition kFreshDepthAttachment{.from = VK_IMAGE_LAYOUT_UNDEFINED,
+                                                       .to = VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL,
+                                                       .src_stage = kDepthTestStages,
+                                                       .src_access = kDepthAttachmentAccess,
+                                                       .dst_stage = kDepthTestStages,
+                                                       .dst_access = kDepthAttachmentAccess};
 
 // Copies `texels` (tightly packed rows) into the image through a staging buffer and leaves the image
 // in SHADER_READ_ONLY_OPTIMAL for fragment shaders.

@@ -8,32 +8,44 @@
 
 namespace relume::gpu {
 
-void begin_rendering(VkCommandBuffer cmd, const FrameTarget& target, const ClearValue& clear) {
-  VkRenderingAttachmentInfo color{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
-  color.imageView = target.color_view;
-  color.imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
-  color.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
-  color.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
-  for (int i = 0; i < 4; ++i) color.clearValue.color.float32[i] = clear.color[i];
-  VkRenderingAttachmentInfo depth{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
-  depth.imageView = target.depth_view;
-  depth.imageLayout = VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL;
-  depth.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
-  depth.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
-  depth.clearValue.depthStencil = {clear.depth, 0};
+VkRenderingAttachmentInfo attachment(VkImageView view, VkImageLayout layout, VkAttachmentLoadOp load,
+                                     VkAttachmentStoreOp store, VkClearValue clear) {
+  VkRenderingAttachmentInfo a{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
+  a.imageView = view;
+  a.imageLayout = layout;
+  a.loadOp = load;
+  a.storeOp = store;
+  a.clearValue = clear;
+  return a;
+}
 
-  VkRenderingInfo info{VK_STRUCTURE_TYPE_RENDERING_INFO};
-  info.renderArea = {{0, 0}, target.extent};
-  info.layerCount = 1;
-  info.colorAttachmentCount = 1;
-  info.pColorAttachments = &color;
-  info.pDepthAttachment = target.depth_view ? &depth : nullptr;
-  vkCmdBeginRendering(cmd, &info);
-
-  VkViewport viewport{0, 0, float(target.extent.width), float(target.extent.height), 0.0f, 1.0f};
-  VkRect2D scissor{{0, 0}, target.extent};
+void begin_rendering(VkCommandBuffer cmd, VkExtent2D extent, std::span<const VkRenderingAttachmentInfo> colors,
+                     const VkRenderingAttachmentInfo* depth) {
+  const VkRect2D area{{0, 0}, extent};
+  VkRenderingInfo rendering{VK_STRUCTURE_TYPE_RENDERING_INFO};
+  rendering.renderArea = area;
+  rendering.layerCount = 1;
+  rendering.colorAttachmentCount = uint32_t(colors.size());
+  rendering.pColorAttachments = colors.data();
+  rendering.pDepthAttachment = depth;
+  vkCmdBeginRendering(cmd, &rendering);
+  const VkViewport viewport{0.0f, 0.0f, float(extent.width), float(extent.height), 0.0f, 1.0f};
   vkCmdSetViewport(cmd, 0, 1, &viewport);
-  vkCmdSetScissor(cmd, 0, 1, &scissor);
+  vkCmdSetScissor(cmd, 0, 1, &area);
+}
+
+void begin_rendering(VkCommandBuffer cmd, const FrameTarget& target, const ClearValue& clear) {
+  VkClearValue color_clear{};
+  for (int i = 0; i < 4; ++i) color_clear.color.float32[i] = clear.color[i];
+  VkClearValue depth_clear{};
+  depth_clear.depthStencil = {clear.depth, 0};
+  const VkRenderingAttachmentInfo color =
+      attachment(target.color_view, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_ATTACHMENT_LOAD_OP_CLEAR,
+                 VK_ATTACHMENT_STORE_OP_STORE, color_clear);
+  const VkRenderingAttachmentInfo depth =
+      attachment(target.depth_view, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL, VK_ATTACHMENT_LOAD_OP_CLEAR,
+                 VK_ATTACHMENT_STORE_OP_STORE, depth_clear);
+  begin_rendering(cmd, target.extent, {&color, 1}, target.depth_view ? &depth : nullptr);
 }
 
 void end_rendering(VkCommandBuffer cmd) { vkCmdEndRendering(cmd); }
@@ -63,13 +75,7 @@ void OffscreenTarget::render(const RecordFrame& record) {
   device_.submit_once(
       [&](VkCommandBuffer cmd) {
         // Previous contents are discarded: every frame starts with a clear.
-        transition(cmd, color_.get(), color_.aspect,
-                   {.from = VK_IMAGE_LAYOUT_UNDEFINED,
-                    .to = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
-                    .src_stage = VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT,
-                    .src_access = VK_ACCESS_2_NONE,
-                    .dst_stage = VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
-                    .dst_access = VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT | VK_ACCESS_2_COLOR_ATTACHMENT_READ_BIT});
+        transition(cmd, color_.get(), color_.aspect, kFreshColorAttachment);
         if (depth_.get()) transition(cmd, depth_.get(), depth_.aspect, kFreshDepthAttachment);
         record(cmd, frame);
       },

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <functional>
+#include <span>
 
 #include <vulkan/vulkan_core.h>
 
@@ -30,7 +31,13 @@ struct ClearValue {
   float color[4] = {0, 0, 0, 0};
   float depth = 1.0f;
 };
-// Begins dynamic rendering with a clear and a full-target viewport and scissor.
+// One attachment of a dynamic-rendering scope.
+VkRenderingAttachmentInfo attachment(VkImageView view, VkImageLayout layout, VkAttachmentLoadOp load,
+                                     VkAttachmentStoreOp store, VkClearValue clear = {});
+// Begins dynamic rendering over the whole extent, with viewport and scissor to match.
+void begin_rendering(VkCommandBuffer cmd, VkExtent2D extent, std::span<const VkRenderingAttachmentInfo> colors,
+                     const VkRenderingAttachmentInfo* depth);
+// The same for a frame target, cleared: its colour, and its depth when it has one.
 void begin_rendering(VkCommandBuffer cmd, const FrameTarget& target, const ClearValue& clear = {});
 void end_rendering(VkCommandBuffer cmd);
 

@@ -169,13 +169,7 @@ FrameResult Swapchain::draw(const gpu::RecordFrame& record) {
   begin.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
   check(vkBeginCommandBuffer(slot.cmd, &begin), "beginning a frame command buffer");
 
-  gpu::transition(slot.cmd, image.image, VK_IMAGE_ASPECT_COLOR_BIT,
-                  {.from = VK_IMAGE_LAYOUT_UNDEFINED,
-                   .to = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
-                   .src_stage = VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
-                   .src_access = VK_ACCESS_2_NONE,
-                   .dst_stage = VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
-                   .dst_access = VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT | VK_ACCESS_2_COLOR_ATTACHMENT_READ_BIT});
+  gpu::transition(slot.cmd, image.image, VK_IMAGE_ASPECT_COLOR_BIT, gpu::kFreshColorAttachment);
   gpu::FrameTarget target{image.image, image.view.get(), format_, VK_NULL_HANDLE, VK_FORMAT_UNDEFINED, extent_};
   record(slot.cmd, target);
 

@@ -12,9 +12,11 @@
 
 #include "engine/gpu/context.h"
 #include "engine/gpu/error.h"
+#include "engine/gpu/target.h"
 #include "engine/runtime/set_layouts.h"
 #include "relume/push/sprite.h"
 #include "relume/runtime.h"
+#include "relume/shading.h"
 #include "relume_shaders/fullscreen_vert.h"
 #include "relume_shaders/lighting_resolve_frag.h"
 #include "relume_shaders/sprite_forward_frag.h"
@@ -29,10 +31,6 @@ constexpr VkFormat kGBufferFormats[3] = {VK_FORMAT_R8G8B8A8_UNORM, VK_FORMAT_R16
                                          VK_FORMAT_R32G32B32A32_SFLOAT};
 constexpr const char* kGBufferNames[3] = {"G-buffer albedo", "G-buffer normal", "G-buffer position"};
 constexpr VkFormat kDepthFormat = VK_FORMAT_D32_SFLOAT;
-constexpr VkPipelineStageFlags2 kDepthStages =
-    VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT;
-constexpr VkAccessFlags2 kDepthAccess =
-    VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT | VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT;
 
 // A host-visible buffer behind one binding of the frame set; grows (never shrinks) to what a frame needs.
 struct FrameBuffer {
@@ -106,33 +104,6 @@ uint32_t falloff_mask(const lighting::LightSet& lights) {
   return mask;
 }
 
-VkRenderingAttachmentInfo attachment(VkImageView view, VkImageLayout layout, VkAttachmentLoadOp load,
-                                     VkAttachmentStoreOp store, VkClearValue clear = {}) {
-  VkRenderingAttachmentInfo a{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
-  a.imageView = view;
-  a.imageLayout = layout;
-  a.loadOp = load;
-  a.storeOp = store;
-  a.clearValue = clear;
-  return a;
-}
-
-// Begins dynamic rendering over the whole extent, with viewport and scissor to match.
-void begin_scope(VkCommandBuffer cmd, VkExtent2D extent, std::span<const VkRenderingAttachmentInfo> colors,
-                 const VkRenderingAttachmentInfo* depth) {
-  const VkRect2D area{{0, 0}, extent};
-  VkRenderingInfo rendering{VK_STRUCTURE_TYPE_RENDERING_INFO};
-  rendering.renderArea = area;
-  rendering.layerCount = 1;
-  rendering.colorAttachmentCount = uint32_t(colors.size());
-  rendering.pColorAttachments = colors.data();
-  rendering.pDepthAttachment = depth;
-  vkCmdBeginRendering(cmd, &rendering);
-  const VkViewport viewport{0.0f, 0.0f, float(extent.width), float(extent.height), 0.0f, 1.0f};
-  vkCmdSetViewport(cmd, 0, 1, &viewport);
-  vkCmdSetScissor(cmd, 0, 1, &area);
-}
-
 // Overlays get a scope of their own, colour only: they know nothing of the G-buffer's depth.
 void record_overlay_pass(VkCommandBuffer cmd, const gpu::FrameTarget& target, const FrameDesc& frame) {
   // The lit image's writes land before this scope loads it.
@@ -143,9 +114,9 @@ void record_overlay_pass(VkCommandBuffer cmd, const gpu::FrameTarget& target, co
                    .src_access = VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT,
                    .dst_stage = VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
                    .dst_access = VK_ACCESS_2_COLOR_ATTACHMENT_READ_BIT | VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT});
-  const VkRenderingAttachmentInfo color = attachment(target.color_view, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
-                                                     VK_ATTACHMENT_LOAD_OP_LOAD, VK_ATTACHMENT_STORE_OP_STORE);
-  begin_scope(cmd, target.extent, {&color, 1}, nullptr);
+  const VkRenderingAttachmentInfo color = gpu::attachment(target.color_view, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
+                                                          VK_ATTACHMENT_LOAD_OP_LOAD, VK_ATTACHMENT_STORE_OP_STORE);
+  gpu::begin_rendering(cmd, target.extent, {&color, 1}, nullptr);
   frame.overlay(cmd, target);
   vkCmdEndRendering(cmd);
 }
@@ -293,6 +264,7 @@ struct Renderer::PreparedFrame {
   std::vector<SpriteDraw> draws;        // sorted: every object's G-buffer draw, then the forward draws
   double t_min = -1.0, t_max = 1.0;     // what the G-buffer's depth spans along the view direction
   bool any_glossy = false;
+  glm::dvec3 view_dir{0.0};  // lighting::view_direction of the view's angle
   std::span<const SpriteDraw> gbuffer_draws() const { return std::span(draws).first(objects.size()); }
   std::span<const SpriteDraw> forward_draws() const { return std::span(draws).subspan(objects.size()); }
 
@@ -466,7 +438,8 @@ const gpu::Pipeline& Renderer::pipeline(Pass pass, std::span<const gpu::SpecValu
 
 void Renderer::prepare_objects(const lighting::View& view, const FrameDesc& frame, PreparedFrame& out,
                                FrameStats& stats) const {
-  const glm::dvec3 view_dir = lighting::view_direction(view.angle_deg);
+  out.view_dir = lighting::view_direction(view.angle_deg);
+  const glm::dvec3& view_dir = out.view_dir;
   out.objects.reserve(frame.objects.size());
   for (const DrawObject& object : frame.objects) {
     const PagedSprite& sprite = sprite_to_draw(pages_, object, view.angle_deg);
@@ -495,6 +468,7 @@ void Renderer::prepare_objects(const lighting::View& view, const FrameDesc& fram
     if (p.translucent) out.draws.push_back({Pass::forward, p.t, p.page, i});
   }
   std::sort(out.draws.begin(), out.draws.end());
+  if (desc_.object_path != ObjectPath::instance_buffer) return;  // push constants carry the data instead
   out.instances.reserve(out.objects.size());
   for (const PreparedFrame::SpriteDraw& d : out.gbuffer_draws()) {
     out.objects[d.object].instance = uint32_t(out.instances.size());
@@ -512,7 +486,7 @@ double Renderer::binning_threshold(const lighting::Options& options, bool specul
   }
   // Specular can add more than the diffuse bound the binning radius assumes (albedo, N.L <= 1): up to
   // f0 (n + 8)/8 with f0 <= 1 and n <= 2^11, i.e. 257 times more. Glossy frames bin with that margin.
-  if (specular) threshold /= 1.0 + (std::exp2(11.0) + 8.0) / 8.0;
+  if (specular) threshold /= 1.0 + (shading::kShininessMax + 8.0) / 8.0;
   return threshold;
 }
 
@@ -555,7 +529,7 @@ Renderer::PreparedFrame Renderer::prepare(VkExtent2D extent, const FrameDesc& fr
   const glm::vec3 ambient = lights_of(frame).ambient.colour;
   gpu::FrameUniforms& u = out.uniforms;
   u.screen = {float(width), float(height), float(1.0 / width), float(1.0 / height)};
-  u.view_dir = v4(lighting::view_direction(frame.view.angle_deg), frame.options.exposure);
+  u.view_dir = v4(out.view_dir, frame.options.exposure);
   u.depth = {float(-1.0 / (t_max - t_min)), float(t_max / (t_max - t_min)), 0.0f, 0.0f};
   u.ambient = {ambient.r, ambient.g, ambient.b, 0.0f};
   u.background = {frame.background.r, frame.background.g, frame.background.b, 1.0f};
@@ -597,31 +571,19 @@ void Renderer::upload(Slot& slot, const PreparedFrame& frame) const {
 void Renderer::record_gbuffer_pass(VkCommandBuffer cmd, const gpu::Pipeline& p, const PreparedFrame& frame,
                                    SpriteBinder& binder) const {
   for (const gpu::Image& image : gbuffer_->color)
-    gpu::transition(cmd, image.get(), image.aspect,
-                    {.from = VK_IMAGE_LAYOUT_UNDEFINED,
-                     .to = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
-                     .src_stage = VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
-                     .src_access = VK_ACCESS_2_NONE,
-                     .dst_stage = VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
-                     .dst_access = VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT});
-  gpu::transition(cmd, gbuffer_->depth.get(), gbuffer_->depth.aspect,
-                  {.from = VK_IMAGE_LAYOUT_UNDEFINED,
-                   .to = VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL,
-                   .src_stage = kDepthStages,
-                   .src_access = kDepthAccess,
-                   .dst_stage = kDepthStages,
-                   .dst_access = kDepthAccess});
+    gpu::transition(cmd, image.get(), image.aspect, gpu::kFreshColorAttachment);
+  gpu::transition(cmd, gbuffer_->depth.get(), gbuffer_->depth.aspect, gpu::kFreshDepthAttachment);
 
   VkRenderingAttachmentInfo colors[3];
   for (int i = 0; i < 3; ++i)
-    colors[i] = attachment(gbuffer_->color[i].view.get(), VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
-                           VK_ATTACHMENT_LOAD_OP_CLEAR, VK_ATTACHMENT_STORE_OP_STORE);
+    colors[i] = gpu::attachment(gbuffer_->color[i].view.get(), VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
+                                VK_ATTACHMENT_LOAD_OP_CLEAR, VK_ATTACHMENT_STORE_OP_STORE);
   VkClearValue farthest{};
   farthest.depthStencil = {1.0f, 0};
   const VkRenderingAttachmentInfo depth =
-      attachment(gbuffer_->depth.view.get(), VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL, VK_ATTACHMENT_LOAD_OP_CLEAR,
-                 VK_ATTACHMENT_STORE_OP_STORE, farthest);
-  begin_scope(cmd, gbuffer_->extent, colors, &depth);
+      gpu::attachment(gbuffer_->depth.view.get(), VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL, VK_ATTACHMENT_LOAD_OP_CLEAR,
+                      VK_ATTACHMENT_STORE_OP_STORE, farthest);
+  gpu::begin_rendering(cmd, gbuffer_->extent, colors, &depth);
   const std::span<const PreparedFrame::SpriteDraw> draws = frame.gbuffer_draws();
   if (!draws.empty()) {
     binder.bind(p);
@@ -653,10 +615,10 @@ void Renderer::record_gbuffer_pass(VkCommandBuffer cmd, const gpu::Pipeline& p, 
   gpu::transition(cmd, gbuffer_->depth.get(), gbuffer_->depth.aspect,
                   {.from = VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL,
                    .to = VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL,
-                   .src_stage = kDepthStages,
-                   .src_access = kDepthAccess,
-                   .dst_stage = kDepthStages,
-                   .dst_access = kDepthAccess});
+                   .src_stage = gpu::kDepthTestStages,
+                   .src_access = gpu::kDepthAttachmentAccess,
+                   .dst_stage = gpu::kDepthTestStages,
+                   .dst_access = gpu::kDepthAttachmentAccess});
 }
 
 // 2. Each screen pixel lit once from the G-buffer (a full-screen triangle).
@@ -697,13 +659,13 @@ FrameStats Renderer::record(VkCommandBuffer cmd, const gpu::FrameTarget& target,
   // The lighting and forward passes share one scope: the target, and the G-buffer's depth loaded for
   // the forward pass's depth test.
   const VkRenderingAttachmentInfo color =
-      attachment(target.color_view, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
-                 VK_ATTACHMENT_LOAD_OP_DONT_CARE,  // the lighting pass writes every pixel
-                 VK_ATTACHMENT_STORE_OP_STORE);
+      gpu::attachment(target.color_view, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
+                      VK_ATTACHMENT_LOAD_OP_DONT_CARE,  // the lighting pass writes every pixel
+                      VK_ATTACHMENT_STORE_OP_STORE);
   const VkRenderingAttachmentInfo depth =
-      attachment(gbuffer_->depth.view.get(), VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL, VK_ATTACHMENT_LOAD_OP_LOAD,
-                 VK_ATTACHMENT_STORE_OP_DONT_CARE);
-  begin_scope(cmd, target.extent, {&color, 1}, &depth);
+      gpu::attachment(gbuffer_->depth.view.get(), VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL, VK_ATTACHMENT_LOAD_OP_LOAD,
+                      VK_ATTACHMENT_STORE_OP_DONT_CARE);
+  gpu::begin_rendering(cmd, target.extent, {&color, 1}, &depth);
   record_lighting_pass(cmd, lighting_pipeline, binder);
   if (forward_pipeline) record_forward_pass(*forward_pipeline, prepared, binder);
   vkCmdEndRendering(cmd);

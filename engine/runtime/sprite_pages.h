@@ -75,8 +75,8 @@ class SpritePages {
   SpritePages& operator=(const SpritePages&) = delete;
 
   // Packs and uploads every facing; a full page opens a new one. May be called between frames while
-  // rendering: the upload waits for nothing but orders itself after earlier reads of the page
-  // (queue-order barrier). Throws std::invalid_argument when a facing is larger than a page.
+  // rendering: the upload orders itself after earlier reads of the page (queue-order barrier), and its
+  // one-shot submit waits on a fence, which also waits for the frames in flight before it. Throws relume::Error (input) when a facing is larger than a page.
   SpriteId add(const std::string& name, const SpriteTexels& texels);
 
   bool contains(SpriteId id) const { return id.index < sprites_.size(); }

@@ -9,6 +9,7 @@
 
 #include "engine/gpu/context.h"
 #include "engine/gpu/error.h"
+#include "engine/gpu/target.h"
 #include "engine/view/dimetric.h"
 #include "relume/prerender.h"
 #include "relume_shaders/prerender_layers_frag.h"
@@ -225,40 +226,19 @@ ViewLayers LayerRenderer::render(const PosedModel& posed, const SpriteCamera& sp
   device_.submit_once(
       [&](VkCommandBuffer cmd) {
         for (gpu::Image& target : targets_)
-          gpu::transition(cmd, target.get(), target.aspect,
-                          {.from = VK_IMAGE_LAYOUT_UNDEFINED,
-                           .to = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
-                           .src_stage = VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT,
-                           .src_access = VK_ACCESS_2_NONE,
-                           .dst_stage = VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
-                           .dst_access = VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT});
+          gpu::transition(cmd, target.get(), target.aspect, gpu::kFreshColorAttachment);
         gpu::transition(cmd, depth_.get(), depth_.aspect, gpu::kFreshDepthAttachment);
 
         VkRenderingAttachmentInfo colors[gpu::kLayerOutCount];
-        for (uint32_t i = 0; i < gpu::kLayerOutCount; ++i) {
-          colors[i] = {VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
-          colors[i].imageView = targets_[i].view.get();
-          colors[i].imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
-          colors[i].loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;  // zero everywhere = not covered
-          colors[i].storeOp = VK_ATTACHMENT_STORE_OP_STORE;
-        }
-        VkRenderingAttachmentInfo depth{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
-        depth.imageView = depth_.view.get();
-        depth.imageLayout = VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL;
-        depth.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
-        depth.storeOp = VK_ATTACHMENT_STORE_OP_DONT_CARE;
-        depth.clearValue.depthStencil = {1.0f, 0};
-        VkRenderingInfo info{VK_STRUCTURE_TYPE_RENDERING_INFO};
-        info.renderArea = {{0, 0}, {target_width_, target_height_}};
-        info.layerCount = 1;
-        info.colorAttachmentCount = gpu::kLayerOutCount;
-        info.pColorAttachments = colors;
-        info.pDepthAttachment = &depth;
-        vkCmdBeginRendering(cmd, &info);
-        VkViewport viewport{0, 0, float(target_width_), float(target_height_), 0.0f, 1.0f};
-        VkRect2D scissor{{0, 0}, {target_width_, target_height_}};
-        vkCmdSetViewport(cmd, 0, 1, &viewport);
-        vkCmdSetScissor(cmd, 0, 1, &scissor);
+        for (uint32_t i = 0; i < gpu::kLayerOutCount; ++i)  // cleared to zero everywhere = not covered
+          colors[i] = gpu::attachment(targets_[i].view.get(), VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
+                                      VK_ATTACHMENT_LOAD_OP_CLEAR, VK_ATTACHMENT_STORE_OP_STORE);
+        VkClearValue far{};
+        far.depthStencil = {1.0f, 0};
+        const VkRenderingAttachmentInfo depth =
+            gpu::attachment(depth_.view.get(), VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL, VK_ATTACHMENT_LOAD_OP_CLEAR,
+                            VK_ATTACHMENT_STORE_OP_DONT_CARE, far);
+        gpu::begin_rendering(cmd, {target_width_, target_height_}, colors, &depth);
         if (!draws.empty()) vkCmdBindIndexBuffer(cmd, index_buffer_.get(), 0, VK_INDEX_TYPE_UINT32);
 
         const gpu::Pipeline* bound = nullptr;

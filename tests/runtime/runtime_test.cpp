@@ -17,6 +17,7 @@
 #include <glm/vector_relational.hpp>
 
 #include "engine/gpu/context.h"
+#include "engine/gpu/resources.h"
 #include "engine/gpu/target.h"
 #include "engine/runtime/renderer.h"
 #include "engine/runtime/scene_runtime.h"
@@ -495,6 +496,65 @@ TEST_F(RuntimeTest, ThousandsOfLightsMatchReference) {
   o.mode = lighting::Mode::extended;
   o.tone_map = lighting::ToneMap::reinhard;
   expect_matches_reference(test::make_dome({.radius = 45.0}), lights, o, "3000 point + 500 spot lights");
+}
+
+// Two frames in flight whose targets differ in size, so every frame replaces the G-buffer while the
+// other slot's frame may still read the old one: the retire list must keep it alive until then. (Freed
+// at once instead, validation reports the G-buffer's pool and memory as in use, failing the test.)
+TEST_F(RuntimeTest, ResizingWithFramesInFlightRetiresTheOldGBuffer) {
+  runtime::SpritePages pages(device());
+  const runtime::SpriteId id = pages.add("dome", test::make_dome({}));
+  runtime::Renderer renderer(device(), pages, {.color_format = VK_FORMAT_R8G8B8A8_UNORM, .frames_in_flight = 2});
+  gpu::OffscreenTarget targets[2] = {
+      gpu::OffscreenTarget(device(), {.width = 160, .height = 128, .color_format = VK_FORMAT_R8G8B8A8_UNORM}),
+      gpu::OffscreenTarget(device(), {.width = 100, .height = 90, .color_format = VK_FORMAT_R8G8B8A8_UNORM})};
+  const VkDevice dev = device().get();
+  gpu::UniqueCommandPool pools[2];
+  gpu::UniqueFence fences[2];
+  VkCommandBuffer cmds[2];
+  for (int i = 0; i < 2; ++i) {
+    VkCommandPoolCreateInfo pool_info{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
+    pool_info.queueFamilyIndex = device().queue_family();
+    VkCommandPool pool = VK_NULL_HANDLE;
+    ASSERT_EQ(vkCreateCommandPool(dev, &pool_info, nullptr, &pool), VK_SUCCESS);
+    pools[i] = gpu::UniqueCommandPool(dev, pool);
+    VkCommandBufferAllocateInfo alloc{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
+    alloc.commandPool = pool;
+    alloc.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
+    alloc.commandBufferCount = 1;
+    ASSERT_EQ(vkAllocateCommandBuffers(dev, &alloc, &cmds[i]), VK_SUCCESS);
+    VkFenceCreateInfo fence_info{VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
+    fence_info.flags = VK_FENCE_CREATE_SIGNALED_BIT;
+    VkFence fence = VK_NULL_HANDLE;
+    ASSERT_EQ(vkCreateFence(dev, &fence_info, nullptr, &fence), VK_SUCCESS);
+    fences[i] = gpu::UniqueFence(dev, fence);
+  }
+  const lighting::LightSet lights = ambient_only(0.7f);
+  const DrawObject object{id, {0, 0, 0}, 0.0, {}};
+  for (uint32_t f = 0; f < 8; ++f) {
+    const uint32_t slot = f % 2;
+    VkFence fence = fences[slot].get();
+    device().wait(fence, "waiting for a frame slot");
+    ASSERT_EQ(vkResetFences(dev, 1, &fence), VK_SUCCESS);
+    ASSERT_EQ(vkResetCommandPool(dev, pools[slot].get(), 0), VK_SUCCESS);
+    VkCommandBufferBeginInfo begin{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
+    ASSERT_EQ(vkBeginCommandBuffer(cmds[slot], &begin), VK_SUCCESS);
+    const gpu::FrameTarget target = targets[slot].target();
+    gpu::transition(cmds[slot], target.color_image, VK_IMAGE_ASPECT_COLOR_BIT, gpu::kFreshColorAttachment);
+    FrameDesc frame;
+    frame.view = {30.0, {0, 0, 0}, 1.0};
+    frame.lights = &lights;
+    frame.objects = {&object, 1};
+    frame.frame_slot = slot;
+    const runtime::FrameStats stats = renderer.record(cmds[slot], target, frame);
+    EXPECT_EQ(stats.objects_drawn, 1u);
+    ASSERT_EQ(vkEndCommandBuffer(cmds[slot]), VK_SUCCESS);
+    VkSubmitInfo submit{VK_STRUCTURE_TYPE_SUBMIT_INFO};
+    submit.commandBufferCount = 1;
+    submit.pCommandBuffers = &cmds[slot];
+    ASSERT_EQ(vkQueueSubmit(device().queue(), 1, &submit, fence), VK_SUCCESS);
+  }
+  device().wait_idle();
 }
 
 TEST_F(RuntimeTest, SpritesAddedBetweenFramesAppear) {

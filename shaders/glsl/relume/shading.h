@@ -39,6 +39,7 @@ RELUME_FN tone_map_aces_fitted(real x) {
 RELUME_FN shininess_of_gloss(real gloss) { return RELUME_EXP2(real(1.0) + real(RELUME_SHININESS_OCTAVES) * gloss); }
 
 #undef RELUME_FN
+#undef RELUME_SHININESS_OCTAVES
 #undef RELUME_POW
 #undef RELUME_EXP2
 #ifdef __cplusplus
