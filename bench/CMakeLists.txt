@@ -15,3 +15,4 @@ target_compile_definitions(relume_bench_runtime PRIVATE RELUME_SHARED_DIR="${PRO
 # The CPU side of a frame: per-tile light lists.
 add_executable(relume_bench_lighting lighting_bench.cpp)
 target_link_libraries(relume_bench_lighting PRIVATE relume_lighting benchmark::benchmark relume_warnings)
+add_subdirectory(gl2)

@@ -9,6 +9,7 @@ packages="
   libglfw3-dev libglm-dev libtinygltf-dev libopenimageio-dev
   libcli11-dev nlohmann-json3-dev libyaml-cpp-dev
   libgtest-dev libbenchmark-dev
+  libepoxy-dev libegl-dev libegl-mesa0 libgl1-mesa-dri
   xvfb xauth
 "
 run() { if [ "$(id -u)" -eq 0 ]; then "$@"; else sudo "$@"; fi; }

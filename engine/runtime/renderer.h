@@ -34,9 +34,24 @@ namespace relume::runtime {
 // within 7% on lavapipe as the CLI runs it, and the buffer suits GPU culling later (docs/PERFORMANCE.md).
 enum class ObjectPath { push_constants, instance_buffer };
 
+// Which pixels the lighting pass shades. Both give the same image (tested); relume-bench times them.
+enum class LightingBounds {
+  covered,      // only screen tiles a sprite quad touches, and in them only pixels with a G-buffer texel
+  full_screen,  // every pixel of the target (the first renderer's frame)
+};
+
+// How a pixel finds its point and spot lights.
+enum class LightLoop {
+  automatic,   // all lights in one loop when every tile lists every light (nothing to cull), else tiles
+  tile_lists,  // always the per-tile lists
+  all_lights,  // always every light (no culling: exact for any falloff)
+};
+
 struct RendererDesc {
   VkFormat color_format = VK_FORMAT_R8G8B8A8_UNORM;  // the target's; an sRGB format is handled
   ObjectPath object_path = ObjectPath::push_constants;
+  LightingBounds lighting_bounds = LightingBounds::covered;
+  LightLoop light_loop = LightLoop::automatic;
   int tile_size = 16;  // screen px per light-list tile
   uint32_t frames_in_flight = 2;
 };
@@ -81,7 +96,11 @@ struct FrameStats {
   uint32_t point_lights = 0, spot_lights = 0, directional_lights = 0;
   uint32_t max_lights_per_tile = 0;
   double mean_lights_per_tile = 0.0;
-  double cpu_ms = 0.0;  // recording, binning and buffer writes
+  bool light_lists_used = false;  // the lighting read per-tile lists (LightLoop) this frame
+  // Pixels rasterized per pass (quad areas on screen; what the fragment shaders run on).
+  uint64_t gbuffer_pixels = 0, lighting_pixels = 0, forward_pixels = 0;
+  uint64_t bytes_uploaded = 0;  // frame uniforms, lights, tile lists, object buffer, push constants
+  double cpu_ms = 0.0;          // recording, binning and buffer writes
 };
 
 // A sprite drawn at another view angle than the frame's: an error, never a wrong image.

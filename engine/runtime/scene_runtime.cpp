@@ -1,5 +1,6 @@
 #include "engine/runtime/scene_runtime.h"
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <stdexcept>
@@ -56,6 +57,7 @@ void SceneRuntime::load(const std::filesystem::path& scene_file) {
     }
     sprite_ids_.push_back(id);
     by_name[s.name] = id;
+    texels_.push_back(std::move(texels));
   }
   for (size_t i = 0; i < scene_.objects.size(); ++i) {
     const scene::SceneObject& o = scene_.objects[i];
@@ -82,6 +84,24 @@ FrameDesc SceneRuntime::frame_at(double time_s) {
   f.background = display_background(scene_);
   f.objects = objects_;
   return f;
+}
+
+CpuFrameDesc SceneRuntime::cpu_frame(const FrameDesc& frame, uint32_t width, uint32_t height) {
+  cpu_objects_.clear();
+  for (const DrawObject& d : frame.objects) {
+    auto it = std::find(sprite_ids_.begin(), sprite_ids_.end(), d.sprite);
+    if (it == sprite_ids_.end()) throw std::invalid_argument("scene runtime: an object's sprite is not this scene's");
+    cpu_objects_.push_back({&texels_[size_t(it - sprite_ids_.begin())], d.position, d.rotation_deg, d.clip});
+  }
+  CpuFrameDesc c;
+  c.width = width, c.height = height;
+  c.view = frame.view;
+  c.lights = frame.lights;
+  c.options = frame.options;
+  c.specular = frame.specular;
+  c.background = frame.background;
+  c.objects = cpu_objects_;
+  return c;
 }
 
 glm::vec3 display_background(const scene::Scene& scene) {

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "engine/lighting/lights.h"
+#include "engine/runtime/reference_frame.h"
 #include "engine/runtime/renderer.h"
 #include "engine/runtime/sprite_pages.h"
 #include "engine/scene/scene.h"
@@ -39,12 +40,19 @@ class SceneRuntime {
   // Lights as the scene states them at time_s, before any interactive edits (the viewer adds its own).
   lighting::LightSet& lights() { return lights_; }
 
+  // The sprites' texels as loaded, on the CPU (by scene.sprites index), and a frame's CPU twin for the
+  // double-precision reference and the GL2 path. The CpuFrameDesc points into this object and `frame`.
+  const std::vector<SpriteTexels>& texels() const { return texels_; }
+  CpuFrameDesc cpu_frame(const FrameDesc& frame, uint32_t width, uint32_t height);
+
  private:
   void load(const std::filesystem::path& scene_file);
 
   scene::Scene scene_;
   std::unique_ptr<SpritePages> pages_;
   std::vector<SpriteId> sprite_ids_;  // by scene.sprites index
+  std::vector<SpriteTexels> texels_;  // by scene.sprites index
+  std::vector<CpuObject> cpu_objects_;
   std::vector<DrawObject> objects_;
   lighting::LightSet lights_;
 };
