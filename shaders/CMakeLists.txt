@@ -18,5 +18,6 @@ relume_add_shader_library(relume_shaders
     sprite.vert
     sprite_gbuffer.frag
     sprite_forward.frag
+    lighting_rects.vert
     lighting_resolve.frag)
 target_link_libraries(relume_shaders PUBLIC relume_gpu_interface)

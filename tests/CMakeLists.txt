@@ -87,6 +87,7 @@ add_subdirectory(prerender)
 add_subdirectory(runtime)
 add_subdirectory(procedural)
 add_subdirectory(overlay)
+add_subdirectory(gl2)
 
 # `relume prerender` as a user runs it: exit codes 0 ok, 1 bad input, 2 usage.
 set(SHARED_DIR ${PROJECT_SOURCE_DIR}/../shared)

@@ -18,6 +18,7 @@
 #include "relume/runtime.h"
 #include "relume/shading.h"
 #include "relume_shaders/fullscreen_vert.h"
+#include "relume_shaders/lighting_rects_vert.h"
 #include "relume_shaders/lighting_resolve_frag.h"
 #include "relume_shaders/sprite_forward_frag.h"
 #include "relume_shaders/sprite_gbuffer_frag.h"
@@ -40,7 +41,7 @@ struct FrameBuffer {
   gpu::Buffer buffer;
 
   template <class T>
-  void upload(const gpu::Device& device, VkDescriptorSet set, std::span<const T> data) {
+  uint64_t upload(const gpu::Device& device, VkDescriptorSet set, std::span<const T> data) {
     const VkDeviceSize bytes = std::max<VkDeviceSize>(data.size_bytes(), 256);
     if (!buffer.buffer || buffer.size < bytes) {
       // Only this slot's frames read the buffer and its previous one has finished (FrameDesc::frame_slot),
@@ -54,8 +55,15 @@ struct FrameBuffer {
       gpu::write_buffer_descriptor(device, set, binding, type, buffer.get());
     }
     if (!data.empty()) std::memcpy(buffer.mapped, data.data(), data.size_bytes());
+    return data.size_bytes();
   }
 };
+
+// A display value as a linear clear colour for an sRGB target (which encodes it back on store).
+glm::vec3 srgb_decoded(const glm::vec3& display) {
+  return {float(shading::linear_from_srgb(display.r)), float(shading::linear_from_srgb(display.g)),
+          float(shading::linear_from_srgb(display.b))};
+}
 
 gpu::vec4 v4(const glm::dvec3& v, double w = 0.0) { return {float(v.x), float(v.y), float(v.z), float(w)}; }
 
@@ -235,6 +243,8 @@ struct Renderer::Slot {
   FrameBuffer point_tiles{gpu::kBindingPointTiles, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, "point-light tiles"};
   FrameBuffer spot_tiles{gpu::kBindingSpotTiles, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, "spot-light tiles"};
   FrameBuffer objects{gpu::kBindingObjects, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, "sprite objects"};
+  FrameBuffer light_uniforms{gpu::kBindingLightUniforms, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, "light uniforms"};
+  FrameBuffer lighting_rects{gpu::kBindingLightingRects, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, "lighting rects"};
   VkDescriptorSet set = VK_NULL_HANDLE;
 };
 
@@ -264,6 +274,8 @@ struct Renderer::PreparedFrame {
   std::vector<SpriteDraw> draws;        // sorted: every object's G-buffer draw, then the forward draws
   double t_min = -1.0, t_max = 1.0;     // what the G-buffer's depth spans along the view direction
   bool any_glossy = false;
+  uint32_t light_loop = gpu::kLightLoopTiles;  // a kLightLoop* code
+  bool all_lights() const { return light_loop != gpu::kLightLoopTiles; }
   glm::dvec3 view_dir{0.0};  // lighting::view_direction of the view's angle
   std::span<const SpriteDraw> gbuffer_draws() const { return std::span(draws).first(objects.size()); }
   std::span<const SpriteDraw> forward_draws() const { return std::span(draws).subspan(objects.size()); }
@@ -275,10 +287,14 @@ struct Renderer::PreparedFrame {
   std::vector<gpu::GpuSpotLight> spot_lights;
   std::vector<uint32_t> point_tiles, spot_tiles;
   std::vector<gpu::SpriteObject> instances;  // the object buffer, in G-buffer draw order
+  // Where the lighting pass draws (LightingBounds::covered): the screen tiles some opaque quad
+  // touches, merged into one rect per run of tiles in a row.
+  std::vector<gpu::uvec4> lighting_rects;
 
   // Pipeline variants: what this frame's lighting needs; the G-buffer pass does no lighting, only the
   // object path matters to it (fewer variants).
-  std::array<gpu::SpecValue, 9> lighting_spec{};
+  gpu::LightUniforms light_uniforms{};  // kLightLoopAllUniforms only
+  std::array<gpu::SpecValue, 12> lighting_spec{};
   std::array<gpu::SpecValue, 1> gbuffer_spec{};
 };
 
@@ -317,6 +333,7 @@ struct Renderer::SpriteBinder {
     } else {
       vkCmdPushConstants(cmd, bound->layout.get(), bound->push_constant_stages, 0, sizeof(gpu::SpritePush),
                          &object.data);
+      stats.bytes_uploaded += sizeof(gpu::SpritePush);
       vkCmdDraw(cmd, 6, 1, 0, 0);
     }
     ++stats.draws;
@@ -414,11 +431,20 @@ const gpu::Pipeline& Renderer::pipeline(Pass pass, std::span<const gpu::SpecValu
       d.depth_compare = VK_COMPARE_OP_LESS_OR_EQUAL;
       d.debug_name = "sprite G-buffer pipeline";
       break;
-    case Pass::lighting:
+    case Pass::lighting:  // only where the G-buffer holds a texel: nearer than the far plane it draws at
+      d.vertex = &shaders::lighting_rects_vert;
+      d.fragment = &shaders::lighting_resolve_frag;
+      d.color_format = desc_.color_format;
+      d.depth_test = true;
+      d.depth_write = false;
+      d.depth_compare = VK_COMPARE_OP_GREATER;
+      d.debug_name = "lighting pipeline";
+      break;
+    case Pass::lighting_full_screen:
       d.vertex = &shaders::fullscreen_vert;
       d.fragment = &shaders::lighting_resolve_frag;
       d.color_format = desc_.color_format;
-      d.debug_name = "lighting pipeline";
+      d.debug_name = "full-screen lighting pipeline";
       break;
     case Pass::forward:
       d.vertex = &shaders::sprite_vert;
@@ -468,12 +494,52 @@ void Renderer::prepare_objects(const lighting::View& view, const FrameDesc& fram
     if (p.translucent) out.draws.push_back({Pass::forward, p.t, p.page, i});
   }
   std::sort(out.draws.begin(), out.draws.end());
+  for (const PreparedFrame::SpriteDraw& d : out.draws) {
+    const gpu::vec4& r = out.objects[d.object].data.screen_rect;
+    const uint64_t area = uint64_t(std::max(0.0f, std::min(r.z, float(view.width)) - std::max(r.x, 0.0f)) *
+                                   std::max(0.0f, std::min(r.w, float(view.height)) - std::max(r.y, 0.0f)));
+    (d.pass == Pass::gbuffer ? stats.gbuffer_pixels : stats.forward_pixels) += area;
+  }
+  if (desc_.lighting_bounds == LightingBounds::covered)
+    lighting_rects(view, out, stats);
+  else
+    stats.lighting_pixels = uint64_t(view.width) * uint64_t(view.height);
   if (desc_.object_path != ObjectPath::instance_buffer) return;  // push constants carry the data instead
   out.instances.reserve(out.objects.size());
   for (const PreparedFrame::SpriteDraw& d : out.gbuffer_draws()) {
     out.objects[d.object].instance = uint32_t(out.instances.size());
     out.instances.push_back(out.objects[d.object].data);
   }
+}
+
+// The tiles some opaque quad touches, each row's runs of them merged into one rect: the lighting pass
+// rasterizes nothing else (the rest of the target keeps the cleared background). The tile edge is the
+// light lists' (a run's tiles share their lists' granularity, nothing more: any size would do).
+void Renderer::lighting_rects(const lighting::View& view, PreparedFrame& out, FrameStats& stats) const {
+  const int tile = desc_.tile_size;
+  const int tiles_x = (view.width + tile - 1) / tile, tiles_y = (view.height + tile - 1) / tile;
+  covered_tiles_.assign(size_t(tiles_x) * size_t(tiles_y), 0);
+  for (const PreparedObject& p : out.objects) {
+    if (!p.opaque) continue;
+    const gpu::vec4& r = p.data.screen_rect;
+    const int x0 = std::max(0, int(std::floor(r.x)) / tile), y0 = std::max(0, int(std::floor(r.y)) / tile);
+    const int x1 = std::min(tiles_x, (int(std::ceil(r.z)) + tile - 1) / tile);
+    const int y1 = std::min(tiles_y, (int(std::ceil(r.w)) + tile - 1) / tile);
+    for (int y = y0; y < y1; ++y) std::fill_n(covered_tiles_.begin() + y * tiles_x + x0, std::max(0, x1 - x0), 1);
+  }
+  for (int y = 0; y < tiles_y; ++y)
+    for (int x = 0; x < tiles_x;) {
+      if (!covered_tiles_[size_t(y) * tiles_x + x]) {
+        ++x;
+        continue;
+      }
+      const int start = x;
+      while (x < tiles_x && covered_tiles_[size_t(y) * tiles_x + x]) ++x;
+      const gpu::uvec4 rect{uint32_t(start * tile), uint32_t(y * tile), uint32_t(std::min(x * tile, view.width)),
+                            uint32_t(std::min((y + 1) * tile, view.height))};
+      out.lighting_rects.push_back(rect);
+      stats.lighting_pixels += uint64_t(rect.z - rect.x) * (rect.w - rect.y);
+    }
 }
 
 double Renderer::binning_threshold(const lighting::Options& options, bool specular) {
@@ -508,6 +574,23 @@ void Renderer::prepare_lights(const lighting::View& view, const FrameDesc& frame
   flatten(spot_tiles_, out.spot_tiles);
 
   const lighting::BinStats ps = lighting::stats(point_tiles_), ss = lighting::stats(spot_tiles_);
+  // Lists that hold every light in every tile cull nothing: one loop over all lights is the same sum
+  // without the per-pixel list reads.
+  const size_t tiles = point_tiles_.offsets.empty() ? 0 : point_tiles_.offsets.size() - 1;
+  const bool nothing_culled =
+      ps.total == tiles * out.point_lights.size() && ss.total == tiles * out.spot_lights.size();
+  const bool all = desc_.light_loop == LightLoop::all_lights ||
+                   (desc_.light_loop == LightLoop::automatic && nothing_culled);
+  const bool fit = out.directional.size() <= gpu::kMaxUniformDirectional &&
+                   out.point_lights.size() <= gpu::kMaxUniformPointLights &&
+                   out.spot_lights.size() <= gpu::kMaxUniformSpotLights;
+  out.light_loop = !all ? gpu::kLightLoopTiles : fit ? gpu::kLightLoopAllUniforms : gpu::kLightLoopAllBuffers;
+  stats.light_lists_used = !all;
+  if (out.light_loop == gpu::kLightLoopAllUniforms) {
+    std::copy(out.directional.begin(), out.directional.end(), out.light_uniforms.directional);
+    std::copy(out.point_lights.begin(), out.point_lights.end(), out.light_uniforms.point);
+    std::copy(out.spot_lights.begin(), out.spot_lights.end(), out.light_uniforms.spot);
+  }
   stats.max_lights_per_tile = ps.max_per_tile + ss.max_per_tile;
   stats.mean_lights_per_tile = ps.mean_per_tile + ss.mean_per_tile;
   stats.point_lights = uint32_t(out.point_lights.size());
@@ -535,7 +618,7 @@ Renderer::PreparedFrame Renderer::prepare(VkExtent2D extent, const FrameDesc& fr
   u.background = {frame.background.r, frame.background.g, frame.background.b, 1.0f};
   u.tiles = {uint32_t(point_tiles_.tile_size), uint32_t(point_tiles_.tiles_x), uint32_t(point_tiles_.tiles_y), 0u};
   u.counts = {uint32_t(out.directional.size()), uint32_t(out.point_lights.size()), uint32_t(out.spot_lights.size()),
-              uint32_t(out.instances.size())};
+              0u};
 
   const uint32_t falloffs = falloff_mask(lights_of(frame));
   const uint32_t from_buffer = desc_.object_path == ObjectPath::instance_buffer ? 1u : 0u;
@@ -549,19 +632,26 @@ Renderer::PreparedFrame Renderer::prepare(VkExtent2D extent, const FrameDesc& fr
       {gpu::kSpecFalloffs, falloffs ? falloffs : 1u},
       {gpu::kSpecObjectsFromBuffer, from_buffer},
       {gpu::kSpecTargetSrgb, gpu::is_srgb_format(desc_.color_format) ? 1u : 0u},
+      {gpu::kSpecLightLoop, out.light_loop},
+      {gpu::kSpecUniformPointCount, out.light_loop == gpu::kLightLoopAllUniforms ? uint32_t(out.point_lights.size()) : 0u},
+      {gpu::kSpecUniformSpotCount, out.light_loop == gpu::kLightLoopAllUniforms ? uint32_t(out.spot_lights.size()) : 0u},
   }};
   out.gbuffer_spec = {{{gpu::kSpecObjectsFromBuffer, from_buffer}}};
   return out;
 }
 
-void Renderer::upload(Slot& slot, const PreparedFrame& frame) const {
-  slot.uniforms.upload(device_, slot.set, std::span(&frame.uniforms, 1));
-  slot.directional.upload(device_, slot.set, std::span(frame.directional));
-  slot.point_lights.upload(device_, slot.set, std::span(frame.point_lights));
-  slot.spot_lights.upload(device_, slot.set, std::span(frame.spot_lights));
-  slot.point_tiles.upload(device_, slot.set, std::span(frame.point_tiles));
-  slot.spot_tiles.upload(device_, slot.set, std::span(frame.spot_tiles));
-  slot.objects.upload(device_, slot.set, std::span(frame.instances));
+uint64_t Renderer::upload(Slot& slot, const PreparedFrame& frame) const {
+  const std::span<const uint32_t> no_lists;  // the all-lights loop reads no lists
+  return slot.uniforms.upload(device_, slot.set, std::span(&frame.uniforms, 1)) +
+         slot.directional.upload(device_, slot.set, std::span(frame.directional)) +
+         slot.point_lights.upload(device_, slot.set, std::span(frame.point_lights)) +
+         slot.spot_lights.upload(device_, slot.set, std::span(frame.spot_lights)) +
+         slot.point_tiles.upload(device_, slot.set, frame.all_lights() ? no_lists : std::span(frame.point_tiles)) +
+         slot.spot_tiles.upload(device_, slot.set, frame.all_lights() ? no_lists : std::span(frame.spot_tiles)) +
+         // Whole even when unused: every pipeline declares the block at its full size.
+         slot.light_uniforms.upload(device_, slot.set, std::span(&frame.light_uniforms, 1)) +
+         slot.objects.upload(device_, slot.set, std::span(frame.instances)) +
+         slot.lighting_rects.upload(device_, slot.set, std::span(frame.lighting_rects));
 }
 
 // ---- pass recording ----
@@ -621,12 +711,17 @@ void Renderer::record_gbuffer_pass(VkCommandBuffer cmd, const gpu::Pipeline& p, 
                    .dst_access = gpu::kDepthAttachmentAccess});
 }
 
-// 2. Each screen pixel lit once from the G-buffer (a full-screen triangle).
-void Renderer::record_lighting_pass(VkCommandBuffer cmd, const gpu::Pipeline& p, SpriteBinder& binder) const {
+// 2. Each covered screen pixel lit once from the G-buffer: the rects over covered tiles, depth-tested
+// (LightingBounds::covered), or a full-screen triangle that also writes the background.
+void Renderer::record_lighting_pass(VkCommandBuffer cmd, const gpu::Pipeline& p, const PreparedFrame& frame,
+                                    SpriteBinder& binder) const {
+  const bool full_screen = desc_.lighting_bounds == LightingBounds::full_screen;
+  if (!full_screen && frame.lighting_rects.empty()) return;
   binder.bind(p);
   vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, p.layout.get(), gpu::kSetGBuffer, 1, &gbuffer_->set, 0,
                           nullptr);
-  vkCmdDraw(cmd, 3, 1, 0, 0);
+  vkCmdDraw(cmd, full_screen ? 3 : 6 * uint32_t(frame.lighting_rects.size()), 1, 0, 0);
+  ++binder.stats.draws;
 }
 
 // 3. Translucent texels blended over the lit image, back to front, depth-tested against the G-buffer.
@@ -647,10 +742,12 @@ FrameStats Renderer::record(VkCommandBuffer cmd, const gpu::FrameTarget& target,
   FrameStats stats;
   const PreparedFrame prepared = prepare(target.extent, frame, stats);
   Slot& slot = *slots_[frame.frame_slot];
-  upload(slot, prepared);
+  stats.bytes_uploaded = upload(slot, prepared);
   // Pipelines before any command: a variant that fails to build throws with nothing half recorded.
   const gpu::Pipeline& gbuffer_pipeline = pipeline(Pass::gbuffer, prepared.gbuffer_spec);
-  const gpu::Pipeline& lighting_pipeline = pipeline(Pass::lighting, prepared.lighting_spec);
+  const bool full_screen = desc_.lighting_bounds == LightingBounds::full_screen;
+  const gpu::Pipeline& lighting_pipeline =
+      pipeline(full_screen ? Pass::lighting_full_screen : Pass::lighting, prepared.lighting_spec);
   const gpu::Pipeline* forward_pipeline =
       prepared.forward_draws().empty() ? nullptr : &pipeline(Pass::forward, prepared.lighting_spec);
 
@@ -658,15 +755,19 @@ FrameStats Renderer::record(VkCommandBuffer cmd, const gpu::FrameTarget& target,
   record_gbuffer_pass(cmd, gbuffer_pipeline, prepared, binder);
   // The lighting and forward passes share one scope: the target, and the G-buffer's depth loaded for
   // the forward pass's depth test.
-  const VkRenderingAttachmentInfo color =
-      gpu::attachment(target.color_view, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
-                      VK_ATTACHMENT_LOAD_OP_DONT_CARE,  // the lighting pass writes every pixel
-                      VK_ATTACHMENT_STORE_OP_STORE);
+  // Full screen, the lighting writes every pixel; bounded, the pixels it skips show the background.
+  VkClearValue background{};
+  const glm::vec3 b = gpu::is_srgb_format(desc_.color_format) ? srgb_decoded(frame.background) : frame.background;
+  background.color = {{b.r, b.g, b.b, 1.0f}};
+  const VkRenderingAttachmentInfo color = gpu::attachment(
+      target.color_view, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
+      full_screen ? VK_ATTACHMENT_LOAD_OP_DONT_CARE : VK_ATTACHMENT_LOAD_OP_CLEAR, VK_ATTACHMENT_STORE_OP_STORE,
+      background);
   const VkRenderingAttachmentInfo depth =
       gpu::attachment(gbuffer_->depth.view.get(), VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL, VK_ATTACHMENT_LOAD_OP_LOAD,
                       VK_ATTACHMENT_STORE_OP_DONT_CARE);
   gpu::begin_rendering(cmd, target.extent, {&color, 1}, &depth);
-  record_lighting_pass(cmd, lighting_pipeline, binder);
+  record_lighting_pass(cmd, lighting_pipeline, prepared, binder);
   if (forward_pipeline) record_forward_pass(*forward_pipeline, prepared, binder);
   vkCmdEndRendering(cmd);
   if (frame.overlay) record_overlay_pass(cmd, target, frame);

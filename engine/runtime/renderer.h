@@ -124,7 +124,7 @@ class Renderer {
 
  private:
   // The frame's passes in recording order; each has its pipeline.
-  enum class Pass : uint8_t { gbuffer, lighting, forward };
+  enum class Pass : uint8_t { gbuffer, lighting, lighting_full_screen, forward };
   struct Slot;
   struct GBuffer;
   struct PreparedFrame;
@@ -139,12 +139,14 @@ class Renderer {
   void prepare_lights(const lighting::View& view, const FrameDesc& frame, bool specular, PreparedFrame& out,
                       FrameStats& stats);
   double binning_threshold(const lighting::Options& options, bool specular);
-  void upload(Slot& slot, const PreparedFrame& frame) const;
+  void lighting_rects(const lighting::View& view, PreparedFrame& out, FrameStats& stats) const;
+  uint64_t upload(Slot& slot, const PreparedFrame& frame) const;  // returns the bytes written
   // Pass recording, one function per pass (the overlay's is a free function: it needs no renderer).
   const gpu::Pipeline& pipeline(Pass pass, std::span<const gpu::SpecValue> spec);
   void record_gbuffer_pass(VkCommandBuffer cmd, const gpu::Pipeline& p, const PreparedFrame& frame,
                            SpriteBinder& binder) const;
-  void record_lighting_pass(VkCommandBuffer cmd, const gpu::Pipeline& p, SpriteBinder& binder) const;
+  void record_lighting_pass(VkCommandBuffer cmd, const gpu::Pipeline& p, const PreparedFrame& frame,
+                            SpriteBinder& binder) const;
   void record_forward_pass(const gpu::Pipeline& p, const PreparedFrame& frame, SpriteBinder& binder) const;
 
   const gpu::Device& device_;
@@ -158,6 +160,7 @@ class Renderer {
   std::unique_ptr<GBuffer> gbuffer_;
   std::map<std::vector<uint32_t>, gpu::Pipeline> pipelines_;
   lighting::TileLists point_tiles_, spot_tiles_;
+  mutable std::vector<uint8_t> covered_tiles_;  // lighting_rects' scratch, kept to reuse its memory
   std::map<std::pair<int, double>, double> display_slopes_;  // (tone map, exposure) -> slope
   gpu::RetireList retired_;  // last, so destroyed first: before the sampler a retired G-buffer's set names
 };

@@ -12,9 +12,10 @@ namespace relume::runtime {
 inline gpu::SetBindings frame_set_bindings() {
   const VkShaderStageFlags stages = VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT;
   gpu::SetBindings set;
-  set.bindings.push_back({gpu::kBindingFrameUniforms, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1, stages, nullptr});
+  for (uint32_t b : {gpu::kBindingFrameUniforms, gpu::kBindingLightUniforms})
+    set.bindings.push_back({b, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1, stages, nullptr});
   for (uint32_t b : {gpu::kBindingDirectional, gpu::kBindingPointLights, gpu::kBindingSpotLights,
-                     gpu::kBindingPointTiles, gpu::kBindingSpotTiles, gpu::kBindingObjects})
+                     gpu::kBindingPointTiles, gpu::kBindingSpotTiles, gpu::kBindingObjects, gpu::kBindingLightingRects})
     set.bindings.push_back({b, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, stages, nullptr});
   return set;
 }

@@ -6,10 +6,10 @@ layout(set = kSetGBuffer, binding = kBindingGBufferAlbedo) uniform sampler2D gbu
 layout(set = kSetGBuffer, binding = kBindingGBufferNormal) uniform sampler2D gbuffer_normal;
 layout(set = kSetGBuffer, binding = kBindingGBufferPosition) uniform sampler2D gbuffer_position;
 
-layout(location = 0) in vec2 in_uv;
 layout(location = 0) out vec4 out_color;
 
-// Every screen pixel shaded once, whatever the overdraw of the sprites above it.
+// Every covered screen pixel shaded once, whatever the overdraw of the sprites above it (full screen:
+// every pixel, the background written here).
 void main() {
   ivec2 p = ivec2(gl_FragCoord.xy);
   vec4 albedo = texelFetch(gbuffer_albedo, p, 0);

@@ -13,6 +13,9 @@ layout(constant_id = kSpecToneMap) const uint spec_tone_map = 0;
 layout(constant_id = kSpecFalloffs) const uint spec_falloffs = 1;
 layout(constant_id = kSpecObjectsFromBuffer) const uint spec_objects_from_buffer = 0;
 layout(constant_id = kSpecTargetSrgb) const uint spec_target_srgb = 0;
+layout(constant_id = kSpecLightLoop) const uint spec_light_loop = kLightLoopTiles;
+layout(constant_id = kSpecUniformPointCount) const uint spec_uniform_point_count = 0;
+layout(constant_id = kSpecUniformSpotCount) const uint spec_uniform_spot_count = 0;
 
 layout(set = kSetFrame, binding = kBindingFrameUniforms, std140) uniform FrameBlock { FrameUniforms frame; };
 layout(set = kSetFrame, binding = kBindingDirectional, std430) readonly buffer DirectionalBlock {
@@ -23,5 +26,7 @@ layout(set = kSetFrame, binding = kBindingSpotLights, std430) readonly buffer Sp
 layout(set = kSetFrame, binding = kBindingPointTiles, std430) readonly buffer PointTileBlock { uint point_tiles[]; };
 layout(set = kSetFrame, binding = kBindingSpotTiles, std430) readonly buffer SpotTileBlock { uint spot_tiles[]; };
 layout(set = kSetFrame, binding = kBindingObjects, std430) readonly buffer ObjectBlock { SpriteObject objects[]; };
+layout(set = kSetFrame, binding = kBindingLightUniforms, std140) uniform LightBlock { LightUniforms light_uniforms; };
+layout(set = kSetFrame, binding = kBindingLightingRects, std430) readonly buffer LightingRectBlock { uvec4 lighting_rects[]; };
 
 #endif

@@ -19,15 +19,13 @@ vec3 tone_map(vec3 x) {
   return clamp(x, 0.0, 1.0);
 }
 
-float attenuation(vec4 position, vec4 falloff, float d) {
-  uint code = uint(position.w);
-  float k = falloff.x;
-  if ((spec_falloffs & (1u << kFalloffPaperLinear)) != 0u && code == kFalloffPaperLinear) return 1.0 / (1.0 + k * d);
-  if ((spec_falloffs & (1u << kFalloffPaperSquared)) != 0u && code == kFalloffPaperSquared) {
-    float a = 1.0 / (1.0 + k * d / 128.0);
-    return a * a;
-  }
-  float al = 1.0 / (1.0 + k * d * d);
+float attenuation_paper_linear(float k, float d) { return 1.0 / (1.0 + k * d); }
+float attenuation_paper_squared(float k, float d) {
+  float a = 1.0 / (1.0 + k * d / 128.0);
+  return a * a;
+}
+float attenuation_inverse_square(vec4 falloff, float d) {
+  float al = 1.0 / (1.0 + falloff.x * d * d);
   float range = falloff.y;
   if (range > 0.0) {
     float r = d / range;
@@ -35,6 +33,20 @@ float attenuation(vec4 position, vec4 falloff, float d) {
     al *= w * w;
   }
   return al;
+}
+
+float attenuation(vec4 position, vec4 falloff, float d) {
+  // One falloff in the scene (the usual case): its formula alone, no per-light code test; llvmpipe
+  // would evaluate every branch of a run-time switch.
+  if (spec_falloffs == (1u << kFalloffPaperLinear)) return attenuation_paper_linear(falloff.x, d);
+  if (spec_falloffs == (1u << kFalloffPaperSquared)) return attenuation_paper_squared(falloff.x, d);
+  if (spec_falloffs == (1u << kFalloffInverseSquare)) return attenuation_inverse_square(falloff, d);
+  uint code = uint(position.w);
+  if ((spec_falloffs & (1u << kFalloffPaperLinear)) != 0u && code == kFalloffPaperLinear)
+    return attenuation_paper_linear(falloff.x, d);
+  if ((spec_falloffs & (1u << kFalloffPaperSquared)) != 0u && code == kFalloffPaperSquared)
+    return attenuation_paper_squared(falloff.x, d);
+  return attenuation_inverse_square(falloff, d);
 }
 
 struct ShadeInput {
@@ -99,23 +111,51 @@ vec3 shade(ShadeInput surface, vec2 pixel) {
   s.spec_norm = (s.n_spec + 8.0) / 8.0;
   s.sum = vec3(0.0);
 
-  for (uint i = 0u; i < spec_directional_count; ++i)
-    add_light(s, directional_lights[i].toward.xyz, directional_lights[i].radiance.rgb);
-
-  uvec2 tile = min(uvec2(pixel) / frame.tiles.x, frame.tiles.yz - 1u);
-  uint t = tile.y * frame.tiles.y + tile.x;
-  if (spec_point_lights != 0u) {
-    uint end = point_tiles[t + 1u];
-    for (uint j = point_tiles[t]; j < end; ++j) {
-      GpuPointLight l = point_lights[point_tiles[j]];
+  if (spec_light_loop == kLightLoopAllUniforms) {
+    for (uint i = 0u; i < spec_directional_count; ++i)
+      add_light(s, light_uniforms.directional[i].toward.xyz, light_uniforms.directional[i].radiance.rgb);
+    for (uint j = 0u; j < spec_uniform_point_count; ++j) {
+      GpuPointLight l = light_uniforms.point[j];
       add_local(s, surface.position, l.position, l.radiance, l.falloff, false, vec4(0.0), vec4(0.0));
     }
-  }
-  if (spec_spot_lights != 0u) {
-    uint end = spot_tiles[t + 1u];
-    for (uint j = spot_tiles[t]; j < end; ++j) {
-      GpuSpotLight l = spot_lights[spot_tiles[j]];
+    for (uint j = 0u; j < spec_uniform_spot_count; ++j) {
+      GpuSpotLight l = light_uniforms.spot[j];
       add_local(s, surface.position, l.position, l.radiance, l.falloff, true, l.direction, l.cone);
+    }
+  } else {
+    for (uint i = 0u; i < spec_directional_count; ++i)
+      add_light(s, directional_lights[i].toward.xyz, directional_lights[i].radiance.rgb);
+  }
+
+  // Every light in one loop when the lists would hold them all anyway (nothing to cull): no tile
+  // lookup and no indirection; otherwise this pixel's tile lists.
+  if (spec_light_loop == kLightLoopAllBuffers) {
+    if (spec_point_lights != 0u)
+      for (uint j = 0u; j < frame.counts.y; ++j) {
+        GpuPointLight l = point_lights[j];
+        add_local(s, surface.position, l.position, l.radiance, l.falloff, false, vec4(0.0), vec4(0.0));
+      }
+    if (spec_spot_lights != 0u)
+      for (uint j = 0u; j < frame.counts.z; ++j) {
+        GpuSpotLight l = spot_lights[j];
+        add_local(s, surface.position, l.position, l.radiance, l.falloff, true, l.direction, l.cone);
+      }
+  } else if (spec_light_loop == kLightLoopTiles) {
+    uvec2 tile = min(uvec2(pixel) / frame.tiles.x, frame.tiles.yz - 1u);
+    uint t = tile.y * frame.tiles.y + tile.x;
+    if (spec_point_lights != 0u) {
+      uint end = point_tiles[t + 1u];
+      for (uint j = point_tiles[t]; j < end; ++j) {
+        GpuPointLight l = point_lights[point_tiles[j]];
+        add_local(s, surface.position, l.position, l.radiance, l.falloff, false, vec4(0.0), vec4(0.0));
+      }
+    }
+    if (spec_spot_lights != 0u) {
+      uint end = spot_tiles[t + 1u];
+      for (uint j = spot_tiles[t]; j < end; ++j) {
+        GpuSpotLight l = spot_lights[spot_tiles[j]];
+        add_local(s, surface.position, l.position, l.radiance, l.falloff, true, l.direction, l.cone);
+      }
     }
   }
 

@@ -5,7 +5,9 @@
 // Frame graph (docs/ARCHITECTURE.md, "Runtime"):
 //   1. G-buffer pass: sprite.vert + sprite_gbuffer.frag draw the opaque texels of every object into
 //      albedo / normal / position targets, with depth from each texel's reconstructed 3D position.
-//   2. Lighting pass: fullscreen.vert + lighting_resolve.frag shade each screen pixel once.
+//   2. Lighting pass: lighting_rects.vert + lighting_resolve.frag shade each covered screen pixel once:
+//      quads over the screen tiles the opaque sprites touch, depth-tested so only pixels holding a
+//      G-buffer texel run the shader (the rest keep the cleared background).
 //   3. Forward pass: sprite.vert + sprite_forward.frag shade translucent texels (supersampled edges)
 //      and blend them over the lit image, depth-tested against the G-buffer.
 #ifndef RELUME_RUNTIME_H
@@ -25,6 +27,8 @@ RELUME_CONSTANT(uint, kBindingSpotLights, 3);      // GpuSpotLight[]
 RELUME_CONSTANT(uint, kBindingPointTiles, 4);      // uint[]: tile offsets (tiles + 1), then light indices
 RELUME_CONSTANT(uint, kBindingSpotTiles, 5);       // the same for spot lights
 RELUME_CONSTANT(uint, kBindingObjects, 6);         // SpriteObject[] (instance-buffer path only)
+RELUME_CONSTANT(uint, kBindingLightingRects, 7);   // uvec4[]: x0, y0, x1, y1 px, where the lighting pass draws
+RELUME_CONSTANT(uint, kBindingLightUniforms, 8);   // LightUniforms (uniform buffer): every light, when they fit
 
 // Set kSetPage (1) in the sprite passes: one sprite page. Colour holds the sprite's sRGB codes in a
 // UNORM texture and the shader decodes them with the exact IEC 61966-2-1 curve: llvmpipe's hardware
@@ -51,6 +55,19 @@ RELUME_CONSTANT(uint, kSpecToneMap, 5);          // a kToneMap* code
 RELUME_CONSTANT(uint, kSpecFalloffs, 6);         // bit mask of the falloffs in use (1 << Falloff)
 RELUME_CONSTANT(uint, kSpecObjectsFromBuffer, 7);// 1: per-object data from kBindingObjects[gl_InstanceIndex]
 RELUME_CONSTANT(uint, kSpecTargetSrgb, 8);       // 1: the output target encodes sRGB itself
+RELUME_CONSTANT(uint, kSpecLightLoop, 9);        // a kLightLoop* code
+
+// How a pixel finds its point and spot lights. llvmpipe reads a storage buffer lane by lane even at a
+// uniform index; a uniform block at a constant index is one scalar load: when every light reaches
+// every pixel and they fit, the loop runs over the uniform block with the light counts as constants.
+RELUME_CONSTANT(uint, kLightLoopTiles, 0);          // this pixel's tile lists (storage buffers)
+RELUME_CONSTANT(uint, kLightLoopAllBuffers, 1);     // every light, from the storage buffers
+RELUME_CONSTANT(uint, kLightLoopAllUniforms, 2);    // every light, from LightUniforms
+RELUME_CONSTANT(uint, kSpecUniformPointCount, 10);  // kLightLoopAllUniforms: the loop bounds
+RELUME_CONSTANT(uint, kSpecUniformSpotCount, 11);
+RELUME_CONSTANT(uint, kMaxUniformPointLights, 32);
+RELUME_CONSTANT(uint, kMaxUniformSpotLights, 16);
+RELUME_CONSTANT(uint, kMaxUniformDirectional, 8);
 
 // Tone-map codes (lighting::ToneMap order; engine/runtime/interface_checks.cpp checks it).
 RELUME_CONSTANT(uint, kToneMapClamp, 0);
@@ -76,7 +93,7 @@ RELUME_STRUCT(FrameUniforms) {
   vec4 ambient;      // rgb: ia
   vec4 background;   // rgb: display-encoded colour of pixels no sprite covers; a: 1
   uvec4 tiles;       // tile size px, tiles x, tiles y, 0
-  uvec4 counts;      // directional, point, spot lights, objects
+  uvec4 counts;      // directional, point, spot lights, 0
 };
 
 RELUME_STRUCT(GpuDirectionalLight) {
@@ -98,6 +115,12 @@ RELUME_STRUCT(GpuSpotLight) {
   vec4 cone;       // x: cos(inner); y: 1 if inner <= outer (hard edge), zw: 0
 };
 
+RELUME_STRUCT(LightUniforms) {
+  GpuDirectionalLight directional[kMaxUniformDirectional];
+  GpuPointLight point[kMaxUniformPointLights];
+  GpuSpotLight spot[kMaxUniformSpotLights];
+};
+
 // Per-object data: a push-constant block (the default) or one element of the object buffer.
 #define RELUME_SPRITE_OBJECT_FIELDS                                                                     \
   vec4 screen_rect; /* x0, y0, x1, y1: the quad in screen px (clipped to the clip box's projection) */  \
@@ -115,6 +138,7 @@ static_assert(sizeof(FrameUniforms) == 112);
 static_assert(sizeof(GpuPointLight) == 48);
 static_assert(sizeof(GpuSpotLight) == 80);
 static_assert(sizeof(SpriteObject) == 112);
+static_assert(sizeof(LightUniforms) == 3072);  // within every device's 16 KiB maxUniformBufferRange
 static_assert(sizeof(SpriteObject) <= kMaxPushConstantBytes);
 }  // namespace relume::gpu
 #endif

@@ -1,0 +1,171 @@
+// The whole-frame reference (engine/runtime/reference_frame.h) against the Vulkan renderer on the
+// paper's map, lavapipe, validation on (any message fails): the tolerances every GPU path is held to,
+// and a negative control that shows the comparison can fail.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <glm/common.hpp>
+
+#include "engine/gpu/target.h"
+#include "engine/runtime/reference_frame.h"
+#include "engine/runtime/renderer.h"
+#include "engine/runtime/scene_runtime.h"
+#include "engine/scene/paper_map.h"
+#include "engine/scene/scene.h"
+#include "tests/gpu_fixture.h"
+
+namespace relume {
+namespace {
+
+const std::filesystem::path kMapFile = std::filesystem::path(RELUME_SHARED_DIR) / "seed-assets/maps/testMap.yaml";
+
+class ReferenceFrameTest : public test::GpuTest {
+ protected:
+  CpuImage render(runtime::SceneRuntime& scene, const runtime::FrameDesc& frame, uint32_t w, uint32_t h,
+                  runtime::RendererDesc desc = {}) {
+    runtime::Renderer renderer(device(), scene.pages(), desc);
+    gpu::OffscreenTarget target(device(), {.width = w, .height = h, .color_format = desc.color_format});
+    target.render([&](VkCommandBuffer cmd, const gpu::FrameTarget& t) { renderer.record(cmd, t, frame); });
+    return target.read_color();
+  }
+
+  static runtime::ReferenceFrame reference(const runtime::CpuFrameDesc& frame) {
+    const auto t0 = std::chrono::steady_clock::now();
+    runtime::ReferenceFrame r = runtime::render_reference_frame(frame);
+    std::printf("  reference %ux%u: %.0f ms\n", frame.width, frame.height,
+                std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+    return r;
+  }
+
+  static runtime::FrameError compare(const CpuImage& image, const runtime::ReferenceFrame& ref,
+                                     const std::string& name) {
+    const runtime::FrameError e = runtime::compare_to_reference(image, ref);
+    std::printf(
+        "%-36s max %.3f opaque (%llu px), %.3f translucent (%llu px), %.3f background; %.4f%% of pixels off by > 1, "
+        "%.4f%% by > 0.5; worst at (%u, %u)\n",
+        name.c_str(), e.max_opaque, (unsigned long long)e.opaque_pixels, e.max_translucent,
+        (unsigned long long)e.translucent_pixels, e.max_background, 100.0 * e.share_over_one, 100.0 * e.share_over_half,
+        e.worst_x, e.worst_y);
+    return e;
+  }
+
+  // The tolerances of tests/runtime: a shader output within 1 unit; blending 1.5, because llvmpipe
+  // rounds the shaded colour to 8 bits before it blends; the background exact.
+  static void expect_within_tolerance(const runtime::FrameError& e, const std::string& name) {
+    EXPECT_LE(e.max_opaque, 1.0) << name << ": worst pixel (" << e.worst_x << ", " << e.worst_y << ")";
+    EXPECT_LE(e.max_translucent, 1.5) << name;
+    EXPECT_EQ(e.max_background, 0.0) << name;
+    EXPECT_GT(e.opaque_pixels, 10000u) << name << ": the map must cover much of the frame";
+  }
+};
+
+// The map as `relume render` loads it (2 directional + 2 point lights), frame 0 and a later frame
+// zoomed in, with both object paths.
+TEST_F(ReferenceFrameTest, PaperMapMatchesTheRenderer) {
+  runtime::SceneRuntime scene(device(), kMapFile);
+  constexpr uint32_t w = 320, h = 240;
+  struct Case {
+    const char* name;
+    uint32_t frame;
+    double zoom;
+    runtime::ObjectPath path;
+  };
+  // Zoom 2: every pixel centre falls a quarter texel from a texel edge, so the GPU's interpolated texel
+  // coordinate cannot round onto the other texel.
+  const Case cases[] = {{"map, frame 0, push", 0, 1.0, runtime::ObjectPath::push_constants},
+                        {"map, frame 0, instance", 0, 1.0, runtime::ObjectPath::instance_buffer},
+                        {"map, frame 7, zoom 2", 7, 2.0, runtime::ObjectPath::push_constants}};
+  for (const Case& c : cases) {
+    runtime::FrameDesc frame = scene.frame(c.frame);
+    frame.view.zoom = c.zoom;
+    const CpuImage image = render(scene, frame, w, h, {.object_path = c.path});
+    const runtime::ReferenceFrame ref = reference(scene.cpu_frame(frame, w, h));
+    expect_within_tolerance(compare(image, ref, c.name), c.name);
+  }
+}
+
+// The paper's benchmark light set (4 directional + 8 point) and clip boxes: the paper's cell boxes on
+// every tile (its renderer's culling), and on every third tile one that cuts the tile at x = 20, so
+// texels outside an object's clip box are not there, on either side.
+TEST_F(ReferenceFrameTest, ClipBoxesAndThePapersLightsMatchTheRenderer) {
+  scene::PaperSceneOptions options;
+  options.seed_assets = "..";  // sprite paths relative to maps/, as runtime::read_scene_file does
+  options.directional_lights = 4;
+  options.point_lights = 8;
+  options.cell_clip_boxes = true;
+  scene::Scene clipped = scene::scene_from_paper_map(scene::read_paper_map_yaml(kMapFile), options);
+  for (size_t i = 0; i < clipped.objects.size(); i += 3) clipped.objects[i].clip_box->max.x = 20.0;
+  runtime::SceneRuntime scene(device(), clipped, kMapFile);
+  constexpr uint32_t w = 320, h = 240;
+  const runtime::FrameDesc frame = scene.frame(3);
+  const CpuImage image = render(scene, frame, w, h);
+  runtime::CpuFrameDesc cpu = scene.cpu_frame(frame, w, h);
+  const runtime::ReferenceFrame ref = reference(cpu);
+  const runtime::FrameError e = compare(image, ref, "map, clip boxes, 4 + 8 lights");
+  expect_within_tolerance(e, "clip boxes");
+  // The same frame without clip boxes covers more: the cut tiles show what was behind their cut part.
+  std::vector<runtime::CpuObject> unclipped(cpu.objects.begin(), cpu.objects.end());
+  for (runtime::CpuObject& o : unclipped) o.clip.reset();
+  cpu.objects = unclipped;
+  const runtime::ReferenceFrame whole = runtime::render_reference_frame(cpu);
+  size_t differ = 0;
+  for (size_t i = 0; i < whole.display.size(); ++i) differ += whole.display[i] != ref.display[i];
+  std::printf("  %zu px differ from the unclipped frame\n", differ);
+  EXPECT_GT(differ, 1000u);
+}
+
+// Negative control: the reference with one light moved must disagree with the renderer, or the
+// comparison proves nothing.
+TEST_F(ReferenceFrameTest, AMovedLightIsCaught) {
+  runtime::SceneRuntime scene(device(), kMapFile);
+  constexpr uint32_t w = 320, h = 240;
+  const runtime::FrameDesc frame = scene.frame(0);
+  const CpuImage image = render(scene, frame, w, h);
+  runtime::CpuFrameDesc cpu = scene.cpu_frame(frame, w, h);
+  lighting::LightSet moved = *frame.lights;
+  ASSERT_FALSE(moved.point.empty());
+  moved.point[0].position += glm::dvec3(40.0, -40.0, 0.0);  // 57 px across the ground
+  cpu.lights = &moved;
+  const runtime::FrameError e = compare(image, reference(cpu), "map, one point light moved (control)");
+  EXPECT_GT(e.max_opaque, 1.0);
+  EXPECT_GT(e.share_over_one, 0.001);
+  EXPECT_EQ(e.max_background, 0.0);  // the background does not depend on the lights
+}
+
+// The comparison itself: the reference rounded to 8 bits is within half a unit of itself everywhere,
+// and a pixel changed by 3 units is found and counted.
+TEST_F(ReferenceFrameTest, ComparisonCountsAndLocates) {
+  runtime::SceneRuntime scene(device(), kMapFile);
+  constexpr uint32_t w = 160, h = 120;
+  const runtime::FrameDesc frame = scene.frame(0);
+  const runtime::ReferenceFrame ref = reference(scene.cpu_frame(frame, w, h));
+  CpuImage image = CpuImage::make(w, h, 4, PixelType::u8);
+  for (uint32_t y = 0; y < h; ++y)
+    for (uint32_t x = 0; x < w; ++x)
+      for (uint32_t c = 0; c < 3; ++c)
+        image.pixel(x, y)[c] = std::byte(uint8_t(std::lround(ref.display[size_t(y) * w + x][int(c)])));
+  runtime::FrameError e = runtime::compare_to_reference(image, ref);
+  EXPECT_LE(e.max, 0.5);
+  EXPECT_EQ(e.share_over_half, 0.0);
+  EXPECT_EQ(e.opaque_pixels + e.translucent_pixels,
+            size_t(std::count_if(ref.coverage.begin(), ref.coverage.end(),
+                                 [](runtime::Coverage c) { return c != runtime::Coverage::background; })));
+  const uint32_t x = 70, y = 60;
+  ASSERT_EQ(ref.coverage[size_t(y) * w + x], runtime::Coverage::opaque) << "pick a covered pixel";
+  const uint8_t v = image.u8(x, y, 1);
+  image.pixel(x, y)[1] = std::byte(uint8_t(v > 128 ? v - 3 : v + 3));
+  e = runtime::compare_to_reference(image, ref);
+  EXPECT_GT(e.max_opaque, 2.5);
+  EXPECT_EQ(e.worst_x, x);
+  EXPECT_EQ(e.worst_y, y);
+  EXPECT_DOUBLE_EQ(e.share_over_one, 1.0 / (w * h));
+}
+
+}  // namespace
+}  // namespace relume
