@@ -17,7 +17,6 @@
 #include "relume/push/sprite.h"
 #include "relume/runtime.h"
 #include "relume/shading.h"
-#include "relume_shaders/fullscreen_vert.h"
 #include "relume_shaders/lighting_rects_vert.h"
 #include "relume_shaders/lighting_resolve_frag.h"
 #include "relume_shaders/sprite_forward_frag.h"
@@ -440,8 +439,8 @@ const gpu::Pipeline& Renderer::pipeline(Pass pass, std::span<const gpu::SpecValu
       d.depth_compare = VK_COMPARE_OP_GREATER;
       d.debug_name = "lighting pipeline";
       break;
-    case Pass::lighting_full_screen:
-      d.vertex = &shaders::fullscreen_vert;
+    case Pass::lighting_full_screen:  // one rect over the target, no depth test: it writes the background too
+      d.vertex = &shaders::lighting_rects_vert;
       d.fragment = &shaders::lighting_resolve_frag;
       d.color_format = desc_.color_format;
       d.debug_name = "full-screen lighting pipeline";
@@ -500,10 +499,12 @@ void Renderer::prepare_objects(const lighting::View& view, const FrameDesc& fram
                                    std::max(0.0f, std::min(r.w, float(view.height)) - std::max(r.y, 0.0f)));
     (d.pass == Pass::gbuffer ? stats.gbuffer_pixels : stats.forward_pixels) += area;
   }
-  if (desc_.lighting_bounds == LightingBounds::covered)
+  if (desc_.lighting_bounds == LightingBounds::covered) {
     lighting_rects(view, out, stats);
-  else
+  } else {
+    out.lighting_rects.push_back({0u, 0u, uint32_t(view.width), uint32_t(view.height)});
     stats.lighting_pixels = uint64_t(view.width) * uint64_t(view.height);
+  }
   if (desc_.object_path != ObjectPath::instance_buffer) return;  // push constants carry the data instead
   out.instances.reserve(out.objects.size());
   for (const PreparedFrame::SpriteDraw& d : out.gbuffer_draws()) {
@@ -712,15 +713,14 @@ void Renderer::record_gbuffer_pass(VkCommandBuffer cmd, const gpu::Pipeline& p, 
 }
 
 // 2. Each covered screen pixel lit once from the G-buffer: the rects over covered tiles, depth-tested
-// (LightingBounds::covered), or a full-screen triangle that also writes the background.
+// (LightingBounds::covered), or one rect over the target that also writes the background.
 void Renderer::record_lighting_pass(VkCommandBuffer cmd, const gpu::Pipeline& p, const PreparedFrame& frame,
                                     SpriteBinder& binder) const {
-  const bool full_screen = desc_.lighting_bounds == LightingBounds::full_screen;
-  if (!full_screen && frame.lighting_rects.empty()) return;
+  if (frame.lighting_rects.empty()) return;
   binder.bind(p);
   vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, p.layout.get(), gpu::kSetGBuffer, 1, &gbuffer_->set, 0,
                           nullptr);
-  vkCmdDraw(cmd, full_screen ? 3 : 6 * uint32_t(frame.lighting_rects.size()), 1, 0, 0);
+  vkCmdDraw(cmd, 6 * uint32_t(frame.lighting_rects.size()), 1, 0, 0);
   ++binder.stats.draws;
 }
 

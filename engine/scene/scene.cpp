@@ -370,6 +370,21 @@ glm::dvec3 rgb(uint32_t hex) {
   return {double((hex >> 16) & 0xff) / 255.0, double((hex >> 8) & 0xff) / 255.0, double(hex & 0xff) / 255.0};
 }
 
+bool is_flat_tile(const PaperMap& map, uint32_t sprite) { return map.tiles.at(sprite).ends_with("/flat"); }
+
+// PaperSceneOptions::cull_hidden_sides: in staggered order the sides of tile (c, r) project onto the
+// cells (c', r-1) for the two neighbours below (odd rows are shifted half a cell right) and (c, r-2).
+bool paper_sides_hidden(const PaperMap& map, const PlacedTile& t) {
+  if (!is_flat_tile(map, t.sprite) || t.row < 2) return false;
+  const auto flat_at_level = [&](int64_t column, uint32_t row) {
+    if (column < 0 || column >= int64_t(map.width)) return false;
+    const std::vector<uint32_t>& stack = map.cells[row][size_t(column)];
+    return stack.size() > t.level && is_flat_tile(map, stack[t.level]);
+  };
+  const int64_t c = t.column, left = t.row % 2 ? c : c - 1;
+  return flat_at_level(left, t.row - 1) && flat_at_level(left + 1, t.row - 1) && flat_at_level(c, t.row - 2);
+}
+
 }  // namespace
 
 Scene scene_from_paper_map(const PaperMap& map, const PaperSceneOptions& options) {
@@ -382,11 +397,11 @@ Scene scene_from_paper_map(const PaperMap& map, const PaperSceneOptions& options
   const PaperMapGeometry& g = options.geometry;
   for (const PlacedTile& t : map.placed) {
     SceneObject o{map.tiles.at(t.sprite), t.position, 0.0, std::nullopt};
-    if (options.cell_clip_boxes) {
-      // The cell-level box (the paper's renderer grew it by 4 px so tile edges are not cut).
-      double h = g.cell_world / 2.0 + 4.0, v = g.level_world / 2.0 + 4.0;
-      o.clip_box = ClipBox{{-h, -h, -v}, {h, h, v}};
-    }
+    // The cell-level box (the paper's renderer grew it by 4 px so tile edges are not cut).
+    const double h = g.cell_world / 2.0 + 4.0, v = g.level_world / 2.0 + 4.0;
+    if (options.cell_clip_boxes) o.clip_box = ClipBox{{-h, -h, -v}, {h, h, v}};
+    if (options.cull_hidden_sides && paper_sides_hidden(map, t))
+      o.clip_box = ClipBox{{-h, -h, g.level_world / 2.0 - 4.0}, {h, h, v}};
     s.objects.push_back(std::move(o));
   }
 

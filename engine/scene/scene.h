@@ -187,6 +187,11 @@ struct PaperSceneOptions {
   uint32_t point_lights = 2;
   // Clip each tile to its cell-level box grown by 4 px, as the paper's renderer did for every tile.
   bool cell_clip_boxes = false;
+  // The paper's culling (its "cull-pixels" row): a flat tile whose three front neighbours (the two in
+  // the row below and the one two rows below, staggered) hold flat tiles at its level has its sides
+  // drawn over by them, so its clip box keeps only its top face (grown by 4 px, as the paper's boxes
+  // were). Only hidden texels go: the image is the same, with fewer pixels rasterized.
+  bool cull_hidden_sides = false;
   PaperMapGeometry geometry;  // must be what the map was read with
 };
 

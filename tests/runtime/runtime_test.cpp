@@ -817,5 +817,81 @@ TEST_F(RuntimeTest, PaperMapMatchesReferenceAndIsStable) {
   EXPECT_GT(toward_sum / double(toward_n), 1.2 * away_sum / double(away_n));
 }
 
+// Every frame strategy (which pixels are lit, how a pixel finds its lights, how objects reach the
+// shaders) draws the very same image: on the paper's map with the paper's lights (nothing to cull:
+// the automatic loop reads the uniform block) and with range-limited lights (tile lists).
+TEST_F(RuntimeTest, EveryFrameStrategyDrawsTheSameImage) {
+  const std::filesystem::path map_file = kShared / "seed-assets/maps/testMap.yaml";
+  runtime::SceneRuntime scene(device(), map_file);
+  lighting::LightSet ranged = scene.frame(0).lights ? *scene.frame(0).lights : lighting::LightSet{};
+  for (int i = 0; i < 40; ++i)
+    ranged.point.push_back(point({-300.0 + 37.0 * i, 200.0 - 23.0 * (i % 9), 40.0}, Falloff::inverse_square, 0.002f,
+                                 160.0f, glm::vec3(0.4f, 0.3f, 0.2f)));
+  const uint32_t w = 1024, h = 768;  // the whole map, with background around it
+  gpu::OffscreenTarget target(device(), {.width = w, .height = h, .color_format = VK_FORMAT_R8G8B8A8_UNORM});
+  for (const bool ranged_lights : {false, true}) {
+    FrameDesc frame = scene.frame(0);
+    if (ranged_lights) frame.lights = &ranged;
+    std::optional<CpuImage> first;
+    for (runtime::LightingBounds bounds : {runtime::LightingBounds::covered, runtime::LightingBounds::full_screen})
+      for (runtime::LightLoop loop :
+           {runtime::LightLoop::automatic, runtime::LightLoop::tile_lists, runtime::LightLoop::all_lights})
+        for (ObjectPath path : {ObjectPath::push_constants, ObjectPath::instance_buffer}) {
+          runtime::Renderer renderer(device(), scene.pages(),
+                                     {.object_path = path, .lighting_bounds = bounds, .light_loop = loop});
+          runtime::FrameStats stats;
+          target.render([&](VkCommandBuffer cmd, const gpu::FrameTarget& t) { stats = renderer.record(cmd, t, frame); });
+          CpuImage image = target.read_color();
+          const std::string name = std::string(ranged_lights ? "ranged" : "paper") + " lights, bounds " +
+                                   std::to_string(int(bounds)) + ", loop " + std::to_string(int(loop)) + ", path " +
+                                   std::to_string(int(path));
+          if (loop == runtime::LightLoop::automatic) {
+            EXPECT_EQ(stats.light_lists_used, ranged_lights) << name;
+          }
+          if (bounds == runtime::LightingBounds::covered) {
+            EXPECT_LT(stats.lighting_pixels, uint64_t(w) * h) << name;
+          } else {
+            EXPECT_EQ(stats.lighting_pixels, uint64_t(w) * h) << name;
+          }
+          if (!first)
+            first = std::move(image);
+          else
+            EXPECT_EQ(image.pixels, first->pixels) << name << " differs from the default strategy";
+        }
+  }
+}
+
+// The paper's culling (PaperSceneOptions::cull_hidden_sides) clips away texels the depth test hides,
+// and a few that show through the translucent seams between the front neighbours: measured, 129 of
+// 786k pixels change, by up to 14 units (the paper accepted the same). Far fewer G-buffer pixels.
+TEST_F(RuntimeTest, PaperCullingRemovesOnlyHiddenTexels) {
+  const std::filesystem::path map_file = kShared / "seed-assets/maps/testMap.yaml";
+  scene::PaperSceneOptions options;
+  options.seed_assets = "..";
+  const scene::PaperMap map = scene::read_paper_map_yaml(map_file);
+  runtime::SceneRuntime plain(device(), scene::scene_from_paper_map(map, options), map_file);
+  options.cull_hidden_sides = true;
+  runtime::SceneRuntime culled(device(), scene::scene_from_paper_map(map, options), map_file);
+  size_t clipped = 0;
+  for (const scene::SceneObject& o : culled.scene().objects) clipped += o.clip_box.has_value();
+  EXPECT_GT(clipped, 10u) << "the paper's map has tiles whose sides its neighbours hide";
+  const uint32_t w = 1024, h = 768;
+  runtime::FrameStats plain_stats, culled_stats;
+  CpuImage a = render(plain.pages(), plain.frame(0), ObjectPath::push_constants, w, h, &plain_stats);
+  CpuImage b = render(culled.pages(), culled.frame(0), ObjectPath::push_constants, w, h, &culled_stats);
+  size_t differing = 0;
+  int worst = 0;
+  for (uint32_t y = 0; y < h; ++y)
+    for (uint32_t x = 0; x < w; ++x) {
+      int d = 0;
+      for (uint32_t c = 0; c < 3; ++c) d = std::max(d, std::abs(int(a.u8(x, y, c)) - int(b.u8(x, y, c))));
+      differing += d > 0;
+      worst = std::max(worst, d);
+    }
+  EXPECT_LE(differing, 200u) << "culling changed more than the seams, by up to " << worst;
+  EXPECT_LE(worst, 16);
+  EXPECT_LT(culled_stats.gbuffer_pixels * 20, plain_stats.gbuffer_pixels * 19);
+}
+
 }  // namespace
 }  // namespace relume
