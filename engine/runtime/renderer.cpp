@@ -131,12 +131,34 @@ void record_overlay_pass(VkCommandBuffer cmd, const gpu::FrameTarget& target, co
 // One object of the frame as the sprite passes draw it.
 struct PreparedObject {
   gpu::SpriteObject data;  // what the shaders read: push constants or an element of the object buffer
+  const PagedFacing* facing = nullptr;
+  glm::dvec4 quad{0.0};    // x0, y0, x1, y1: the facing's quad on screen, clipped to the clip box's projection
+  glm::dvec2 corner{0.0};  // screen position of the trimmed facing's top-left texel corner
+  glm::dvec2 texel_at_origin{0.0};  // page texel coordinate of screen (0, 0); texel = it + screen / zoom
+  double zoom = 1.0;
   PageId page;
   double t = 0.0;                           // the origin along the view direction (larger: nearer the camera)
   double box_t_min = 0.0, box_t_max = 0.0;  // the sprite box's corners along it
   bool opaque = false, translucent = false;
-  uint32_t instance = 0;  // its element of the object buffer
 };
+
+// The parts of an object's quad that hold texels of one kind (FacingCoverage), on screen, with the
+// page texel coordinates of their corners computed in double as the whole quad's were.
+void append_rects(const PreparedObject& p, const std::vector<TexelRect>& rects, uint32_t object,
+                  const lighting::View& view, std::vector<gpu::SpriteRect>& out, uint64_t& pixels) {
+  for (const TexelRect& r : rects) {
+    const double x0 = std::max(p.quad.x, p.corner.x + p.zoom * r.x0), y0 = std::max(p.quad.y, p.corner.y + p.zoom * r.y0);
+    const double x1 = std::min(p.quad.z, p.corner.x + p.zoom * r.x1), y1 = std::min(p.quad.w, p.corner.y + p.zoom * r.y1);
+    if (x1 <= std::max(x0, 0.0) || y1 <= std::max(y0, 0.0) || x0 >= view.width || y0 >= view.height) continue;
+    const glm::dvec2 t0 = p.texel_at_origin + glm::dvec2(x0, y0) / p.zoom;
+    const glm::dvec2 t1 = p.texel_at_origin + glm::dvec2(x1, y1) / p.zoom;
+    out.push_back({{float(x0), float(y0), float(x1), float(y1)},
+                   {float(t0.x), float(t0.y), float(t1.x), float(t1.y)},
+                   {object, 0u, 0u, 0u}});
+    pixels += uint64_t((std::min(x1, double(view.width)) - std::max(x0, 0.0)) *
+                       (std::min(y1, double(view.height)) - std::max(y0, 0.0)));
+  }
+}
 
 const PagedSprite& sprite_to_draw(const SpritePages& pages, const DrawObject& object, double view_angle_deg) {
   if (!pages.contains(object.sprite))
@@ -182,13 +204,15 @@ std::optional<PreparedObject> prepare_object(const PagedSprite& sprite, const Dr
     x1 = std::min(x1, std::ceil(cx1) + 1.0), y1 = std::min(y1, std::ceil(cy1) + 1.0);
   }
   if (x1 <= std::max(x0, 0.0) || y1 <= std::max(y0, 0.0) || x0 >= view.width || y0 >= view.height) return std::nullopt;
-  // Image coordinates of a screen position, then page texels.
-  auto u = [&](double sx) { return f.rect.x + (sprite.origin_x + (sx - o.x) / zoom - f.trim_x); };
-  auto v = [&](double sy) { return f.rect.y + (sprite.origin_y + (sy - o.y) / zoom - f.trim_y); };
   const glm::dvec3 rel = object.position - view.centre;
   PreparedObject p;
-  p.data.screen_rect = {float(x0), float(y0), float(x1), float(y1)};
-  p.data.texel_rect = {float(u(x0)), float(v(y0)), float(u(x1)), float(v(y1))};
+  p.facing = &f;
+  p.quad = {x0, y0, x1, y1};
+  p.corner = o + zoom * (glm::dvec2(f.trim_x, f.trim_y) - glm::dvec2(sprite.origin_x, sprite.origin_y));
+  p.zoom = zoom;
+  // Image coordinates of a screen position, then page texels: (rect + origin - trim) + (s - o) / zoom.
+  p.texel_at_origin = glm::dvec2(f.rect.x, f.rect.y) + glm::dvec2(sprite.origin_x, sprite.origin_y) -
+                      glm::dvec2(f.trim_x, f.trim_y) - o / zoom;
   p.data.position = v4(rel);
   p.data.box_min = v4(sprite.box_min);
   p.data.box_size = v4(sprite.box_max - sprite.box_min);
@@ -243,6 +267,7 @@ struct Renderer::Slot {
   FrameBuffer spot_tiles{gpu::kBindingSpotTiles, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, "spot-light tiles"};
   FrameBuffer objects{gpu::kBindingObjects, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, "sprite objects"};
   FrameBuffer light_uniforms{gpu::kBindingLightUniforms, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, "light uniforms"};
+  FrameBuffer sprite_rects{gpu::kBindingSpriteRects, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, "sprite rects"};
   FrameBuffer lighting_rects{gpu::kBindingLightingRects, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, "lighting rects"};
   VkDescriptorSet set = VK_NULL_HANDLE;
 };
@@ -266,18 +291,20 @@ struct Renderer::PreparedFrame {
     double depth = 0.0;
     PageId page;
     uint32_t object = 0;  // into `objects`
+    uint32_t first_rect = 0, rect_count = 0;  // its rects in `rects` (set after sorting)
     auto operator<=>(const SpriteDraw&) const = default;
   };
 
   std::vector<PreparedObject> objects;  // FrameDesc::objects in order, less the culled ones
-  std::vector<SpriteDraw> draws;        // sorted: every object's G-buffer draw, then the forward draws
+  std::vector<SpriteDraw> draws;        // sorted: the G-buffer draws, then the forward draws; none without rects
+  size_t gbuffer_draw_count = 0;
   double t_min = -1.0, t_max = 1.0;     // what the G-buffer's depth spans along the view direction
   bool any_glossy = false;
   uint32_t light_loop = gpu::kLightLoopTiles;  // a kLightLoop* code
   bool all_lights() const { return light_loop != gpu::kLightLoopTiles; }
   glm::dvec3 view_dir{0.0};  // lighting::view_direction of the view's angle
-  std::span<const SpriteDraw> gbuffer_draws() const { return std::span(draws).first(objects.size()); }
-  std::span<const SpriteDraw> forward_draws() const { return std::span(draws).subspan(objects.size()); }
+  std::span<const SpriteDraw> gbuffer_draws() const { return std::span(draws).first(gbuffer_draw_count); }
+  std::span<const SpriteDraw> forward_draws() const { return std::span(draws).subspan(gbuffer_draw_count); }
 
   // What the frame set's buffers receive.
   gpu::FrameUniforms uniforms{};
@@ -285,7 +312,8 @@ struct Renderer::PreparedFrame {
   std::vector<gpu::GpuPointLight> point_lights;
   std::vector<gpu::GpuSpotLight> spot_lights;
   std::vector<uint32_t> point_tiles, spot_tiles;
-  std::vector<gpu::SpriteObject> instances;  // the object buffer, in G-buffer draw order
+  std::vector<gpu::SpriteObject> instances;  // the object buffer (instance path), `objects` order
+  std::vector<gpu::SpriteRect> rects;        // what the sprite passes rasterize, in draw order
   // Where the lighting pass draws (LightingBounds::covered): the screen tiles some opaque quad
   // touches, merged into one rect per run of tiles in a row.
   std::vector<gpu::uvec4> lighting_rects;
@@ -326,19 +354,14 @@ struct Renderer::SpriteBinder {
     bound_page = page;
     ++stats.page_binds;
   }
-  void draw(const PreparedObject& object) {
-    if (from_buffer) {
-      vkCmdDraw(cmd, 6, 1, 0, object.instance);
-    } else {
+  // One instance per rect; the push path pushes the object first (the instance path's rects name it).
+  void draw(const PreparedObject* object, uint32_t first_rect, uint32_t rect_count) {
+    if (!from_buffer) {
       vkCmdPushConstants(cmd, bound->layout.get(), bound->push_constant_stages, 0, sizeof(gpu::SpritePush),
-                         &object.data);
+                         &object->data);
       stats.bytes_uploaded += sizeof(gpu::SpritePush);
-      vkCmdDraw(cmd, 6, 1, 0, 0);
     }
-    ++stats.draws;
-  }
-  void draw_instances(uint32_t first, uint32_t count) {
-    vkCmdDraw(cmd, 6, count, 0, first);
+    vkCmdDraw(cmd, 6, rect_count, 0, first_rect);
     ++stats.draws;
   }
 };
@@ -485,20 +508,27 @@ void Renderer::prepare_objects(const lighting::View& view, const FrameDesc& fram
   if (!(t_max > t_min)) t_min = -1.0, t_max = 1.0;
   out.t_min = t_min - 1.0, out.t_max = t_max + 1.0;
 
-  // One sort for both sprite passes (SpriteDraw's key); the object buffer then holds the G-buffer
-  // draws in order, so the instance path draws a page's objects as one run.
+  // One sort for both sprite passes (SpriteDraw's key), then each draw's rects in that order, so the
+  // instance path draws a page's run of G-buffer draws as one instanced draw.
   for (uint32_t i = 0; i < out.objects.size(); ++i) {
     const PreparedObject& p = out.objects[i];
-    out.draws.push_back({Pass::gbuffer, 0.0, p.page, i});
+    if (p.opaque) out.draws.push_back({Pass::gbuffer, 0.0, p.page, i});
     if (p.translucent) out.draws.push_back({Pass::forward, p.t, p.page, i});
   }
   std::sort(out.draws.begin(), out.draws.end());
-  for (const PreparedFrame::SpriteDraw& d : out.draws) {
-    const gpu::vec4& r = out.objects[d.object].data.screen_rect;
-    const uint64_t area = uint64_t(std::max(0.0f, std::min(r.z, float(view.width)) - std::max(r.x, 0.0f)) *
-                                   std::max(0.0f, std::min(r.w, float(view.height)) - std::max(r.y, 0.0f)));
-    (d.pass == Pass::gbuffer ? stats.gbuffer_pixels : stats.forward_pixels) += area;
+  size_t kept = 0;
+  for (PreparedFrame::SpriteDraw d : out.draws) {
+    const PreparedObject& p = out.objects[d.object];
+    const bool gbuffer = d.pass == Pass::gbuffer;
+    d.first_rect = uint32_t(out.rects.size());
+    append_rects(p, gbuffer ? p.facing->coverage.opaque : p.facing->coverage.translucent, d.object, view, out.rects,
+                 gbuffer ? stats.gbuffer_pixels : stats.forward_pixels);
+    d.rect_count = uint32_t(out.rects.size()) - d.first_rect;
+    if (d.rect_count == 0) continue;  // its rects all clipped away
+    out.gbuffer_draw_count += gbuffer;
+    out.draws[kept++] = d;
   }
+  out.draws.resize(kept);
   if (desc_.lighting_bounds == LightingBounds::covered) {
     lighting_rects(view, out, stats);
   } else {
@@ -507,27 +537,24 @@ void Renderer::prepare_objects(const lighting::View& view, const FrameDesc& fram
   }
   if (desc_.object_path != ObjectPath::instance_buffer) return;  // push constants carry the data instead
   out.instances.reserve(out.objects.size());
-  for (const PreparedFrame::SpriteDraw& d : out.gbuffer_draws()) {
-    out.objects[d.object].instance = uint32_t(out.instances.size());
-    out.instances.push_back(out.objects[d.object].data);
-  }
+  for (const PreparedObject& p : out.objects) out.instances.push_back(p.data);
 }
 
-// The tiles some opaque quad touches, each row's runs of them merged into one rect: the lighting pass
-// rasterizes nothing else (the rest of the target keeps the cleared background). The tile edge is the
-// light lists' (a run's tiles share their lists' granularity, nothing more: any size would do).
+// The tiles some G-buffer rect touches, each row's runs of them merged into one rect: the lighting
+// pass rasterizes nothing else (the rest of the target keeps the cleared background). The tile edge
+// is the light lists' (any size would do).
 void Renderer::lighting_rects(const lighting::View& view, PreparedFrame& out, FrameStats& stats) const {
   const int tile = desc_.tile_size;
   const int tiles_x = (view.width + tile - 1) / tile, tiles_y = (view.height + tile - 1) / tile;
   covered_tiles_.assign(size_t(tiles_x) * size_t(tiles_y), 0);
-  for (const PreparedObject& p : out.objects) {
-    if (!p.opaque) continue;
-    const gpu::vec4& r = p.data.screen_rect;
-    const int x0 = std::max(0, int(std::floor(r.x)) / tile), y0 = std::max(0, int(std::floor(r.y)) / tile);
-    const int x1 = std::min(tiles_x, (int(std::ceil(r.z)) + tile - 1) / tile);
-    const int y1 = std::min(tiles_y, (int(std::ceil(r.w)) + tile - 1) / tile);
-    for (int y = y0; y < y1; ++y) std::fill_n(covered_tiles_.begin() + y * tiles_x + x0, std::max(0, x1 - x0), 1);
-  }
+  for (const PreparedFrame::SpriteDraw& d : out.gbuffer_draws())
+    for (uint32_t i = d.first_rect; i < d.first_rect + d.rect_count; ++i) {
+      const gpu::vec4& r = out.rects[i].screen;
+      const int x0 = std::max(0, int(std::floor(r.x)) / tile), y0 = std::max(0, int(std::floor(r.y)) / tile);
+      const int x1 = std::min(tiles_x, (int(std::ceil(r.z)) + tile - 1) / tile);
+      const int y1 = std::min(tiles_y, (int(std::ceil(r.w)) + tile - 1) / tile);
+      for (int y = y0; y < y1; ++y) std::fill_n(covered_tiles_.begin() + y * tiles_x + x0, std::max(0, x1 - x0), 1);
+    }
   for (int y = 0; y < tiles_y; ++y)
     for (int x = 0; x < tiles_x;) {
       if (!covered_tiles_[size_t(y) * tiles_x + x]) {
@@ -652,7 +679,8 @@ uint64_t Renderer::upload(Slot& slot, const PreparedFrame& frame) const {
          // Whole even when unused: every pipeline declares the block at its full size.
          slot.light_uniforms.upload(device_, slot.set, std::span(&frame.light_uniforms, 1)) +
          slot.objects.upload(device_, slot.set, std::span(frame.instances)) +
-         slot.lighting_rects.upload(device_, slot.set, std::span(frame.lighting_rects));
+         slot.lighting_rects.upload(device_, slot.set, std::span(frame.lighting_rects)) +
+         slot.sprite_rects.upload(device_, slot.set, std::span(frame.rects));
 }
 
 // ---- pass recording ----
@@ -681,14 +709,13 @@ void Renderer::record_gbuffer_pass(VkCommandBuffer cmd, const gpu::Pipeline& p, 
     for (size_t i = 0; i < draws.size();) {
       const PageId page = draws[i].page;
       binder.bind_page(page);
-      if (binder.from_buffer) {  // one instanced draw per run of objects on the same page
+      if (binder.from_buffer) {  // one instanced draw per run of objects on the same page (their rects follow on)
         size_t end = i;
         while (end < draws.size() && draws[end].page == page) ++end;
-        binder.draw_instances(uint32_t(i), uint32_t(end - i));
+        binder.draw(nullptr, draws[i].first_rect, draws[end - 1].first_rect + draws[end - 1].rect_count - draws[i].first_rect);
         i = end;
       } else {
-        const PreparedObject& object = frame.objects[draws[i].object];
-        if (object.opaque) binder.draw(object);
+        binder.draw(&frame.objects[draws[i].object], draws[i].first_rect, draws[i].rect_count);
         ++i;
       }
     }
@@ -729,7 +756,7 @@ void Renderer::record_forward_pass(const gpu::Pipeline& p, const PreparedFrame& 
   binder.bind(p);
   for (const PreparedFrame::SpriteDraw& d : frame.forward_draws()) {
     binder.bind_page(d.page);
-    binder.draw(frame.objects[d.object]);
+    binder.draw(&frame.objects[d.object], d.first_rect, d.rect_count);
   }
 }
 

@@ -15,7 +15,8 @@ inline gpu::SetBindings frame_set_bindings() {
   for (uint32_t b : {gpu::kBindingFrameUniforms, gpu::kBindingLightUniforms})
     set.bindings.push_back({b, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1, stages, nullptr});
   for (uint32_t b : {gpu::kBindingDirectional, gpu::kBindingPointLights, gpu::kBindingSpotLights,
-                     gpu::kBindingPointTiles, gpu::kBindingSpotTiles, gpu::kBindingObjects, gpu::kBindingLightingRects})
+                     gpu::kBindingPointTiles, gpu::kBindingSpotTiles, gpu::kBindingObjects, gpu::kBindingLightingRects,
+                     gpu::kBindingSpriteRects})
     set.bindings.push_back({b, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, stages, nullptr});
   return set;
 }

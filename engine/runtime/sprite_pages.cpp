@@ -116,12 +116,9 @@ SpriteId SpritePages::add(const std::string& name, const SpriteTexels& texels) {
     if (!fits(f.color, PixelType::u8) || !fits(f.normal, PixelType::u16) || !fits(f.offset, PixelType::u16))
       throw std::invalid_argument(texels.folder.string() + ": facing " + std::to_string(f.facing_deg) +
                                   ": texels are not in the page formats (RGBA8 colour, RGBA16 normal and offset)");
-    for (uint32_t y = 0; y < f.height; ++y)
-      for (uint32_t x = 0; x < f.width; ++x) {
-        uint8_t a = f.color.u8(x, y, 3);
-        placed.has_opaque |= a == 255;
-        placed.has_translucent |= a > 0 && a < 255;
-      }
+    placed.coverage = facing_coverage(f.color);
+    placed.has_opaque = !placed.coverage.opaque.empty();
+    placed.has_translucent = !placed.coverage.translucent.empty();
     atlas::BinaryTreePacker probe({size_, size_, padding_});
     if (!probe.fits_empty_page(f.width, f.height))
       throw Error(ErrorKind::input, texels.folder.string() + ": a facing of " + std::to_string(f.width) + "x" +

@@ -15,6 +15,7 @@
 #include "engine/atlas/binary_tree_packer.h"
 #include "engine/gpu/handle.h"
 #include "engine/gpu/resources.h"
+#include "engine/runtime/facing_coverage.h"
 #include "engine/runtime/sprite_source.h"
 
 namespace relume::gpu {
@@ -52,6 +53,7 @@ struct PagedFacing {
   bool empty = false;               // nothing covered: never drawn
   bool has_opaque = false;          // some texel has alpha 255 (G-buffer pass)
   bool has_translucent = false;     // some texel has 0 < alpha < 255 (forward pass)
+  FacingCoverage coverage;          // the rects each sprite pass draws, in the trimmed facing's texels
 };
 
 // What the renderer needs of a sprite once its texels are on the GPU.

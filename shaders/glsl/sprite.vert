@@ -11,15 +11,16 @@ layout(location = 4) flat out vec3 out_clip_min;
 layout(location = 5) flat out vec3 out_clip_max;
 
 void main() {
-  // Two triangles from the vertex index: sprites need no vertex buffer.
+  // Two triangles from the vertex index, over the rect the instance index picks: no vertex buffer.
   const vec2 corners[6] = vec2[](vec2(0, 0), vec2(1, 0), vec2(0, 1), vec2(0, 1), vec2(1, 0), vec2(1, 1));
   vec2 c = corners[gl_VertexIndex];
-  SpriteObject o = sprite_object(uint(gl_InstanceIndex));
-  out_texel = mix(o.texel_rect.xy, o.texel_rect.zw, c);
+  SpriteRect r = sprite_rects[gl_InstanceIndex];
+  SpriteObject o = sprite_object(r.object.x);
+  out_texel = mix(r.texel.xy, r.texel.zw, c);
   out_position = o.position.xyz;
   out_box_min = o.box_min.xyz;
   out_box_size = o.box_size.xyz;
   out_clip_min = o.clip_min.xyz;
   out_clip_max = o.clip_max.xyz;
-  gl_Position = vec4(mix(o.screen_rect.xy, o.screen_rect.zw, c) * frame.screen.zw * 2.0 - 1.0, 0.0, 1.0);
+  gl_Position = vec4(mix(r.screen.xy, r.screen.zw, c) * frame.screen.zw * 2.0 - 1.0, 0.0, 1.0);
 }

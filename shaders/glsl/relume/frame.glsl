@@ -27,6 +27,7 @@ layout(set = kSetFrame, binding = kBindingPointTiles, std430) readonly buffer Po
 layout(set = kSetFrame, binding = kBindingSpotTiles, std430) readonly buffer SpotTileBlock { uint spot_tiles[]; };
 layout(set = kSetFrame, binding = kBindingObjects, std430) readonly buffer ObjectBlock { SpriteObject objects[]; };
 layout(set = kSetFrame, binding = kBindingLightUniforms, std140) uniform LightBlock { LightUniforms light_uniforms; };
+layout(set = kSetFrame, binding = kBindingSpriteRects, std430) readonly buffer SpriteRectBlock { SpriteRect sprite_rects[]; };
 layout(set = kSetFrame, binding = kBindingLightingRects, std430) readonly buffer LightingRectBlock { uvec4 lighting_rects[]; };
 
 #endif

@@ -29,6 +29,7 @@ RELUME_CONSTANT(uint, kBindingSpotTiles, 5);       // the same for spot lights
 RELUME_CONSTANT(uint, kBindingObjects, 6);         // SpriteObject[] (instance-buffer path only)
 RELUME_CONSTANT(uint, kBindingLightingRects, 7);   // uvec4[]: x0, y0, x1, y1 px, where the lighting pass draws
 RELUME_CONSTANT(uint, kBindingLightUniforms, 8);   // LightUniforms (uniform buffer): every light, when they fit
+RELUME_CONSTANT(uint, kBindingSpriteRects, 9);     // SpriteRect[]: what the sprite passes rasterize
 
 // Set kSetPage (1) in the sprite passes: one sprite page. Colour holds the sprite's sRGB codes in a
 // UNORM texture and the shader decodes them with the exact IEC 61966-2-1 curve: llvmpipe's hardware
@@ -123,13 +124,19 @@ RELUME_STRUCT(LightUniforms) {
 
 // Per-object data: a push-constant block (the default) or one element of the object buffer.
 #define RELUME_SPRITE_OBJECT_FIELDS                                                                     \
-  vec4 screen_rect; /* x0, y0, x1, y1: the quad in screen px (clipped to the clip box's projection) */  \
-  vec4 texel_rect;  /* u0, v0, u1, v1: page texel coordinates at the quad's corners */                  \
   vec4 position;    /* xyz: the object origin, camera-relative world px */                              \
   vec4 box_min;     /* xyz: the sprite's offset box min (world px from the origin) */                  \
   vec4 box_size;    /* xyz: its size */                                                                 \
   vec4 clip_min;    /* xyz: clip box min in offset-texture space (0..1 = the box; huge: unclipped) */   \
   vec4 clip_max;    /* xyz: clip box max, the same space */
+
+// One rect a sprite pass rasterizes: a part of an object's quad that holds texels of the pass's kind
+// (runtime/facing_coverage.h), clipped to the clip box's projection. gl_InstanceIndex picks it.
+RELUME_STRUCT(SpriteRect) {
+  vec4 screen;   // x0, y0, x1, y1 px
+  vec4 texel;    // u0, v0, u1, v1: page texel coordinates at those corners
+  uvec4 object;  // x: the object's element of the object buffer (instance path)
+};
 
 RELUME_STRUCT(SpriteObject) { RELUME_SPRITE_OBJECT_FIELDS };
 
@@ -137,7 +144,8 @@ RELUME_STRUCT(SpriteObject) { RELUME_SPRITE_OBJECT_FIELDS };
 static_assert(sizeof(FrameUniforms) == 112);
 static_assert(sizeof(GpuPointLight) == 48);
 static_assert(sizeof(GpuSpotLight) == 80);
-static_assert(sizeof(SpriteObject) == 112);
+static_assert(sizeof(SpriteObject) == 80);
+static_assert(sizeof(SpriteRect) == 48);
 static_assert(sizeof(LightUniforms) == 3072);  // within every device's 16 KiB maxUniformBufferRange
 static_assert(sizeof(SpriteObject) <= kMaxPushConstantBytes);
 }  // namespace relume::gpu

@@ -9,8 +9,7 @@
 
 SpriteObject sprite_object(uint index) {
   if (spec_objects_from_buffer != 0u) return objects[index];
-  return SpriteObject(push.screen_rect, push.texel_rect, push.position, push.box_min, push.box_size, push.clip_min,
-                      push.clip_max);
+  return SpriteObject(push.position, push.box_min, push.box_size, push.clip_min, push.clip_max);
 }
 
 #endif
