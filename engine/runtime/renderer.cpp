@@ -142,22 +142,62 @@ struct PreparedObject {
   bool opaque = false, translucent = false;
 };
 
-// The parts of an object's quad that hold texels of one kind (FacingCoverage), on screen, with the
-// page texel coordinates of their corners computed in double as the whole quad's were.
-void append_rects(const PreparedObject& p, const std::vector<TexelRect>& rects, uint32_t object,
-                  const lighting::View& view, std::vector<gpu::SpriteRect>& out, uint64_t& pixels) {
-  for (const TexelRect& r : rects) {
-    const double x0 = std::max(p.quad.x, p.corner.x + p.zoom * r.x0), y0 = std::max(p.quad.y, p.corner.y + p.zoom * r.y0);
-    const double x1 = std::min(p.quad.z, p.corner.x + p.zoom * r.x1), y1 = std::min(p.quad.w, p.corner.y + p.zoom * r.y1);
-    if (x1 <= std::max(x0, 0.0) || y1 <= std::max(y0, 0.0) || x0 >= view.width || y0 >= view.height) continue;
-    const glm::dvec2 t0 = p.texel_at_origin + glm::dvec2(x0, y0) / p.zoom;
-    const glm::dvec2 t1 = p.texel_at_origin + glm::dvec2(x1, y1) / p.zoom;
-    out.push_back({{float(x0), float(y0), float(x1), float(y1)},
-                   {float(t0.x), float(t0.y), float(t1.x), float(t1.y)},
-                   {object, 0u, 0u, 0u}});
-    pixels += uint64_t((std::min(x1, double(view.width)) - std::max(x0, 0.0)) *
-                       (std::min(y1, double(view.height)) - std::max(y0, 0.0)));
+// The forward pass takes screen rows in bands this high, aligned to multiples of it: each rect costs
+// llvmpipe about as much as 150 lit pixels, so bands trade the outline's slack against rect count.
+constexpr int kBandRows = 16;
+
+// The rects of an object's quad that hold translucent texels (FacingCoverage), one band of screen rows
+// at a time, with the page texel coordinates of their corners computed in double as the whole quad's
+// were. Conservative: a band takes the union of every texel row it touches.
+void append_rects(const PreparedObject& p, uint32_t object, const lighting::View& view,
+                  std::vector<gpu::SpriteRect>& out, uint64_t& pixels, std::vector<TexelSpan>& runs) {
+  const FacingCoverage& c = p.facing->coverage;
+  const double top = std::max(p.quad.y, 0.0), bottom = std::min(p.quad.w, double(view.height));
+  for (double band = std::floor(top / kBandRows) * kBandRows; band < bottom; band += kBandRows) {
+    const double y0 = std::max(band, p.quad.y), y1 = std::min(band + kBandRows, p.quad.w);
+    const double row0 = std::floor((y0 - p.corner.y) / p.zoom), row1 = std::ceil((y1 - p.corner.y) / p.zoom);
+    if (row1 <= 0.0 || row0 >= double(c.height)) continue;
+    translucent_runs(c, uint32_t(std::max(row0, 0.0)), uint32_t(std::min(row1, double(c.height))), runs);
+    for (const TexelSpan& s : runs) {
+      const double x0 = std::max(p.quad.x, p.corner.x + p.zoom * s.x0);
+      const double x1 = std::min(p.quad.z, p.corner.x + p.zoom * s.x1);
+      if (x1 <= std::max(x0, 0.0) || x0 >= view.width) continue;
+      const glm::dvec2 t0 = p.texel_at_origin + glm::dvec2(x0, y0) / p.zoom;
+      const glm::dvec2 t1 = p.texel_at_origin + glm::dvec2(x1, y1) / p.zoom;
+      out.push_back({{float(x0), float(y0), float(x1), float(y1)},
+                     {float(t0.x), float(t0.y), float(t1.x), float(t1.y)},
+                     {object, 0u, 0u, 0u}});
+      pixels += uint64_t((std::min(x1, double(view.width)) - std::max(x0, 0.0)) * (std::min(y1, bottom) - y0));
+    }
   }
+}
+
+// The convex polygon around an object's opaque texels on screen, clipped to its quad (the clip box's
+// projection) and the screen, as a triangle fan; texel coordinates in double as for the whole quad.
+void append_triangles(const PreparedObject& p, uint32_t object, const lighting::View& view,
+                      std::vector<gpu::SpriteVertex>& out, uint64_t& pixels, std::vector<glm::dvec2>& polygon) {
+  polygon.clear();
+  for (const glm::dvec2& v : p.facing->coverage.opaque_hull) polygon.push_back(p.corner + p.zoom * v);
+  const double x0 = std::max(p.quad.x, 0.0), y0 = std::max(p.quad.y, 0.0);
+  const double x1 = std::min(p.quad.z, double(view.width)), y1 = std::min(p.quad.w, double(view.height));
+  polygon = clip_convex(polygon, {-1.0, 0.0}, -x0);
+  polygon = clip_convex(polygon, {1.0, 0.0}, x1);
+  polygon = clip_convex(polygon, {0.0, -1.0}, -y0);
+  polygon = clip_convex(polygon, {0.0, 1.0}, y1);
+  if (polygon.size() < 3) return;
+  auto vertex = [&](const glm::dvec2& s) {
+    const glm::dvec2 t = p.texel_at_origin + s / p.zoom;
+    return gpu::SpriteVertex{{float(s.x), float(s.y), float(t.x), float(t.y)}, {object, 0u, 0u, 0u}};
+  };
+  double area = 0.0;
+  for (size_t i = 1; i + 1 < polygon.size(); ++i) {
+    out.push_back(vertex(polygon[0]));
+    out.push_back(vertex(polygon[i]));
+    out.push_back(vertex(polygon[i + 1]));
+    const glm::dvec2 a = polygon[i] - polygon[0], b = polygon[i + 1] - polygon[0];
+    area += std::abs(a.x * b.y - a.y * b.x) / 2.0;
+  }
+  pixels += uint64_t(area);
 }
 
 const PagedSprite& sprite_to_draw(const SpritePages& pages, const DrawObject& object, double view_angle_deg) {
@@ -267,6 +307,7 @@ struct Renderer::Slot {
   FrameBuffer spot_tiles{gpu::kBindingSpotTiles, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, "spot-light tiles"};
   FrameBuffer objects{gpu::kBindingObjects, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, "sprite objects"};
   FrameBuffer light_uniforms{gpu::kBindingLightUniforms, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, "light uniforms"};
+  FrameBuffer sprite_vertices{gpu::kBindingSpriteVertices, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, "sprite vertices"};
   FrameBuffer sprite_rects{gpu::kBindingSpriteRects, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, "sprite rects"};
   FrameBuffer lighting_rects{gpu::kBindingLightingRects, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, "lighting rects"};
   VkDescriptorSet set = VK_NULL_HANDLE;
@@ -291,7 +332,8 @@ struct Renderer::PreparedFrame {
     double depth = 0.0;
     PageId page;
     uint32_t object = 0;  // into `objects`
-    uint32_t first_rect = 0, rect_count = 0;  // its rects in `rects` (set after sorting)
+    // Its geometry, set after sorting: vertices in `vertices` (G-buffer) or rects in `rects` (forward).
+    uint32_t first = 0, count = 0;
     auto operator<=>(const SpriteDraw&) const = default;
   };
 
@@ -313,7 +355,8 @@ struct Renderer::PreparedFrame {
   std::vector<gpu::GpuSpotLight> spot_lights;
   std::vector<uint32_t> point_tiles, spot_tiles;
   std::vector<gpu::SpriteObject> instances;  // the object buffer (instance path), `objects` order
-  std::vector<gpu::SpriteRect> rects;        // what the sprite passes rasterize, in draw order
+  std::vector<gpu::SpriteVertex> vertices;   // what the G-buffer pass rasterizes, in draw order
+  std::vector<gpu::SpriteRect> rects;        // what the forward pass rasterizes, in draw order
   // Where the lighting pass draws (LightingBounds::covered): the screen tiles some opaque quad
   // touches, merged into one rect per run of tiles in a row.
   std::vector<gpu::uvec4> lighting_rects;
@@ -322,7 +365,7 @@ struct Renderer::PreparedFrame {
   // object path matters to it (fewer variants).
   gpu::LightUniforms light_uniforms{};  // kLightLoopAllUniforms only
   std::array<gpu::SpecValue, 12> lighting_spec{};
-  std::array<gpu::SpecValue, 1> gbuffer_spec{};
+  std::array<gpu::SpecValue, 2> gbuffer_spec{};
 };
 
 // The binds and draws of one frame's passes: a page's set is bound only when the page changes.
@@ -354,13 +397,20 @@ struct Renderer::SpriteBinder {
     bound_page = page;
     ++stats.page_binds;
   }
-  // One instance per rect; the push path pushes the object first (the instance path's rects name it).
-  void draw(const PreparedObject* object, uint32_t first_rect, uint32_t rect_count) {
-    if (!from_buffer) {
-      vkCmdPushConstants(cmd, bound->layout.get(), bound->push_constant_stages, 0, sizeof(gpu::SpritePush),
-                         &object->data);
-      stats.bytes_uploaded += sizeof(gpu::SpritePush);
-    }
+  // The push path pushes the object first (the instance path's vertices and rects name it).
+  void push(const PreparedObject* object) {
+    if (from_buffer) return;
+    vkCmdPushConstants(cmd, bound->layout.get(), bound->push_constant_stages, 0, sizeof(gpu::SpritePush),
+                       &object->data);
+    stats.bytes_uploaded += sizeof(gpu::SpritePush);
+  }
+  void draw_triangles(const PreparedObject* object, uint32_t first_vertex, uint32_t vertex_count) {
+    push(object);
+    vkCmdDraw(cmd, vertex_count, 1, first_vertex, 0);
+    ++stats.draws;
+  }
+  void draw_rects(const PreparedObject* object, uint32_t first_rect, uint32_t rect_count) {  // one instance each
+    push(object);
     vkCmdDraw(cmd, 6, rect_count, 0, first_rect);
     ++stats.draws;
   }
@@ -519,13 +569,17 @@ void Renderer::prepare_objects(const lighting::View& view, const FrameDesc& fram
   size_t kept = 0;
   for (PreparedFrame::SpriteDraw d : out.draws) {
     const PreparedObject& p = out.objects[d.object];
-    const bool gbuffer = d.pass == Pass::gbuffer;
-    d.first_rect = uint32_t(out.rects.size());
-    append_rects(p, gbuffer ? p.facing->coverage.opaque : p.facing->coverage.translucent, d.object, view, out.rects,
-                 gbuffer ? stats.gbuffer_pixels : stats.forward_pixels);
-    d.rect_count = uint32_t(out.rects.size()) - d.first_rect;
-    if (d.rect_count == 0) continue;  // its rects all clipped away
-    out.gbuffer_draw_count += gbuffer;
+    if (d.pass == Pass::gbuffer) {
+      d.first = uint32_t(out.vertices.size());
+      append_triangles(p, d.object, view, out.vertices, stats.gbuffer_pixels, polygon_scratch_);
+      d.count = uint32_t(out.vertices.size()) - d.first;
+    } else {
+      d.first = uint32_t(out.rects.size());
+      append_rects(p, d.object, view, out.rects, stats.forward_pixels, span_scratch_);
+      d.count = uint32_t(out.rects.size()) - d.first;
+    }
+    if (d.count == 0) continue;  // all clipped away
+    out.gbuffer_draw_count += d.pass == Pass::gbuffer;
     out.draws[kept++] = d;
   }
   out.draws.resize(kept);
@@ -547,14 +601,17 @@ void Renderer::lighting_rects(const lighting::View& view, PreparedFrame& out, Fr
   const int tile = desc_.tile_size;
   const int tiles_x = (view.width + tile - 1) / tile, tiles_y = (view.height + tile - 1) / tile;
   covered_tiles_.assign(size_t(tiles_x) * size_t(tiles_y), 0);
-  for (const PreparedFrame::SpriteDraw& d : out.gbuffer_draws())
-    for (uint32_t i = d.first_rect; i < d.first_rect + d.rect_count; ++i) {
-      const gpu::vec4& r = out.rects[i].screen;
-      const int x0 = std::max(0, int(std::floor(r.x)) / tile), y0 = std::max(0, int(std::floor(r.y)) / tile);
-      const int x1 = std::min(tiles_x, (int(std::ceil(r.z)) + tile - 1) / tile);
-      const int y1 = std::min(tiles_y, (int(std::ceil(r.w)) + tile - 1) / tile);
-      for (int y = y0; y < y1; ++y) std::fill_n(covered_tiles_.begin() + y * tiles_x + x0, std::max(0, x1 - x0), 1);
+  for (const PreparedFrame::SpriteDraw& d : out.gbuffer_draws()) {
+    glm::vec2 lo(std::numeric_limits<float>::infinity()), hi(-lo);  // the polygon's bounds
+    for (uint32_t i = d.first; i < d.first + d.count; ++i) {
+      const glm::vec2 v(out.vertices[i].screen_texel.x, out.vertices[i].screen_texel.y);
+      lo = glm::min(lo, v), hi = glm::max(hi, v);
     }
+    const int x0 = std::max(0, int(std::floor(lo.x)) / tile), y0 = std::max(0, int(std::floor(lo.y)) / tile);
+    const int x1 = std::min(tiles_x, (int(std::ceil(hi.x)) + tile - 1) / tile);
+    const int y1 = std::min(tiles_y, (int(std::ceil(hi.y)) + tile - 1) / tile);
+    for (int y = y0; y < y1; ++y) std::fill_n(covered_tiles_.begin() + y * tiles_x + x0, std::max(0, x1 - x0), 1);
+  }
   for (int y = 0; y < tiles_y; ++y)
     for (int x = 0; x < tiles_x;) {
       if (!covered_tiles_[size_t(y) * tiles_x + x]) {
@@ -664,7 +721,7 @@ Renderer::PreparedFrame Renderer::prepare(VkExtent2D extent, const FrameDesc& fr
       {gpu::kSpecUniformPointCount, out.light_loop == gpu::kLightLoopAllUniforms ? uint32_t(out.point_lights.size()) : 0u},
       {gpu::kSpecUniformSpotCount, out.light_loop == gpu::kLightLoopAllUniforms ? uint32_t(out.spot_lights.size()) : 0u},
   }};
-  out.gbuffer_spec = {{{gpu::kSpecObjectsFromBuffer, from_buffer}}};
+  out.gbuffer_spec = {{{gpu::kSpecObjectsFromBuffer, from_buffer}, {gpu::kSpecSpriteTriangles, 1u}}};
   return out;
 }
 
@@ -680,7 +737,8 @@ uint64_t Renderer::upload(Slot& slot, const PreparedFrame& frame) const {
          slot.light_uniforms.upload(device_, slot.set, std::span(&frame.light_uniforms, 1)) +
          slot.objects.upload(device_, slot.set, std::span(frame.instances)) +
          slot.lighting_rects.upload(device_, slot.set, std::span(frame.lighting_rects)) +
-         slot.sprite_rects.upload(device_, slot.set, std::span(frame.rects));
+         slot.sprite_rects.upload(device_, slot.set, std::span(frame.rects)) +
+         slot.sprite_vertices.upload(device_, slot.set, std::span(frame.vertices));
 }
 
 // ---- pass recording ----
@@ -709,13 +767,13 @@ void Renderer::record_gbuffer_pass(VkCommandBuffer cmd, const gpu::Pipeline& p, 
     for (size_t i = 0; i < draws.size();) {
       const PageId page = draws[i].page;
       binder.bind_page(page);
-      if (binder.from_buffer) {  // one instanced draw per run of objects on the same page (their rects follow on)
+      if (binder.from_buffer) {  // one draw per run of objects on the same page (their vertices follow on)
         size_t end = i;
         while (end < draws.size() && draws[end].page == page) ++end;
-        binder.draw(nullptr, draws[i].first_rect, draws[end - 1].first_rect + draws[end - 1].rect_count - draws[i].first_rect);
+        binder.draw_triangles(nullptr, draws[i].first, draws[end - 1].first + draws[end - 1].count - draws[i].first);
         i = end;
       } else {
-        binder.draw(&frame.objects[draws[i].object], draws[i].first_rect, draws[i].rect_count);
+        binder.draw_triangles(&frame.objects[draws[i].object], draws[i].first, draws[i].count);
         ++i;
       }
     }
@@ -756,7 +814,7 @@ void Renderer::record_forward_pass(const gpu::Pipeline& p, const PreparedFrame& 
   binder.bind(p);
   for (const PreparedFrame::SpriteDraw& d : frame.forward_draws()) {
     binder.bind_page(d.page);
-    binder.draw(&frame.objects[d.object], d.first_rect, d.rect_count);
+    binder.draw_rects(&frame.objects[d.object], d.first, d.count);
   }
 }
 

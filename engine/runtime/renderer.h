@@ -161,6 +161,8 @@ class Renderer {
   std::map<std::vector<uint32_t>, gpu::Pipeline> pipelines_;
   lighting::TileLists point_tiles_, spot_tiles_;
   mutable std::vector<uint8_t> covered_tiles_;  // lighting_rects' scratch, kept to reuse its memory
+  mutable std::vector<TexelSpan> span_scratch_;        // the sprite rects' and polygons' likewise
+  mutable std::vector<glm::dvec2> polygon_scratch_;
   std::map<std::pair<int, double>, double> display_slopes_;  // (tone map, exposure) -> slope
   gpu::RetireList retired_;  // last, so destroyed first: before the sampler a retired G-buffer's set names
 };

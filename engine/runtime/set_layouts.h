@@ -16,7 +16,7 @@ inline gpu::SetBindings frame_set_bindings() {
     set.bindings.push_back({b, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1, stages, nullptr});
   for (uint32_t b : {gpu::kBindingDirectional, gpu::kBindingPointLights, gpu::kBindingSpotLights,
                      gpu::kBindingPointTiles, gpu::kBindingSpotTiles, gpu::kBindingObjects, gpu::kBindingLightingRects,
-                     gpu::kBindingSpriteRects})
+                     gpu::kBindingSpriteRects, gpu::kBindingSpriteVertices})
     set.bindings.push_back({b, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, stages, nullptr});
   return set;
 }

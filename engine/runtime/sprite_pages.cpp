@@ -117,8 +117,8 @@ SpriteId SpritePages::add(const std::string& name, const SpriteTexels& texels) {
       throw std::invalid_argument(texels.folder.string() + ": facing " + std::to_string(f.facing_deg) +
                                   ": texels are not in the page formats (RGBA8 colour, RGBA16 normal and offset)");
     placed.coverage = facing_coverage(f.color);
-    placed.has_opaque = !placed.coverage.opaque.empty();
-    placed.has_translucent = !placed.coverage.translucent.empty();
+    placed.has_opaque = placed.coverage.any_opaque;
+    placed.has_translucent = placed.coverage.any_translucent;
     atlas::BinaryTreePacker probe({size_, size_, padding_});
     if (!probe.fits_empty_page(f.width, f.height))
       throw Error(ErrorKind::input, texels.folder.string() + ": a facing of " + std::to_string(f.width) + "x" +

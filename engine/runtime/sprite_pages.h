@@ -53,7 +53,7 @@ struct PagedFacing {
   bool empty = false;               // nothing covered: never drawn
   bool has_opaque = false;          // some texel has alpha 255 (G-buffer pass)
   bool has_translucent = false;     // some texel has 0 < alpha < 255 (forward pass)
-  FacingCoverage coverage;          // the rects each sprite pass draws, in the trimmed facing's texels
+  FacingCoverage coverage;          // where its opaque and translucent texels lie, row by row
 };
 
 // What the renderer needs of a sprite once its texels are on the GPU.

@@ -11,16 +11,27 @@ layout(location = 4) flat out vec3 out_clip_min;
 layout(location = 5) flat out vec3 out_clip_max;
 
 void main() {
-  // Two triangles from the vertex index, over the rect the instance index picks: no vertex buffer.
-  const vec2 corners[6] = vec2[](vec2(0, 0), vec2(1, 0), vec2(0, 1), vec2(0, 1), vec2(1, 0), vec2(1, 1));
-  vec2 c = corners[gl_VertexIndex];
-  SpriteRect r = sprite_rects[gl_InstanceIndex];
-  SpriteObject o = sprite_object(r.object.x);
-  out_texel = mix(r.texel.xy, r.texel.zw, c);
+  vec2 screen, texel;
+  uint object;
+  if (spec_sprite_triangles != 0u) {  // G-buffer: a triangle list, one vertex each
+    SpriteVertex v = sprite_vertices[gl_VertexIndex];
+    screen = v.screen_texel.xy;
+    texel = v.screen_texel.zw;
+    object = v.object.x;
+  } else {  // forward: two triangles from the vertex index, over the rect the instance index picks
+    const vec2 corners[6] = vec2[](vec2(0, 0), vec2(1, 0), vec2(0, 1), vec2(0, 1), vec2(1, 0), vec2(1, 1));
+    vec2 c = corners[gl_VertexIndex];
+    SpriteRect r = sprite_rects[gl_InstanceIndex];
+    screen = mix(r.screen.xy, r.screen.zw, c);
+    texel = mix(r.texel.xy, r.texel.zw, c);
+    object = r.object.x;
+  }
+  SpriteObject o = sprite_object(object);
+  out_texel = texel;
   out_position = o.position.xyz;
   out_box_min = o.box_min.xyz;
   out_box_size = o.box_size.xyz;
   out_clip_min = o.clip_min.xyz;
   out_clip_max = o.clip_max.xyz;
-  gl_Position = vec4(mix(r.screen.xy, r.screen.zw, c) * frame.screen.zw * 2.0 - 1.0, 0.0, 1.0);
+  gl_Position = vec4(screen * frame.screen.zw * 2.0 - 1.0, 0.0, 1.0);
 }

@@ -16,6 +16,7 @@ layout(constant_id = kSpecTargetSrgb) const uint spec_target_srgb = 0;
 layout(constant_id = kSpecLightLoop) const uint spec_light_loop = kLightLoopTiles;
 layout(constant_id = kSpecUniformPointCount) const uint spec_uniform_point_count = 0;
 layout(constant_id = kSpecUniformSpotCount) const uint spec_uniform_spot_count = 0;
+layout(constant_id = kSpecSpriteTriangles) const uint spec_sprite_triangles = 0;
 
 layout(set = kSetFrame, binding = kBindingFrameUniforms, std140) uniform FrameBlock { FrameUniforms frame; };
 layout(set = kSetFrame, binding = kBindingDirectional, std430) readonly buffer DirectionalBlock {
@@ -28,6 +29,9 @@ layout(set = kSetFrame, binding = kBindingSpotTiles, std430) readonly buffer Spo
 layout(set = kSetFrame, binding = kBindingObjects, std430) readonly buffer ObjectBlock { SpriteObject objects[]; };
 layout(set = kSetFrame, binding = kBindingLightUniforms, std140) uniform LightBlock { LightUniforms light_uniforms; };
 layout(set = kSetFrame, binding = kBindingSpriteRects, std430) readonly buffer SpriteRectBlock { SpriteRect sprite_rects[]; };
+layout(set = kSetFrame, binding = kBindingSpriteVertices, std430) readonly buffer SpriteVertexBlock {
+  SpriteVertex sprite_vertices[];
+};
 layout(set = kSetFrame, binding = kBindingLightingRects, std430) readonly buffer LightingRectBlock { uvec4 lighting_rects[]; };
 
 #endif

@@ -29,7 +29,8 @@ RELUME_CONSTANT(uint, kBindingSpotTiles, 5);       // the same for spot lights
 RELUME_CONSTANT(uint, kBindingObjects, 6);         // SpriteObject[] (instance-buffer path only)
 RELUME_CONSTANT(uint, kBindingLightingRects, 7);   // uvec4[]: x0, y0, x1, y1 px, where the lighting pass draws
 RELUME_CONSTANT(uint, kBindingLightUniforms, 8);   // LightUniforms (uniform buffer): every light, when they fit
-RELUME_CONSTANT(uint, kBindingSpriteRects, 9);     // SpriteRect[]: what the sprite passes rasterize
+RELUME_CONSTANT(uint, kBindingSpriteRects, 9);     // SpriteRect[]: what the forward pass rasterizes
+RELUME_CONSTANT(uint, kBindingSpriteVertices, 10); // SpriteVertex[]: the G-buffer pass's triangles
 
 // Set kSetPage (1) in the sprite passes: one sprite page. Colour holds the sprite's sRGB codes in a
 // UNORM texture and the shader decodes them with the exact IEC 61966-2-1 curve: llvmpipe's hardware
@@ -69,6 +70,7 @@ RELUME_CONSTANT(uint, kSpecUniformSpotCount, 11);
 RELUME_CONSTANT(uint, kMaxUniformPointLights, 32);
 RELUME_CONSTANT(uint, kMaxUniformSpotLights, 16);
 RELUME_CONSTANT(uint, kMaxUniformDirectional, 8);
+RELUME_CONSTANT(uint, kSpecSpriteTriangles, 12);    // sprite.vert: 1 = a triangle list of SpriteVertex, 0 = SpriteRect quads
 
 // Tone-map codes (lighting::ToneMap order; engine/runtime/interface_checks.cpp checks it).
 RELUME_CONSTANT(uint, kToneMapClamp, 0);
@@ -139,6 +141,13 @@ RELUME_STRUCT(SpriteRect) {
 };
 
 RELUME_STRUCT(SpriteObject) { RELUME_SPRITE_OBJECT_FIELDS };
+
+// One vertex of the G-buffer pass's triangles (a convex polygon around an object's opaque texels,
+// clipped to the clip box's projection, as a fan). gl_VertexIndex picks it.
+RELUME_STRUCT(SpriteVertex) {
+  vec4 screen_texel;  // xy: screen px; zw: page texel coordinates there
+  uvec4 object;       // x: the object's element of the object buffer (instance path)
+};
 
 #ifdef __cplusplus
 static_assert(sizeof(FrameUniforms) == 112);
