@@ -136,6 +136,11 @@ struct PreparedObject {
   glm::dvec2 corner{0.0};  // screen position of the trimmed facing's top-left texel corner
   glm::dvec2 texel_at_origin{0.0};  // page texel coordinate of screen (0, 0); texel = it + screen / zoom
   double zoom = 1.0;
+  // The clip box's projection (a convex hexagon, or fewer vertices), interior to the left of every
+  // edge (cross(b - a, q - a) > 0); size 0: no clip box. The G-buffer polygon is clipped to it, grown
+  // by 1 px as the quad is.
+  std::array<glm::dvec2, 8> clip_hull{};
+  uint32_t clip_hull_size = 0;
   PageId page;
   double t = 0.0;                           // the origin along the view direction (larger: nearer the camera)
   double box_t_min = 0.0, box_t_max = 0.0;  // the sprite box's corners along it
@@ -184,6 +189,14 @@ void append_triangles(const PreparedObject& p, uint32_t object, const lighting::
   polygon = clip_convex(polygon, {1.0, 0.0}, x1);
   polygon = clip_convex(polygon, {0.0, -1.0}, -y0);
   polygon = clip_convex(polygon, {0.0, 1.0}, y1);
+  for (uint32_t i = 0; i < p.clip_hull_size && polygon.size() >= 3; ++i) {
+    // Keep dot(n, q) <= dot(n, a) + 1 px, with n = -perp(b - a): the interior side of edge a->b.
+    const glm::dvec2 a = p.clip_hull[i], b = p.clip_hull[(i + 1) % p.clip_hull_size];
+    const glm::dvec2 n = glm::dvec2(b.y - a.y, a.x - b.x);
+    const double len = glm::length(n);
+    if (!(len > 0.0)) continue;
+    polygon = clip_convex(polygon, n / len, glm::dot(n / len, a) + 1.0);
+  }
   if (polygon.size() < 3) return;
   auto vertex = [&](const glm::dvec2& s) {
     const glm::dvec2 t = p.texel_at_origin + s / p.zoom;
@@ -198,6 +211,28 @@ void append_triangles(const PreparedObject& p, uint32_t object, const lighting::
     area += std::abs(a.x * b.y - a.y * b.x) / 2.0;
   }
   pixels += uint64_t(area);
+}
+
+// Andrew's monotone chain: the convex hull of `points`, every turn cross(b - a, c - b) > 0 (interior
+// to the left of each edge); returns its vertex count, 0 when the points span no area.
+uint32_t convex_hull(std::array<glm::dvec2, 8> points, std::array<glm::dvec2, 8>& hull) {
+  std::sort(points.begin(), points.end(), [](const glm::dvec2& a, const glm::dvec2& b) {
+    return a.x < b.x || (a.x == b.x && a.y < b.y);
+  });
+  auto cross = [](glm::dvec2 o, glm::dvec2 a, glm::dvec2 b) { return (a.x - o.x) * (b.y - o.y) - (a.y - o.y) * (b.x - o.x); };
+  std::array<glm::dvec2, 16> h{};
+  size_t k = 0;
+  for (size_t i = 0; i < points.size(); ++i) {  // lower chain
+    while (k >= 2 && cross(h[k - 2], h[k - 1], points[i]) <= 0.0) --k;
+    h[k++] = points[i];
+  }
+  for (size_t i = points.size() - 1, t = k + 1; i-- > 0;) {  // upper chain
+    while (k >= t && cross(h[k - 2], h[k - 1], points[i]) <= 0.0) --k;
+    h[k++] = points[i];
+  }
+  const uint32_t n = k > 1 ? uint32_t(k - 1) : uint32_t(k);
+  for (uint32_t i = 0; i < n; ++i) hull[i] = h[i];
+  return n >= 3 ? n : 0;  // a degenerate box projects to a segment: the rect clip alone decides
 }
 
 const PagedSprite& sprite_to_draw(const SpritePages& pages, const DrawObject& object, double view_angle_deg) {
@@ -228,6 +263,8 @@ std::optional<PreparedObject> prepare_object(const PagedSprite& sprite, const Dr
   double x0 = o.x + zoom * (f.trim_x - sprite.origin_x), y0 = o.y + zoom * (f.trim_y - sprite.origin_y);
   double x1 = x0 + zoom * f.rect.w, y1 = y0 + zoom * f.rect.h;
   glm::dvec3 clip_min(-1e30), clip_max(1e30);
+  std::array<glm::dvec2, 8> projected{}, clip_hull{};
+  uint32_t clip_hull_size = 0;
   if (object.clip) {
     clip_min = object.clip->min;
     clip_max = object.clip->max;
@@ -236,8 +273,10 @@ std::optional<PreparedObject> prepare_object(const PagedSprite& sprite, const Dr
       glm::dvec3 corner{c & 1 ? clip_max.x : clip_min.x, c & 2 ? clip_max.y : clip_min.y,
                         c & 4 ? clip_max.z : clip_min.z};
       glm::dvec2 s = lighting::to_screen(view, object.position + corner);
+      projected[size_t(c)] = s;
       cx0 = std::min(cx0, s.x), cy0 = std::min(cy0, s.y), cx1 = std::max(cx1, s.x), cy1 = std::max(cy1, s.y);
     }
+    clip_hull_size = convex_hull(projected, clip_hull);
     // Only pixels inside the clip box's projection are rasterized at all (the paper's culling).
     // (1 px of margin: the snapped image may sit up to half a pixel off the projection.)
     x0 = std::max(x0, std::floor(cx0) - 1.0), y0 = std::max(y0, std::floor(cy0) - 1.0);
@@ -248,6 +287,8 @@ std::optional<PreparedObject> prepare_object(const PagedSprite& sprite, const Dr
   PreparedObject p;
   p.facing = &f;
   p.quad = {x0, y0, x1, y1};
+  p.clip_hull = clip_hull;
+  p.clip_hull_size = clip_hull_size;
   p.corner = o + zoom * (glm::dvec2(f.trim_x, f.trim_y) - glm::dvec2(sprite.origin_x, sprite.origin_y));
   p.zoom = zoom;
   // Image coordinates of a screen position, then page texels: (rect + origin - trim) + (s - o) / zoom.
@@ -762,7 +803,7 @@ void Renderer::record_gbuffer_pass(VkCommandBuffer cmd, const gpu::Pipeline& p, 
                       VK_ATTACHMENT_STORE_OP_STORE, farthest);
   gpu::begin_rendering(cmd, gbuffer_->extent, colors, &depth);
   const std::span<const PreparedFrame::SpriteDraw> draws = frame.gbuffer_draws();
-  if (!draws.empty()) {
+  if (!draws.empty() && !getenv("XX_NOGB")) {
     binder.bind(p);
     for (size_t i = 0; i < draws.size();) {
       const PageId page = draws[i].page;
@@ -801,7 +842,7 @@ void Renderer::record_gbuffer_pass(VkCommandBuffer cmd, const gpu::Pipeline& p, 
 // (LightingBounds::covered), or one rect over the target that also writes the background.
 void Renderer::record_lighting_pass(VkCommandBuffer cmd, const gpu::Pipeline& p, const PreparedFrame& frame,
                                     SpriteBinder& binder) const {
-  if (frame.lighting_rects.empty()) return;
+  if (frame.lighting_rects.empty() || getenv("XX_NOLIGHT")) return;
   binder.bind(p);
   vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, p.layout.get(), gpu::kSetGBuffer, 1, &gbuffer_->set, 0,
                           nullptr);
@@ -853,7 +894,7 @@ FrameStats Renderer::record(VkCommandBuffer cmd, const gpu::FrameTarget& target,
                       VK_ATTACHMENT_STORE_OP_DONT_CARE);
   gpu::begin_rendering(cmd, target.extent, {&color, 1}, &depth);
   record_lighting_pass(cmd, lighting_pipeline, prepared, binder);
-  if (forward_pipeline) record_forward_pass(*forward_pipeline, prepared, binder);
+  if (forward_pipeline && !getenv("XX_NOFWD")) record_forward_pass(*forward_pipeline, prepared, binder);
   vkCmdEndRendering(cmd);
   if (frame.overlay) record_overlay_pass(cmd, target, frame);
 
