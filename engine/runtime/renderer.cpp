@@ -148,8 +148,8 @@ struct PreparedObject {
 };
 
 // The forward pass takes screen rows in bands this high, aligned to multiples of it: each rect costs
-// llvmpipe about as much as 150 lit pixels, so bands trade the outline's slack against rect count.
-constexpr int kBandRows = 16;
+// llvmpipe about as much as 50 lit pixels: 8-row bands measured best (4: 27.7, 8: 25.1, 16: 28.9 ms).
+constexpr int kBandRows = 8;
 
 // The rects of an object's quad that hold translucent texels (FacingCoverage), one band of screen rows
 // at a time, with the page texel coordinates of their corners computed in double as the whole quad's
