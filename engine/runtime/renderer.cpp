@@ -792,10 +792,16 @@ void Renderer::record_gbuffer_pass(VkCommandBuffer cmd, const gpu::Pipeline& p, 
     gpu::transition(cmd, image.get(), image.aspect, gpu::kFreshColorAttachment);
   gpu::transition(cmd, gbuffer_->depth.get(), gbuffer_->depth.aspect, gpu::kFreshDepthAttachment);
 
+  // Bounded lighting reads the colour targets only where this pass wrote depth, so only depth is
+  // cleared (28 of the 32 bytes per pixel not touched); full-screen lighting tells background from
+  // the cleared albedo's alpha.
+  const VkAttachmentLoadOp color_load = desc_.lighting_bounds == LightingBounds::covered
+                                            ? VK_ATTACHMENT_LOAD_OP_DONT_CARE
+                                            : VK_ATTACHMENT_LOAD_OP_CLEAR;
   VkRenderingAttachmentInfo colors[3];
   for (int i = 0; i < 3; ++i)
-    colors[i] = gpu::attachment(gbuffer_->color[i].view.get(), VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
-                                VK_ATTACHMENT_LOAD_OP_CLEAR, VK_ATTACHMENT_STORE_OP_STORE);
+    colors[i] = gpu::attachment(gbuffer_->color[i].view.get(), VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, color_load,
+                                VK_ATTACHMENT_STORE_OP_STORE);
   VkClearValue farthest{};
   farthest.depthStencil = {1.0f, 0};
   const VkRenderingAttachmentInfo depth =
