@@ -1,7 +1,8 @@
-// The runtime's frame: sprites drawn as quads whose texels carry 3D positions, lit by any number of
-// lights. Three passes (relume/runtime.h has the picture): G-buffer of the opaque texels with depth from
-// each texel's reconstructed position (no painter's sorting), one lighting pass per screen pixel with
-// per-tile light lists, and a forward pass for translucent texels blended over the result.
+// The runtime's frame: sprites whose texels carry 3D positions, lit by any number of lights. Three
+// passes (relume/runtime.h has the picture): G-buffer of the opaque texels with depth from each texel's
+// reconstructed position (no painter's sorting), one lighting pass over the covered pixels with every
+// light or per-tile light lists, and a forward pass for translucent texels blended over the result.
+// Each pass rasterizes only where its texels are (facing_coverage.h): on llvmpipe every pixel costs.
 #pragma once
 
 #include <chrono>

@@ -3,13 +3,15 @@
 // so std140/std430 and C++ offsets agree without padding rules.
 //
 // Frame graph (docs/ARCHITECTURE.md, "Runtime"):
-//   1. G-buffer pass: sprite.vert + sprite_gbuffer.frag draw the opaque texels of every object into
-//      albedo / normal / position targets, with depth from each texel's reconstructed 3D position.
+//   1. G-buffer pass: sprite.vert + sprite_gbuffer.frag draw the opaque texels of every object (one
+//      convex polygon around them, SpriteVertex) into albedo / normal / position targets, with depth
+//      from each texel's reconstructed 3D position.
 //   2. Lighting pass: lighting_rects.vert + lighting_resolve.frag shade each covered screen pixel once:
 //      quads over the screen tiles the opaque sprites touch, depth-tested so only pixels holding a
 //      G-buffer texel run the shader (the rest keep the cleared background).
-//   3. Forward pass: sprite.vert + sprite_forward.frag shade translucent texels (supersampled edges)
-//      and blend them over the lit image, depth-tested against the G-buffer.
+//   3. Forward pass: sprite.vert + sprite_forward.frag shade translucent texels (supersampled edges;
+//      rects over them only, SpriteRect) and blend them over the lit image, depth-tested against the
+//      G-buffer.
 #ifndef RELUME_RUNTIME_H
 #define RELUME_RUNTIME_H
 
