@@ -5,6 +5,7 @@
 #include <CLI/CLI.hpp>
 
 #include "cli/commands.h"
+#include "cli/frame_writer.h"
 #include "cli/output_guard.h"
 #include "cli/progress.h"
 #include "engine/gpu/context.h"
@@ -54,23 +55,31 @@ std::vector<std::filesystem::path> render_frames(const gpu::Device& device, runt
   std::vector<std::filesystem::path> written;
   double total_ms = 0.0;
   runtime::FrameStats stats;
+  // A sequence writes with fast compression while the next frame renders; a single frame as usual.
+  FrameWriter writer({.png_compression = job.frames > 1 ? 2 : -1});
+  auto report_written = [&] {
+    for (std::filesystem::path& file : writer.take_written()) {
+      if (job.list_files) std::printf("%s\n", file.string().c_str());
+      written.push_back(std::move(file));
+      if (job.progress) job.progress({"rendering frames", uint32_t(written.size()), job.frames, "frames"});
+    }
+  };
   if (job.progress) job.progress({"rendering frames", 0, job.frames, "frames"});
   for (uint32_t i = 0; i < job.frames; ++i) {
     runtime::FrameDesc frame = scene.frame(job.first_frame + i);
     auto start = std::chrono::steady_clock::now();
     target.render([&](VkCommandBuffer cmd, const gpu::FrameTarget& t) { stats = renderer.record(cmd, t, frame); });
     total_ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-    std::filesystem::path file = frame_file(job.out, job.first_frame + i, job.frames);
     CpuImage image = target.read_color();
     if (i == 0 && !job.still.empty()) {
       if (job.still.has_parent_path()) std::filesystem::create_directories(job.still.parent_path());
       write_image_file(job.still, image);
     }
-    write_image_file(file, image);
-    written.push_back(file);
-    if (job.list_files) std::printf("%s\n", file.string().c_str());
-    if (job.progress) job.progress({"rendering frames", i + 1, job.frames, "frames"});
+    writer.push(frame_file(job.out, job.first_frame + i, job.frames), std::move(image));
+    report_written();
   }
+  writer.finish();
+  report_written();
   if (job.statistics)
     std::fprintf(stderr,
                  "%s: rendered %u frame(s) of %ux%u on %s: %.2f ms per frame (record + GPU, readback excluded); "

@@ -39,9 +39,15 @@ class ImageFileError : public Error {
       : Error(kind, path.string() + ": " + problem) {}
 };
 
+struct ImageWriteOptions {
+  // zlib level for PNG, 0-9 (-1: OpenImageIO's default, 6). Frame sequences use a low level: most of
+  // a frame's time went into compressing it.
+  int png_compression = -1;
+};
+
 // Writes PNG (8 or 16 bit) or EXR (float) chosen by the extension, through a temporary file and a
 // rename, so a failure never leaves a half-written image behind.
-void write_image_file(const std::filesystem::path& path, const CpuImage& image);
+void write_image_file(const std::filesystem::path& path, const CpuImage& image, const ImageWriteOptions& options = {});
 
 // Every image Relume writes says so in its "Software" text chunk (no version: output stays identical
 // across releases), which is how an --out file is known to be Relume's to overwrite.

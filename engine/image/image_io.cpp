@@ -1,4 +1,5 @@
 // The only translation unit that includes OpenImageIO (a heavy header).
+#include <algorithm>
 #include <array>
 #include <cstring>
 #include <fstream>
@@ -43,7 +44,7 @@ OIIO::TypeDesc oiio_type(PixelType type) {
 
 }  // namespace
 
-void write_image_file(const std::filesystem::path& path, const CpuImage& image) {
+void write_image_file(const std::filesystem::path& path, const CpuImage& image, const ImageWriteOptions& options) {
   if (image.width == 0 || image.height == 0 || image.channels == 0 || image.channels > 4)
     throw ImageFileError(path, "cannot write an image of " + std::to_string(image.width) + "x" +
                                    std::to_string(image.height) + "x" + std::to_string(image.channels));
@@ -61,6 +62,7 @@ void write_image_file(const std::filesystem::path& path, const CpuImage& image) 
   // Our alpha is straight (unassociated): without this the PNG writer divides colour by alpha.
   spec.attribute("oiio:UnassociatedAlpha", 1);
   spec.attribute("Software", kWriterTag);
+  if (options.png_compression >= 0) spec.attribute("png:compressionLevel", std::min(options.png_compression, 9));
   if (!out->open(temp_name, spec))
     throw ImageFileError(path, "cannot open for writing: " + out->geterror(), ErrorKind::io);
   bool ok = out->write_image(oiio_type(image.type), image.pixels.data());
