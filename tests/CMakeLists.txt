@@ -21,6 +21,12 @@ target_link_libraries(relume_tests PRIVATE relume_engine relume_prerender relume
 target_compile_definitions(relume_tests PRIVATE RELUME_SPIRV_VAL="${SPIRV_VAL}")
 gtest_discover_tests(relume_tests PROPERTIES ENVIRONMENT "${RELUME_TEST_ENV}" DISCOVERY_TIMEOUT 60)
 
+# The CLI's frame writer thread (no GPU).
+add_executable(relume_frame_writer_tests frame_writer_test.cpp ${PROJECT_SOURCE_DIR}/cli/frame_writer.cpp)
+target_include_directories(relume_frame_writer_tests PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(relume_frame_writer_tests PRIVATE relume_image GTest::gtest_main Threads::Threads relume_warnings)
+gtest_discover_tests(relume_frame_writer_tests DISCOVERY_TIMEOUT 60)
+
 # The windowed path needs an X server: the whole binary runs under Xvfb.
 add_executable(relume_window_tests window_test.cpp)
 target_link_libraries(relume_window_tests PRIVATE relume_engine relume_test_support GTest::gtest_main relume_warnings)
