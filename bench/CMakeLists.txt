@@ -16,3 +16,28 @@ target_compile_definitions(relume_bench_runtime PRIVATE RELUME_SHARED_DIR="${PRO
 add_executable(relume_bench_lighting lighting_bench.cpp)
 target_link_libraries(relume_bench_lighting PRIVATE relume_lighting benchmark::benchmark relume_warnings)
 add_subdirectory(gl2)
+
+# relume-bench (issue 10): every rendering path in one interleaved run, each speed beside its error against
+# the whole-frame reference; results.json, results.md and chart.png.
+option(RELUME_BENCH_GL2 "relume-bench includes the GL2 path (bench/gl2, EGL + libepoxy)" ON)
+add_executable(relume-bench relume_bench.cpp chart.cpp)
+target_include_directories(relume-bench PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(relume-bench PRIVATE relume_runtime relume_engine CLI11::CLI11 nlohmann_json::nlohmann_json
+                      relume_warnings)
+target_compile_definitions(relume-bench PRIVATE RELUME_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"
+                           RELUME_BENCH_GL2=$<BOOL:${RELUME_BENCH_GL2}>)
+if(RELUME_BENCH_GL2)
+  target_link_libraries(relume-bench PRIVATE relume_gl2)
+endif()
+
+# A smoke run so the program cannot rot: every path on one small configuration, 10 frames, into a
+# scratch folder; the three files must exist and results.json must hold the expected keys. On lavapipe with
+# validation on, like the suite (tests/CMakeLists.txt); labelled fast: it takes seconds.
+if(RELUME_BUILD_TESTS)
+  set(BENCH_LAVAPIPE_ICD /usr/share/vulkan/icd.d/lvp_icd.x86_64.json)
+  add_test(NAME Bench.QuickRunWritesResults
+           COMMAND ${CMAKE_COMMAND} -DBENCH=$<TARGET_FILE:relume-bench> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/smoke-results
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/smoke_test.cmake)
+  set_tests_properties(Bench.QuickRunWritesResults PROPERTIES LABELS "bench;fast" TIMEOUT 300
+                       ENVIRONMENT "VK_ICD_FILENAMES=${BENCH_LAVAPIPE_ICD};VK_DRIVER_FILES=${BENCH_LAVAPIPE_ICD};RELUME_VALIDATION=1")
+endif()

@@ -1,7 +1,9 @@
 #include "engine/scene/paper_map.h"
 
+#include <algorithm>
 #include <fstream>
 #include <sstream>
+#include <stdexcept>
 
 #include <yaml-cpp/yaml.h>
 
@@ -98,6 +100,35 @@ PaperMap parse_paper_map_yaml(const std::string& text, const std::filesystem::pa
 
 PaperMap read_paper_map_yaml(const std::filesystem::path& file, const PaperMapGeometry& geometry) {
   return parse_paper_map_yaml(read_text_file<SpriteFormatError>(file), file, geometry);
+}
+
+PaperMap benchmark_map(const PaperMap& source, uint32_t columns, uint32_t rows, const PaperMapGeometry& geometry) {
+  if (source.width == 0 || source.height == 0 || source.tiles.empty())
+    throw std::invalid_argument("benchmark_map: the source map has no cells or no tiles");
+  std::vector<uint32_t> upper;  // tiles the source stacks above its ground, in order of first use
+  for (const auto& row : source.cells)
+    for (const auto& stack : row)
+      for (size_t l = 1; l < stack.size(); ++l)
+        if (std::find(upper.begin(), upper.end(), stack[l]) == upper.end()) upper.push_back(stack[l]);
+  if (upper.empty())
+    for (uint32_t t = 0; t < source.tiles.size(); ++t) upper.push_back(t);
+
+  PaperMap m;
+  m.width = columns;
+  m.height = rows;
+  m.tiles = source.tiles;
+  m.cells.assign(rows, std::vector<std::vector<uint32_t>>(columns));
+  for (uint32_t r = 0; r < rows; ++r)
+    for (uint32_t c = 0; c < columns; ++c) {
+      const std::vector<uint32_t>& ground = source.cells[r % source.height][c % source.width];
+      m.cells[r][c].push_back(ground.empty() ? 0u : ground.front());
+      if ((2 * c + r) % 5 == 0) m.cells[r][c].push_back(upper[(c + r) % upper.size()]);
+    }
+  for (uint32_t r = rows; r-- > 0;)  // the paper's draw order: far rows first, levels bottom up
+    for (uint32_t c = 0; c < columns; ++c)
+      for (uint32_t l = 0; l < m.cells[r][c].size(); ++l)
+        m.placed.push_back({m.cells[r][c][l], c, r, l, paper_cell_position(c, r, l, geometry)});
+  return m;
 }
 
 }  // namespace relume::scene

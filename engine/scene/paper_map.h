@@ -64,4 +64,15 @@ PaperMap parse_paper_map_yaml(const std::string& text, const std::filesystem::pa
                               const PaperMapGeometry& geometry = {});
 PaperMap read_paper_map_yaml(const std::filesystem::path& file, const PaperMapGeometry& geometry = {});
 
+// DESIGN.md's benchmark scene: `columns` x `rows` cells in staggered order, every cell a ground tile,
+// plus a second, sparse layer drawn over it (level 1), so most pixels of those tiles' quads are
+// transparent or hidden. The tiles are `source`'s (the paper's testMap.yaml): the ground of cell (c, r) is
+// the bottom tile of source cell (c mod width, r mod height), i.e. the map's ground repeated; the cells
+// with (2c + r) mod 5 == 0 (one in five, in diagonal bands, no two side by side in a row) get one more
+// tile on level 1, taken in turn ((c + r) mod n) from the n tiles `source` stacks above its ground
+// (its walls and bridges; the ground tiles when it stacks none). Draw order as read_paper_map_yaml:
+// far rows first, levels bottom up. With the paper's 128 x 32 px cell steps, columns = W/128 + 2 and
+// rows = H/32 + 4 cover a W x H screen centred on the map (the view scene_from_paper_map chooses).
+PaperMap benchmark_map(const PaperMap& source, uint32_t columns, uint32_t rows, const PaperMapGeometry& geometry = {});
+
 }  // namespace relume::scene

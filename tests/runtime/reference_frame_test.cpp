@@ -167,5 +167,29 @@ TEST_F(ReferenceFrameTest, ComparisonCountsAndLocates) {
   EXPECT_DOUBLE_EQ(e.share_over_one, 1.0 / (w * h));
 }
 
+// relume-bench's benchmark scene (scene::benchmark_map, pure CPU): a ground tile in every cell, one in
+// five cells with a second tile from the source's upper tiles, in the paper's draw order.
+TEST(BenchmarkMap, GroundEverywhereAndASparseSecondLayer) {
+  const scene::PaperMap source = scene::read_paper_map_yaml(kMapFile);
+  const scene::PaperMap m = scene::benchmark_map(source, 10, 28);
+  ASSERT_EQ(m.cells.size(), 28u);
+  size_t second = 0;
+  for (uint32_t r = 0; r < 28; ++r)
+    for (uint32_t c = 0; c < 10; ++c) {
+      const std::vector<uint32_t>& stack = m.cells[r][c];
+      ASSERT_EQ(stack.size(), (2 * c + r) % 5 == 0 ? 2u : 1u) << c << ", " << r;
+      EXPECT_EQ(stack[0], source.cells[r % source.height][c % source.width][0]);
+      if (stack.size() < 2) continue;
+      ++second;
+      EXPECT_NE(stack[1], 0u) << "a wall or bridge, not the grass";
+    }
+  EXPECT_EQ(second, 56u);
+  ASSERT_EQ(m.placed.size(), 280u + second);
+  EXPECT_EQ(m.placed.front().row, 27u);  // far rows first
+  EXPECT_EQ(m.placed.back().row, 0u);
+  for (const scene::PlacedTile& t : m.placed)
+    EXPECT_EQ(t.position, scene::paper_cell_position(t.column, t.row, t.level));
+}
+
 }  // namespace
 }  // namespace relume
