@@ -131,6 +131,7 @@ struct Path {
   std::function<Sample(const runtime::FrameDesc&, const runtime::CpuFrameDesc&)> render;
   std::function<CpuImage()> read_color;  // the last frame rendered
   std::vector<Sample> samples;
+  uint32_t frame_cap = 0;  // > 0: measured on this many frames only (a path slower than --slow-ms)
   runtime::FrameError error;
   uint32_t lights_dropped = 0;
 };
@@ -144,6 +145,10 @@ struct Options {
   std::vector<std::string> resolutions{"1024x768", "1920x1080"};
   std::vector<std::string> lights{"4d8p", "2d6p", "100p", "1000p"};
   std::vector<std::string> paths;  // empty: every path
+  // A path whose first frame takes longer (every light at every pixel with 1,000 lights: ~17 s at
+  // 1920x1080) is measured on slow_frames frames, so the whole table stays under an hour.
+  double slow_ms = 1000.0;
+  uint32_t slow_frames = 10;
 };
 
 bool wanted(const Options& o, const std::string& path, const std::string& family) {
@@ -170,16 +175,14 @@ struct SceneSetup {
 SceneSetup load_scene(const gpu::Device& device, const std::string& kind, const Resolution& res) {
   SceneSetup s;
   const scene::PaperMap paper = scene::read_paper_map_yaml(kMapFile);
-  if (kind == "map") {
-    s.map = paper;
-    s.runtime = std::make_unique<runtime::SceneRuntime>(device, kMapFile);  // exactly as `relume render`
-  } else {
-    // Enough cells to fill the screen (paper_map.h): a benchmark scene per resolution, as the paper's.
-    s.map = scene::benchmark_map(paper, res.width / 128 + 2, res.height / 32 + 4);
-    scene::PaperSceneOptions options;
-    options.seed_assets = "..";  // sprite paths relative to maps/, as runtime::read_scene_file does
-    s.runtime = std::make_unique<runtime::SceneRuntime>(device, scene::scene_from_paper_map(s.map, options), kMapFile);
-  }
+  // Enough cells to fill the screen (paper_map.h): a benchmark scene per resolution, as the paper's.
+  s.map = kind == "map" ? paper : scene::benchmark_map(paper, res.width / 128 + 2, res.height / 32 + 4);
+  scene::PaperSceneOptions options;
+  options.seed_assets = "..";  // sprite paths relative to maps/, as runtime::read_scene_file does
+  // The paper's clip boxes (its cull-pixels row) in the frame every path draws: GL2 variants before
+  // cull-pixels ignore them, as the paper's did; from cull-pixels on, and in Vulkan, they cut.
+  options.cull_hidden_sides = true;
+  s.runtime = std::make_unique<runtime::SceneRuntime>(device, scene::scene_from_paper_map(s.map, options), kMapFile);
   return s;
 }
 
@@ -425,7 +428,8 @@ std::string markdown_table(const Config& c) {
        << format("%.2f", p.error.max_opaque) << " / " << format("%.2f", p.error.max_translucent) << " / "
        << format("%.2f", p.error.max_background) << " | " << format("%.3f", 100.0 * p.error.share_over_one) << " |\n";
   }
-  for (const Skip& s : c.skipped) md << "\nNot run: " << s.path << " (" << s.reason << ").";
+  for (const Skip& s : c.skipped)
+    md << "\n" << (s.reason.rfind("measured on", 0) == 0 ? "Note: " : "Not run: ") << s.path << " (" << s.reason << ").";
   if (!c.skipped.empty()) md << "\n";
   md << "\n";
   return md.str();
@@ -599,7 +603,11 @@ void run_config(Config& c, const gpu::Device& device, SceneSetup& setup, const O
       write_image_file(o.out / "images" / (stem + "-reference.png"), reference_image(reference));
     }
     for (Path& p : c.paths) {
-      p.render(f, cpu);
+      if (p.render(f, cpu).ms > o.slow_ms && o.slow_frames < o.frames) {
+        p.frame_cap = o.slow_frames;
+        c.skipped.push_back({p.name, "measured on " + std::to_string(o.slow_frames) + " frames only: a frame takes over " +
+                                         std::to_string(int(o.slow_ms)) + " ms"});
+      }
       const CpuImage image = p.read_color();
       p.error = runtime::compare_to_reference(image, reference);
       if (!o.images) continue;
@@ -616,6 +624,8 @@ void run_config(Config& c, const gpu::Device& device, SceneSetup& setup, const O
     const runtime::CpuFrameDesc cpu = rt.cpu_frame(f, c.res.width, c.res.height);
     for (size_t j = 0; j < c.paths.size(); ++j) {
       Path& p = c.paths[round % 2 ? c.paths.size() - 1 - j : j];
+      if (p.frame_cap && round >= o.warmup && p.samples.size() >= p.frame_cap) continue;
+      if (p.frame_cap && round < o.warmup && round > 0) continue;  // one warm-up frame is enough there
       const Sample s = p.render(f, cpu);
       if (round >= o.warmup) p.samples.push_back(s);
     }
@@ -709,6 +719,8 @@ int main(int argc, char** argv) {
   app.add_option("--out", o.out, "output folder (new, empty or relume-bench's own)");
   app.add_option("--frames", o.frames, "measured frames per path")->check(CLI::PositiveNumber);
   app.add_option("--warmup", o.warmup, "warm-up rounds before measuring");
+  app.add_option("--slow-ms", o.slow_ms, "a path whose first frame takes longer is measured on --slow-frames frames");
+  app.add_option("--slow-frames", o.slow_frames, "frames measured for such a path");
   app.add_flag("--quick", o.quick, "a short smoke run: 10 frames, 1 warm-up round");
   app.add_flag("--images", o.images, "also write frame 0 of every path, the reference and |difference| x 32 (images/)");
   app.add_option("--scene", o.scenes, "map, benchmark")->delimiter(',')->check(CLI::IsMember({"map", "benchmark"}));
