@@ -603,6 +603,7 @@ void run_config(Config& c, const gpu::Device& device, SceneSetup& setup, const O
       write_image_file(o.out / "images" / (stem + "-reference.png"), reference_image(reference));
     }
     for (Path& p : c.paths) {
+      p.render(f, cpu);  // the first frame builds pipelines: the second tells how slow the path is
       if (p.render(f, cpu).ms > o.slow_ms && o.slow_frames < o.frames) {
         p.frame_cap = o.slow_frames;
         c.skipped.push_back({p.name, "measured on " + std::to_string(o.slow_frames) + " frames only: a frame takes over " +
@@ -622,10 +623,15 @@ void run_config(Config& c, const gpu::Device& device, SceneSetup& setup, const O
     const uint32_t n = round < o.warmup ? round : round - o.warmup;
     const runtime::FrameDesc f = frame_at(n);
     const runtime::CpuFrameDesc cpu = rt.cpu_frame(f, c.res.width, c.res.height);
+    const std::string* family = nullptr;
     for (size_t j = 0; j < c.paths.size(); ++j) {
       Path& p = c.paths[round % 2 ? c.paths.size() - 1 - j : j];
       if (p.frame_cap && round >= o.warmup && p.samples.size() >= p.frame_cap) continue;
       if (p.frame_cap && round < o.warmup && round > 0) continue;  // one warm-up frame is enough there
+      // The first frame after the other API's ran measurably slower (up to 12% on the benchmark scene:
+      // the other driver's threads and caches): one unmeasured frame settles it.
+      if (family && *family != p.family && round >= o.warmup) p.render(f, cpu);
+      family = &p.family;
       const Sample s = p.render(f, cpu);
       if (round >= o.warmup) p.samples.push_back(s);
     }
