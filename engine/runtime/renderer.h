@@ -92,7 +92,7 @@ struct FrameDesc {
 struct FrameStats {
   uint32_t objects_drawn = 0;
   uint32_t objects_culled = 0;  // off screen, clipped away or empty facings
-  uint32_t draws = 0;           // draw calls in the sprite passes
+  uint32_t draws = 0;           // draw calls of the frame (sprite passes and lighting)
   uint32_t page_binds = 0;
   uint32_t point_lights = 0, spot_lights = 0, directional_lights = 0;
   uint32_t max_lights_per_tile = 0;

@@ -19,6 +19,7 @@
 #include "engine/gpu/context.h"
 #include "engine/gpu/resources.h"
 #include "engine/gpu/target.h"
+#include "engine/runtime/facing_coverage.h"
 #include "engine/runtime/renderer.h"
 #include "engine/runtime/scene_runtime.h"
 #include "engine/runtime/sprite_pages.h"
@@ -891,6 +892,62 @@ TEST_F(RuntimeTest, PaperCullingRemovesOnlyHiddenTexels) {
   EXPECT_LE(differing, 200u) << "culling changed more than the seams, by up to " << worst;
   EXPECT_LE(worst, 16);
   EXPECT_LT(culled_stats.gbuffer_pixels * 20, plain_stats.gbuffer_pixels * 19);
+}
+
+// Where a facing's texels lie: the hull holds every opaque texel and hugs a dimetric diamond (half
+// its bounding rect), and the translucent runs hold every translucent texel and little else.
+TEST(FacingCoverage, HullHoldsTheOpaqueTexelsAndRunsTheTranslucentOnes) {
+  const uint32_t w = 128, h = 64;
+  CpuImage color = CpuImage::make(w, h, 4, PixelType::u8);
+  auto inside = [&](double x, double y, double grow) {  // the diamond |x - 64| / 64 + |y - 32| / 32 <= 1
+    return std::abs(x - 64.0) / (64.0 + grow) + std::abs(y - 32.0) / (32.0 + grow / 2.0) <= 1.0;
+  };
+  size_t opaque = 0, translucent = 0;
+  for (uint32_t y = 0; y < h; ++y)
+    for (uint32_t x = 0; x < w; ++x) {
+      const bool core = inside(x + 0.5, y + 0.5, -3.0), edge = inside(x + 0.5, y + 0.5, 0.0);
+      color.pixel(x, y)[3] = std::byte(core ? 255 : edge ? 128 : 0);
+      opaque += core, translucent += edge && !core;
+    }
+  const runtime::FacingCoverage c = runtime::facing_coverage(color);
+  ASSERT_TRUE(c.any_opaque && c.any_translucent);
+  ASSERT_GE(c.opaque_hull.size(), 3u);
+  double area = 0.0;
+  for (size_t i = 0; i < c.opaque_hull.size(); ++i) {
+    const glm::dvec2 a = c.opaque_hull[i], b = c.opaque_hull[(i + 1) % c.opaque_hull.size()];
+    area += a.x * b.y - a.y * b.x;
+  }
+  area = std::abs(area) / 2.0;
+  EXPECT_LT(area, 0.6 * w * h) << "the hull should hug the diamond, not its rect";
+  EXPECT_GE(area, double(opaque));
+  for (uint32_t y = 0; y < h; ++y)
+    for (uint32_t x = 0; x < w; ++x) {
+      const uint8_t a = color.u8(x, y, 3);
+      if (a == 255) {  // every corner of an opaque texel lies in the hull (convex: all edges agree)
+        for (const glm::dvec2 q : {glm::dvec2(x, y), glm::dvec2(x + 1, y), glm::dvec2(x, y + 1), glm::dvec2(x + 1, y + 1)}) {
+          double sign = 0.0;
+          for (size_t i = 0; i < c.opaque_hull.size(); ++i) {
+            const glm::dvec2 p0 = c.opaque_hull[i], p1 = c.opaque_hull[(i + 1) % c.opaque_hull.size()];
+            const double cross = (p1.x - p0.x) * (q.y - p0.y) - (p1.y - p0.y) * (q.x - p0.x);
+            if (std::abs(cross) < 1e-9) continue;
+            if (sign == 0.0) sign = cross;
+            ASSERT_GT(cross * sign, 0.0) << "opaque texel (" << x << ", " << y << ") outside the hull";
+          }
+        }
+      } else if (a > 0) {
+        std::vector<runtime::TexelSpan> runs;
+        runtime::translucent_runs(c, y, y + 1, runs);
+        EXPECT_TRUE(std::any_of(runs.begin(), runs.end(), [&](const runtime::TexelSpan& r) { return r.x0 <= x && x < r.x1; }))
+            << "translucent texel (" << x << ", " << y << ") in no run";
+      }
+    }
+  size_t run_texels = 0;
+  for (uint32_t y = 0; y < h; ++y) {
+    std::vector<runtime::TexelSpan> runs;
+    runtime::translucent_runs(c, y, y + 1, runs);
+    for (const runtime::TexelSpan& r : runs) run_texels += r.x1 - r.x0;
+  }
+  EXPECT_LT(run_texels, 3 * translucent) << "the runs should cover the outline, not the whole facing";
 }
 
 }  // namespace
