@@ -42,18 +42,6 @@ struct Placed {
   double t = 0.0;                              // the origin along the view direction (forward sort key)
 };
 
-// The facing nearest to `rotation_deg` across the 360-degree wrap, ties to the first (nearest_facing).
-const FacingTexels* nearest(const SpriteTexels& sprite, double rotation_deg) {
-  const FacingTexels* best = nullptr;
-  double best_distance = std::numeric_limits<double>::infinity();
-  for (const FacingTexels& f : sprite.facings) {
-    double d = std::fmod(std::abs(f.facing_deg - rotation_deg), 360.0);
-    d = std::min(d, 360.0 - d);
-    if (d < best_distance - 1e-9) best_distance = d, best = &f;
-  }
-  return best;
-}
-
 // A texel decoded, with its world position.
 struct Texel {
   DecodedTexel decoded;
@@ -112,8 +100,9 @@ class Frame {
                                 std::to_string(desc_.view.angle_deg) + " degrees (re-render it with --angle)");
       Placed p;
       p.object = &object;
-      p.facing = nearest(sprite, object.rotation_deg);
-      if (!p.facing || p.facing->width == 0 || p.facing->height == 0) continue;
+      if (sprite.facings.empty()) continue;
+      p.facing = &sprite.facings[nearest_facing_index(sprite.facings, object.rotation_deg)];
+      if (p.facing->width == 0 || p.facing->height == 0) continue;
       const double zoom = desc_.view.zoom;
       p.origin = snapped_origin(view_, sprite.origin_x, sprite.origin_y, object.position);
       // Pixel px is on the facing when its centre's image coordinate origin_x + (px + 0.5 - o.x)/zoom lies

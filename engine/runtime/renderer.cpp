@@ -144,7 +144,6 @@ struct PreparedObject {
   PageId page;
   double t = 0.0;                           // the origin along the view direction (larger: nearer the camera)
   double box_t_min = 0.0, box_t_max = 0.0;  // the sprite box's corners along it
-  bool opaque = false, translucent = false;
 };
 
 // The forward pass takes screen rows in bands this high, aligned to multiples of it: each rect costs
@@ -304,8 +303,6 @@ std::optional<PreparedObject> prepare_object(const PagedSprite& sprite, const Dr
   p.data.clip_max = v4(glm::clamp((clip_max - sprite.box_min) / box_size, glm::dvec3(-1e30), glm::dvec3(1e30)));
   p.page = f.page;
   p.t = glm::dot(rel, view_dir);
-  p.opaque = f.has_opaque;
-  p.translucent = f.has_translucent;
   p.box_t_min = std::numeric_limits<double>::infinity();
   p.box_t_max = -p.box_t_min;
   for (int c = 0; c < 8; ++c) {
@@ -326,17 +323,6 @@ glm::dvec2 snapped_origin(const lighting::View& view, double origin_x, double or
 
 glm::dvec2 snapped_origin(const lighting::View& view, const PagedSprite& sprite, const glm::dvec3& position) {
   return snapped_origin(view, sprite.origin_x, sprite.origin_y, position);
-}
-
-FacingId nearest_facing(const PagedSprite& sprite, double rotation_deg) {
-  uint32_t best = 0;
-  double best_distance = std::numeric_limits<double>::infinity();
-  for (uint32_t i = 0; i < sprite.facings.size(); ++i) {
-    double d = std::fmod(std::abs(sprite.facings[i].facing_deg - rotation_deg), 360.0);
-    d = std::min(d, 360.0 - d);
-    if (d < best_distance - 1e-9) best_distance = d, best = i;
-  }
-  return FacingId{best};
 }
 
 struct Renderer::Slot {
@@ -603,8 +589,8 @@ void Renderer::prepare_objects(const lighting::View& view, const FrameDesc& fram
   // instance path draws a page's run of G-buffer draws as one instanced draw.
   for (uint32_t i = 0; i < out.objects.size(); ++i) {
     const PreparedObject& p = out.objects[i];
-    if (p.opaque) out.draws.push_back({Pass::gbuffer, 0.0, p.page, i});
-    if (p.translucent) out.draws.push_back({Pass::forward, p.t, p.page, i});
+    if (p.facing->has_opaque) out.draws.push_back({Pass::gbuffer, 0.0, p.page, i});
+    if (p.facing->has_translucent) out.draws.push_back({Pass::forward, p.t, p.page, i});
   }
   std::sort(out.draws.begin(), out.draws.end());
   size_t kept = 0;

@@ -5,7 +5,10 @@
 // Each pass rasterizes only where its texels are (facing_coverage.h): on llvmpipe every pixel costs.
 #pragma once
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <limits>
 #include <cstdint>
 #include <functional>
 #include <map>
@@ -173,7 +176,22 @@ class Renderer {
 glm::dvec2 snapped_origin(const lighting::View& view, const PagedSprite& sprite, const glm::dvec3& position);
 glm::dvec2 snapped_origin(const lighting::View& view, double origin_x, double origin_y, const glm::dvec3& position);
 
-// Which facing of `sprite` an object rotated by `rotation_deg` shows: the nearest one (ties: the first).
-FacingId nearest_facing(const PagedSprite& sprite, double rotation_deg);
+// Which of `facings` (anything with a facing_deg: PagedFacing, FacingTexels) an object rotated by
+// `rotation_deg` shows: the nearest across the 360-degree wrap, ties to the first; 0 when there are none.
+// The one rule the renderer, the CPU reference and the GL2 path all place objects by.
+template <class Facings>
+uint32_t nearest_facing_index(const Facings& facings, double rotation_deg) {
+  uint32_t best = 0;
+  double best_distance = std::numeric_limits<double>::infinity();
+  for (uint32_t i = 0; i < uint32_t(facings.size()); ++i) {
+    double d = std::fmod(std::abs(facings[i].facing_deg - rotation_deg), 360.0);
+    d = std::min(d, 360.0 - d);
+    if (d < best_distance - 1e-9) best_distance = d, best = i;
+  }
+  return best;
+}
+inline FacingId nearest_facing(const PagedSprite& sprite, double rotation_deg) {
+  return FacingId{nearest_facing_index(sprite.facings, rotation_deg)};
+}
 
 }  // namespace relume::runtime
