@@ -30,7 +30,7 @@ void BM_Prerender(benchmark::State& state, const char* model, bool animated) {
   options.rotations = relume::prerender::evenly_spaced_facings(8);
   options.fit = true;
   if (animated) {
-    options.animation = "all";
+    options.animations = {"all"};
     options.fps = 4;  // keeps a run short; throughput per image does not depend on the frame count
   }
   size_t images = 0;

@@ -3,6 +3,7 @@
 
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "engine/runtime/renderer.h"
 #include "prerender/prerender.h"
@@ -113,7 +114,8 @@ struct PrerenderCommand {
   uint32_t facings = 8;
   std::string size = "128x96";
   double pixels_per_unit = 0.0;
-  std::string animation;
+  std::vector<std::string> animations;  // --animation, repeatable or comma-separated
+  std::vector<std::string> fps;         // --fps: N for every animation, NAME=N for one
   std::filesystem::path texture;
   std::string normal_encoding = "octahedral16";
   std::string offset_encoding = "rgb16-box";

@@ -1,4 +1,5 @@
 #include <cstdio>
+#include <cstdlib>
 #include <string>
 
 #include <CLI/CLI.hpp>
@@ -36,8 +37,11 @@ void add_prerender_command(CLI::App& app, PrerenderCommand& command) {
   sub->add_flag("--fit", o.fit, "Choose one scale and origin so every facing and frame fits (the default)")
       ->excludes(ppu);
   sub->add_option("--zoom", o.zoom, "Multiply the scale (the paper's zoom)")->capture_default_str();
-  sub->add_option("--animation", command.animation, "Render this animation's frames (a name, or 'all')");
-  sub->add_option("--fps", o.fps, "Frames per second sampled from animations")->capture_default_str();
+  sub->add_option("--animation", command.animations,
+                  "Render these animations' frames: names (repeat the option or separate with commas), or 'all'")
+      ->delimiter(',');
+  sub->add_option("--fps", command.fps,
+                  "Frames per second sampled from animations: N for all (default 12), NAME=N for one (repeatable)");
   sub->add_option("--supersample", o.supersample, "Render N x N samples per pixel and resolve them")
       ->check(CLI::Range(1, 16))
       ->capture_default_str();
@@ -73,7 +77,20 @@ int run_prerender(const GlobalOptions& global, PrerenderCommand& command) {
   o.height = h;
   if (command.pixels_per_unit) o.pixels_per_unit = command.pixels_per_unit;
   o.fit = !o.pixels_per_unit;
-  if (!command.animation.empty()) o.animation = command.animation;
+  o.animations = command.animations;
+  for (const std::string& value : command.fps) {
+    const size_t eq = value.rfind('=');
+    const std::string name = eq == std::string::npos ? "" : value.substr(0, eq);
+    const std::string number = eq == std::string::npos ? value : value.substr(eq + 1);
+    char* end = nullptr;
+    const double fps = std::strtod(number.c_str(), &end);
+    if (number.empty() || *end || (eq != std::string::npos && name.empty()))
+      throw Error(ErrorKind::usage, "--fps: expected N or NAME=N (frames per second), got '" + value + "'");
+    if (name.empty())
+      o.fps = fps;
+    else if (!o.animation_fps.emplace(name, fps).second)
+      throw Error(ErrorKind::usage, "--fps: '" + name + "' is given twice");
+  }
   if (!command.texture.empty()) o.texture_override = command.texture;
   o.normal_encoding = *sprite::parse_normal_encoding(command.normal_encoding);
   std::optional<sprite::OffsetEncoding> offset = sprite::parse_offset_encoding(command.offset_encoding);

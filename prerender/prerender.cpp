@@ -61,6 +61,14 @@ void check_options(const PrerenderOptions& o) {
   if (o.rotations.empty()) throw UsageError("at least one facing is needed");
   if (o.supersample < 1 || o.supersample > 16) throw UsageError("--supersample must be 1..16");
   if (!(o.fps > 0.0 && o.fps <= 240.0)) throw UsageError("--fps must be in (0, 240]");
+  for (const auto& [name, fps] : o.animation_fps) {
+    if (!(fps > 0.0 && fps <= 240.0)) throw UsageError("--fps " + name + "=...: must be in (0, 240]");
+    const bool rendered = std::find(o.animations.begin(), o.animations.end(), name) != o.animations.end() ||
+                          std::find(o.animations.begin(), o.animations.end(), "all") != o.animations.end();
+    if (!rendered) throw UsageError("--fps " + name + "=...: '" + name + "' is not an animation given to --animation");
+  }
+  if (o.animations.size() > 1 && std::find(o.animations.begin(), o.animations.end(), "all") != o.animations.end())
+    throw UsageError("--animation all renders every animation: name no others beside it");
   if (o.layers.empty()) throw UsageError("--layers: at least one layer is needed");
   for (const std::string& layer : o.layers)
     if (!kKnownLayers.count(layer))
@@ -68,7 +76,7 @@ void check_options(const PrerenderOptions& o) {
   std::set<double> distinct(o.rotations.begin(), o.rotations.end());
   if (distinct.size() != o.rotations.size()) throw UsageError("--rotations: a facing is listed twice");
   if (o.compat == Compat::paper) {
-    if (o.animation) throw UsageError("--compat paper: the paper's format has no animations");
+    if (!o.animations.empty()) throw UsageError("--compat paper: the paper's format has no animations");
     if (o.atlas) throw UsageError("--compat paper: the paper's format has no atlas (one file per image)");
   }
 }
@@ -76,22 +84,23 @@ void check_options(const PrerenderOptions& o) {
 Plan plan_views(const Model& model, const PrerenderOptions& options) {
   Plan plan;
   std::vector<size_t> animations;
-  if (options.animation) {
-    const std::vector<AnimationInfo>& available = model.animations();
-    if (*options.animation == "all") {
+  const std::vector<AnimationInfo>& available = model.animations();
+  std::string names;
+  for (const AnimationInfo& a : available) names += (names.empty() ? "" : ", ") + a.name;
+  for (const std::string& wanted : options.animations) {
+    if (wanted == "all") {
       if (available.empty()) throw UsageError("--animation all: the model has no animations");
       for (size_t i = 0; i < available.size(); ++i) animations.push_back(i);
-    } else {
-      auto it = std::find_if(available.begin(), available.end(),
-                             [&](const AnimationInfo& a) { return a.name == *options.animation; });
-      if (it == available.end()) {
-        std::string names;
-        for (const AnimationInfo& a : available) names += (names.empty() ? "" : ", ") + a.name;
-        throw UsageError("--animation: the model has no animation '" + *options.animation +
-                         "' (it has: " + (names.empty() ? "none" : names) + ")");
-      }
-      animations.push_back(size_t(it - available.begin()));
+      continue;
     }
+    auto it = std::find_if(available.begin(), available.end(), [&](const AnimationInfo& a) { return a.name == wanted; });
+    if (it == available.end())
+      throw UsageError("--animation: the model has no animation '" + wanted + "' (it has: " +
+                       (names.empty() ? "none" : names) + ")");
+    const size_t index = size_t(it - available.begin());
+    if (std::find(animations.begin(), animations.end(), index) != animations.end())
+      throw UsageError("--animation: '" + wanted + "' is named twice");
+    animations.push_back(index);
   }
 
   if (animations.empty()) {
@@ -101,11 +110,13 @@ Plan plan_views(const Model& model, const PrerenderOptions& options) {
   }
   for (size_t a : animations) {
     const AnimationInfo& info = model.animations()[a];
+    auto own = options.animation_fps.find(info.name);
+    const double fps = own != options.animation_fps.end() ? own->second : options.fps;
     // A looping clip's last instant equals its first, so frames cover [0, duration).
-    uint32_t frames = std::max(1u, uint32_t(std::ceil(info.duration_s * options.fps - 1e-9)));
-    plan.animations.push_back({info.name, options.fps, frames, info.duration_s});
+    uint32_t frames = std::max(1u, uint32_t(std::ceil(info.duration_s * fps - 1e-9)));
+    plan.animations.push_back({info.name, fps, frames, info.duration_s});
     for (uint32_t f = 0; f < frames; ++f) {
-      double t = f / options.fps;
+      double t = f / fps;
       plan.poses.push_back(model.pose(a, t));
       for (double facing : options.rotations) plan.views.push_back({facing, a, f, t, plan.poses.size() - 1});
     }

@@ -7,12 +7,13 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <map>
 #include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
-#include "engine/core/error.h"
+#include "relume/error.h"
 #include "engine/sprite/encoding.h"
 #include "prerender/model/model.h"
 
@@ -40,8 +41,9 @@ struct PrerenderOptions {
   std::optional<double> pixels_per_unit;  // exactly one of pixels_per_unit and fit
   bool fit = false;
   double zoom = 1.0;                     // multiplies the scale (the paper's --zoom)
-  std::optional<std::string> animation;  // a name, or "all"
-  double fps = 12.0;
+  std::vector<std::string> animations;  // names to render, or {"all"}; empty: the rest pose only
+  double fps = 12.0;                     // frames per second sampled from each animation...
+  std::map<std::string, double> animation_fps;  // ...unless it is named here
   uint32_t supersample = 1;
   std::optional<std::filesystem::path> texture_override;                       // replaces every base-colour texture
   std::vector<std::string> layers = {"diffuse", "normal", "offset", "gloss"};  // and "depth"

@@ -329,7 +329,7 @@ TEST_F(PrerenderTest, AnimationFramesShareOneScale) {
   options.model = kModels / "CesiumMan/glTF-Binary/CesiumMan.glb";
   options.rotations = {0, 180};
   options.fit = true;
-  options.animation = "all";
+  options.animations = {"all"};
   options.fps = 4;
   options.out = scratch("animated");
   prerender::PrerenderReport report = prerender::prerender_sprite(device(), options);
@@ -377,6 +377,41 @@ TEST_F(PrerenderTest, RewritingReplacesTheOldSpriteWhole) {
     EXPECT_EQ(e.path().filename().string().find(".old-"), std::string::npos) << e.path();
 }
 
+// Several animations by name, each at its own frame rate (Fox: Survey, Walk, Run).
+TEST_F(PrerenderTest, EachAnimationHasItsOwnFrameRate) {
+  prerender::PrerenderOptions options;
+  options.model = kModels / "Fox.glb";
+  options.rotations = {0};
+  options.fit = true;
+  options.width = options.height = 32;
+  options.animations = {"Run", "Walk"};
+  options.fps = 4;
+  options.animation_fps = {{"Run", 8.0}};
+  options.layers = {"diffuse", "normal", "offset"};
+  options.out = scratch("fps");
+  prerender::prerender_sprite(device(), options);
+  sprite::SpriteMeta meta;
+  read_relume_sprite(options.out, &meta);
+  ASSERT_EQ(meta.animations.size(), 2u);
+  EXPECT_EQ(meta.animations[0].name, "Run");  // in the order asked for
+  EXPECT_EQ(meta.animations[1].name, "Walk");
+  EXPECT_DOUBLE_EQ(meta.animations[0].fps, 8.0);
+  EXPECT_DOUBLE_EQ(meta.animations[1].fps, 4.0);
+  for (const sprite::Animation& a : meta.animations)
+    EXPECT_EQ(a.frames, uint32_t(std::ceil(a.duration_s * a.fps - 1e-9))) << a.name;
+  EXPECT_EQ(meta.views.size(), size_t(meta.animations[0].frames + meta.animations[1].frames));
+
+  options.out = scratch("fps-bad");
+  options.animation_fps = {{"Survey", 8.0}};  // not among those rendered
+  EXPECT_THROW(prerender::prerender_sprite(device(), options), prerender::UsageError);
+  options.animation_fps.clear();
+  options.animations = {"all", "Walk"};
+  EXPECT_THROW(prerender::prerender_sprite(device(), options), prerender::UsageError);
+  options.animations = {"Walk", "Walk"};
+  EXPECT_THROW(prerender::prerender_sprite(device(), options), prerender::UsageError);
+  EXPECT_FALSE(fs::exists(options.out));
+}
+
 TEST_F(PrerenderTest, BadOptionsAreUsageErrors) {
   prerender::PrerenderOptions options;
   options.model = kModels / "Box/glTF-Binary/Box.glb";
@@ -385,9 +420,9 @@ TEST_F(PrerenderTest, BadOptionsAreUsageErrors) {
   options.pixels_per_unit = 10;  // both
   EXPECT_THROW(prerender::prerender_sprite(device(), options), prerender::UsageError);
   options.pixels_per_unit.reset();
-  options.animation = "NoSuchClip";
+  options.animations = {"NoSuchClip"};
   EXPECT_THROW(prerender::prerender_sprite(device(), options), prerender::UsageError);
-  options.animation.reset();
+  options.animations.clear();
   options.layers = {"diffuse", "sparkle"};
   EXPECT_THROW(prerender::prerender_sprite(device(), options), prerender::UsageError);
   EXPECT_FALSE(fs::exists(options.out));
