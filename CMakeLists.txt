@@ -11,6 +11,8 @@ set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+# Every library ends up inside the shared runtime library (engine/api), so all code is position-independent.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
 endif()
@@ -48,12 +50,38 @@ endif()
 
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 include(RelumeShaders)
+include(GNUInstallDirs)
+
+# The public headers (include/relume/, and version.h generated into the build tree), which every layer
+# may include: relume/error.h is the one error type.
+configure_file(cmake/version.h.in ${PROJECT_BINARY_DIR}/include/relume/version.h @ONLY)
+add_library(relume_public_headers INTERFACE)
+target_include_directories(relume_public_headers INTERFACE ${PROJECT_SOURCE_DIR}/include ${PROJECT_BINARY_DIR}/include)
 
 add_subdirectory(tools/shaderc)
 add_subdirectory(shaders)
 add_subdirectory(engine)
 add_subdirectory(prerender)
 add_subdirectory(cli)
+
+# `cmake --install`: the executable, and the runtime as a package a game links (docs/API.md).
+install(TARGETS relume RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS relume_api EXPORT RelumeTargets
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(FILES include/relume/relume.h include/relume/error.h ${PROJECT_BINARY_DIR}/include/relume/version.h
+        DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/relume)
+include(CMakePackageConfigHelpers)
+set(relume_cmake_dir ${CMAKE_INSTALL_LIBDIR}/cmake/Relume)
+install(EXPORT RelumeTargets NAMESPACE Relume:: DESTINATION ${relume_cmake_dir})
+configure_package_config_file(cmake/RelumeConfig.cmake.in ${PROJECT_BINARY_DIR}/RelumeConfig.cmake
+                              INSTALL_DESTINATION ${relume_cmake_dir})
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/RelumeConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/RelumeConfig.cmake ${PROJECT_BINARY_DIR}/RelumeConfigVersion.cmake
+        DESTINATION ${relume_cmake_dir})
+file(RELATIVE_PATH RELUME_PC_TO_PREFIX /prefix/${CMAKE_INSTALL_LIBDIR}/pkgconfig /prefix)
+configure_file(cmake/relume.pc.in ${PROJECT_BINARY_DIR}/relume.pc @ONLY)
+install(FILES ${PROJECT_BINARY_DIR}/relume.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
 
 if(RELUME_BUILD_TESTS OR RELUME_BUILD_BENCH)
   add_subdirectory(tests/support)

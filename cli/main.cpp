@@ -6,7 +6,7 @@
 #include <CLI/CLI.hpp>
 
 #include "cli/commands.h"
-#include "engine/core/error.h"
+#include "relume/error.h"
 
 namespace {
 

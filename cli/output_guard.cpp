@@ -6,7 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "engine/core/error.h"
+#include "relume/error.h"
 #include "engine/core/text_file.h"
 #include "engine/image/cpu_image.h"
 #include "engine/sprite/sprite_meta.h"

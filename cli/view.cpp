@@ -105,18 +105,8 @@ lighting::View screen_view(const scene::Scene& s, VkExtent2D extent) {
       s.view.angle_deg, {s.view.center_x, s.view.center_y, 0.0}, s.view.zoom, int(extent.width), int(extent.height)};
 }
 
-// The world point at height z that lighting::to_screen puts at `screen`. Inverts
-// sx = (x + y)/sqrt(2), sy = (y - x)/sqrt(2) sin(a) + z cos(a); nothing at a side view (sin a = 0),
-// where the ground is edge-on.
 std::optional<glm::dvec3> world_at(const lighting::View& v, glm::dvec2 screen, double z) {
-  double a = v.angle_deg * (M_PI / 180.0);
-  double s = std::sin(a), c = std::cos(a);
-  if (s < 1e-6) return std::nullopt;
-  double sx = (screen.x - 0.5 * v.width) / v.zoom, sy = (0.5 * v.height - screen.y) / v.zoom;
-  double dz = z - v.centre.z;
-  double sum = std::sqrt(2.0) * sx;                  // x + y
-  double diff = std::sqrt(2.0) * (sy - dz * c) / s;  // y - x
-  return v.centre + glm::dvec3((sum - diff) / 2, (sum + diff) / 2, dz);
+  return lighting::from_screen(v, screen, z);
 }
 
 // Moves the view so the ground point under `from` ends up under `to` (drag) or, with from/to swapped,

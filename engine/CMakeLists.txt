@@ -5,9 +5,10 @@
 #   relume_scene     scene input: the JSON scene format, the paper's map (pure CPU)
 #   relume_engine    the one Vulkan backend: offline layer rendering (prerender/) and the runtime use it
 #   relume_runtime   sprite pages on the GPU and the lit frame
+#   relume_api       the public API (include/relume/) over the runtime: the shared library a game links
 add_library(relume_image image/image_io.cpp)
 target_include_directories(relume_image PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(relume_image PUBLIC glm::glm PRIVATE PkgConfig::OpenImageIO relume_warnings)
+target_link_libraries(relume_image PUBLIC glm::glm relume_public_headers PRIVATE PkgConfig::OpenImageIO relume_warnings)
 
 add_library(relume_engine
   atlas/binary_tree_packer.cpp
@@ -30,3 +31,4 @@ add_subdirectory(lighting)
 add_subdirectory(sprite)
 add_subdirectory(scene)
 add_subdirectory(runtime)
+add_subdirectory(api)

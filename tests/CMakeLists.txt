@@ -94,6 +94,7 @@ add_subdirectory(runtime)
 add_subdirectory(procedural)
 add_subdirectory(overlay)
 add_subdirectory(gl2)
+add_subdirectory(api)
 
 # `relume prerender` as a user runs it: exit codes 0 ok, 1 bad input, 2 usage.
 set(SHARED_DIR ${PROJECT_SOURCE_DIR}/../shared)
@@ -129,6 +130,13 @@ relume_cli_test(Cli.PrerenderBadSizeIsAUsageError RC 2
 relume_cli_test(Cli.PrerenderUnknownAnimationIsAUsageError RC 2
   COMMAND $<TARGET_FILE:relume> prerender ${SHARED_DIR}/models/Box/glTF-Binary/Box.glb --animation Walk --out ${CLI_OUT}/bad
   STDERR "no animation 'Walk'")
+
+relume_cli_test(Cli.PrerenderBadFpsIsAUsageError RC 2
+  COMMAND $<TARGET_FILE:relume> prerender ${SHARED_DIR}/models/Box/glTF-Binary/Box.glb --fps Walk=fast --out ${CLI_OUT}/bad
+  STDERR "--fps: expected N or NAME=N")
+relume_cli_test(Cli.PrerenderFpsForAnAnimationNotRenderedIsAUsageError RC 2
+  COMMAND $<TARGET_FILE:relume> prerender ${SHARED_DIR}/models/Fox.glb --animation Walk --fps Run=8 --out ${CLI_OUT}/bad
+  STDERR "'Run' is not an animation given to --animation")
 
 # `relume render` as a user runs it: the paper's map headless, bad scenes refused with file + field.
 relume_cli_test(Cli.RenderPaperMapWritesFrames RC 0

@@ -319,7 +319,7 @@ std::optional<Placed> place(const SpriteGl& s, const runtime::CpuObject& object,
   const runtime::PagedSprite& sprite = s.paged;
   if (sprite.facings.empty()) return std::nullopt;
   const double zoom = view.zoom;
-  const uint32_t facing = runtime::nearest_facing(sprite, object.rotation_deg).index;
+  const uint32_t facing = runtime::nearest_facing(sprite, object.rotation_deg, object.pose).index;
   const runtime::PagedFacing& f = sprite.facings[facing];
   if (f.empty) return std::nullopt;
   const glm::dvec2 o = runtime::snapped_origin(view, sprite, object.position);
@@ -638,6 +638,8 @@ void Renderer::State::upload(std::span<const runtime::SpriteTexels* const> list)
     s.paged.width = texels->width, s.paged.height = texels->height;
     s.paged.box_min = texels->box_min, s.paged.box_max = texels->box_max;
     s.paged.glossy = texels->glossy;
+    s.paged.poses = runtime::sprite_poses(*texels);
+    s.paged.animations = texels->animations;
     for (const runtime::FacingTexels& ft : texels->facings) {
       runtime::PagedFacing& pf = s.paged.facings.emplace_back();
       FacingGl& fg = s.facings.emplace_back();

@@ -11,7 +11,7 @@
 #include <string>
 #include <string_view>
 
-#include "engine/core/error.h"
+#include "relume/error.h"
 #include "engine/image/cpu_image.h"
 #include "engine/runtime/reference_frame.h"
 

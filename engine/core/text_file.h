@@ -11,7 +11,7 @@
 #include <optional>
 #include <string>
 
-#include "engine/core/error.h"
+#include "relume/error.h"
 
 namespace relume {
 

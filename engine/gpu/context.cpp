@@ -275,7 +275,34 @@ Device::Device(const Instance& instance, const DeviceDesc& desc) {
   info.ppEnabledExtensionNames = extensions.data();
   check(vkCreateDevice(physical_, &info, nullptr, &device_), "creating the logical device on '" + info_.name + "'");
   vkGetDeviceQueue(device_, queue_family_, 0, &queue_);
+  finish_setup();
+}
 
+Device::Device(const ExternalDevice& external) : owns_device_(false) {
+  if (!external.physical || !external.device || !external.queue)
+    throw Error(ErrorKind::usage, "embedding Relume: the physical device, device and queue must all be given");
+  physical_ = external.physical;
+  device_ = external.device;
+  queue_ = external.queue;
+  queue_family_ = external.queue_family;
+  info_ = query_device_info(physical_);
+  if (info_.api_version < VK_API_VERSION_1_3)
+    throw Error(ErrorKind::usage, "embedding Relume: '" + info_.name + "' supports Vulkan " +
+                                      std::to_string(VK_API_VERSION_MAJOR(info_.api_version)) + "." +
+                                      std::to_string(VK_API_VERSION_MINOR(info_.api_version)) +
+                                      ", Relume needs 1.3 (dynamic rendering, synchronization2)");
+  uint32_t family_count = 0;
+  vkGetPhysicalDeviceQueueFamilyProperties(physical_, &family_count, nullptr);
+  std::vector<VkQueueFamilyProperties> families(family_count);
+  vkGetPhysicalDeviceQueueFamilyProperties(physical_, &family_count, families.data());
+  if (queue_family_ >= family_count || !(families[queue_family_].queueFlags & VK_QUEUE_GRAPHICS_BIT))
+    throw Error(ErrorKind::usage, "embedding Relume: queue family " + std::to_string(queue_family_) + " of '" +
+                                      info_.name + "' is not a graphics queue family");
+  report_.choice.reason = "the embedding application's device";
+  finish_setup();
+}
+
+void Device::finish_setup() {
   fence_timeout_ns_ = kDefaultFenceTimeoutNs;
   if (const char* env = std::getenv("RELUME_GPU_TIMEOUT_S"); env && std::atof(env) > 0)
     fence_timeout_ns_ = uint64_t(std::atof(env) * 1e9);
@@ -290,6 +317,10 @@ Device::Device(const Instance& instance, const DeviceDesc& desc) {
 
 Device::~Device() {
   if (!device_) return;
+  if (!owns_device_) {
+    one_shot_pool_.reset();  // every one-shot submit waited for its fence
+    return;
+  }
   vkDeviceWaitIdle(device_);  // a lost device returns at once; nothing to report from a destructor
   one_shot_pool_.reset();
   vkDestroyDevice(device_, nullptr);

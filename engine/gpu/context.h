@@ -70,9 +70,20 @@ struct DeviceInfo {
   VkPhysicalDeviceMemoryProperties memory{};
 };
 
+// A device someone else created (a game embedding Relume): used, never destroyed or waited on as a whole.
+// It must be Vulkan 1.3 with dynamicRendering and synchronization2 enabled.
+struct ExternalDevice {
+  VkPhysicalDevice physical = VK_NULL_HANDLE;
+  VkDevice device = VK_NULL_HANDLE;
+  VkQueue queue = VK_NULL_HANDLE;
+  uint32_t queue_family = 0;
+};
+
 class Device {
  public:
   Device(const Instance& instance, const DeviceDesc& desc);
+  // Borrows the device; checks what can be checked (API version, the queue family's graphics support).
+  explicit Device(const ExternalDevice& external);
   ~Device();
   Device(const Device&) = delete;
   Device& operator=(const Device&) = delete;
@@ -99,7 +110,10 @@ class Device {
   DeviceInfo info_;
   DeviceReport report_;
   uint64_t fence_timeout_ns_ = 0;
+  bool owns_device_ = true;
   UniqueCommandPool one_shot_pool_;
+
+  void finish_setup();  // the fence timeout and the one-shot pool, for either constructor
 };
 
 // Enumerates devices and explains which are usable, without creating one (for `relume info`).

@@ -7,7 +7,7 @@
 
 #include <vulkan/vulkan_core.h>
 
-#include "engine/core/error.h"
+#include "relume/error.h"
 
 namespace relume::gpu {
 

@@ -74,6 +74,13 @@ glm::dvec2 to_screen(const View& view, const glm::dvec3& world) {
   return {0.5 * view.width + s.x, 0.5 * view.height - s.y};
 }
 
+std::optional<glm::dvec3> from_screen(const View& view, const glm::dvec2& screen, double z) {
+  const glm::dvec2 s{(screen.x - 0.5 * view.width) / view.zoom, (0.5 * view.height - screen.y) / view.zoom};
+  std::optional<glm::dvec3> p = view::unproject(view.angle_deg, s, z - view.centre.z);
+  if (!p) return std::nullopt;
+  return view.centre + *p;
+}
+
 double binning_radius(const PointLight& light, double threshold) {
   // A windowed light is listed wherever it adds anything at all, however little: exact lists.
   if (light.falloff == Falloff::inverse_square && light.range > 0.0f) return double(light.range);

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <vector>
 
@@ -26,6 +27,9 @@ struct View {
 // Screen position of a world point in pixel units: x right, y down, (0,0) the top-left corner, pixel
 // (col,row) covers [col,col+1) x [row,row+1). Camera-relative in double first, so far scenes keep precision.
 glm::dvec2 to_screen(const View& view, const glm::dvec3& world);
+// Its inverse at a given height: the world point at height z that to_screen puts at `screen`; none in a
+// side view (angle 0), where the ground is edge-on.
+std::optional<glm::dvec3> from_screen(const View& view, const glm::dvec2& screen, double z);
 
 // Compressed lists: tile t = ty*tiles_x + tx holds indices[offsets[t] .. offsets[t+1]), ascending.
 struct TileLists {

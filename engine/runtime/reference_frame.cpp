@@ -101,7 +101,9 @@ class Frame {
       Placed p;
       p.object = &object;
       if (sprite.facings.empty()) continue;
-      p.facing = &sprite.facings[nearest_facing_index(sprite.facings, object.rotation_deg)];
+      const std::vector<Pose> poses = sprite_poses(sprite);
+      check_pose(sprite.folder.string(), poses.size(), object.pose);
+      p.facing = &sprite.facings[nearest_facing_index(sprite.facings, object.rotation_deg, poses[object.pose])];
       if (p.facing->width == 0 || p.facing->height == 0) continue;
       const double zoom = desc_.view.zoom;
       p.origin = snapped_origin(view_, sprite.origin_x, sprite.origin_y, object.position);

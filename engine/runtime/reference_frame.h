@@ -25,6 +25,7 @@ struct CpuObject {
   glm::dvec3 position{0.0};
   double rotation_deg = 0.0;
   std::optional<ClipBox> clip;
+  uint32_t pose = 0;
 };
 
 // FrameDesc's CPU twin: the same view, lights and options, objects with their texels.

@@ -253,7 +253,7 @@ std::optional<PreparedObject> prepare_object(const PagedSprite& sprite, const Dr
                                              const lighting::View& view, const glm::dvec3& view_dir) {
   if (sprite.facings.empty()) return std::nullopt;
   const double zoom = view.zoom;
-  const PagedFacing& f = sprite.facing(nearest_facing(sprite, object.rotation_deg));
+  const PagedFacing& f = sprite.facing(nearest_facing(sprite, object.rotation_deg, object.pose));
   if (f.empty) return std::nullopt;
   // The image's corner snapped to the pixel grid: at zoom 1 every texel centre then falls on a pixel
   // centre (no texel skipped or doubled, whatever the view centre); positions keep their exact world
@@ -471,6 +471,12 @@ Renderer::Renderer(const gpu::Device& device, const SpritePages& pages, const Re
 }
 
 Renderer::~Renderer() = default;
+
+void check_pose(const std::string& sprite_name, size_t pose_count, uint32_t pose) {
+  if (pose >= pose_count)
+    throw std::invalid_argument("renderer: sprite \"" + sprite_name + "\" has " + std::to_string(pose_count) +
+                                " poses, an object asks for pose " + std::to_string(pose));
+}
 
 void Renderer::check_frame(const gpu::FrameTarget& target, const FrameDesc& frame) const {
   if (frame.frame_slot >= slots_.size())

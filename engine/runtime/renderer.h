@@ -20,7 +20,7 @@
 #include <vulkan/vulkan_core.h>
 #include <glm/vec3.hpp>
 
-#include "engine/core/error.h"
+#include "relume/error.h"
 #include "engine/gpu/handle.h"
 #include "engine/gpu/pipeline.h"
 #include "engine/gpu/resources.h"
@@ -69,6 +69,7 @@ struct DrawObject {
   glm::dvec3 position{0.0};   // world px of the sprite's origin
   double rotation_deg = 0.0;  // the nearest facing is drawn
   std::optional<ClipBox> clip;
+  uint32_t pose = 0;  // PagedSprite::poses: 0 the rest pose, then animation frames (animation_frame_at)
 };
 
 struct FrameView {
@@ -177,21 +178,25 @@ glm::dvec2 snapped_origin(const lighting::View& view, const PagedSprite& sprite,
 glm::dvec2 snapped_origin(const lighting::View& view, double origin_x, double origin_y, const glm::dvec3& position);
 
 // Which of `facings` (anything with a facing_deg: PagedFacing, FacingTexels) an object rotated by
-// `rotation_deg` shows: the nearest across the 360-degree wrap, ties to the first; 0 when there are none.
-// The one rule the renderer, the CPU reference and the GL2 path all place objects by.
+// `rotation_deg` in pose `pose` shows: the nearest of the pose's facings across the 360-degree wrap, ties to
+// the first; the pose's first when it has none. The one rule the renderer, the CPU reference and the GL2
+// path all place objects by. `pose` must be valid (check_pose).
 template <class Facings>
-uint32_t nearest_facing_index(const Facings& facings, double rotation_deg) {
-  uint32_t best = 0;
+uint32_t nearest_facing_index(const Facings& facings, double rotation_deg, Pose pose) {
+  uint32_t best = pose.first_facing;
   double best_distance = std::numeric_limits<double>::infinity();
-  for (uint32_t i = 0; i < uint32_t(facings.size()); ++i) {
+  for (uint32_t i = pose.first_facing; i < pose.first_facing + pose.facing_count; ++i) {
     double d = std::fmod(std::abs(facings[i].facing_deg - rotation_deg), 360.0);
     d = std::min(d, 360.0 - d);
     if (d < best_distance - 1e-9) best_distance = d, best = i;
   }
   return best;
 }
-inline FacingId nearest_facing(const PagedSprite& sprite, double rotation_deg) {
-  return FacingId{nearest_facing_index(sprite.facings, rotation_deg)};
+// Throws std::invalid_argument naming the sprite when `pose` is not one of its poses.
+void check_pose(const std::string& sprite_name, size_t pose_count, uint32_t pose);
+inline FacingId nearest_facing(const PagedSprite& sprite, double rotation_deg, uint32_t pose = 0) {
+  check_pose(sprite.name, sprite.poses.size(), pose);
+  return FacingId{nearest_facing_index(sprite.facings, rotation_deg, sprite.poses[pose])};
 }
 
 }  // namespace relume::runtime

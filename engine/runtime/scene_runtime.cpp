@@ -68,6 +68,20 @@ void SceneRuntime::load(const std::filesystem::path& scene_file) {
     DrawObject d{it->second, o.position, o.rotation_deg, {}};
     if (o.clip_box) d.clip = ClipBox{o.clip_box->min, o.clip_box->max};
     objects_.push_back(d);
+    int32_t clip = -1;
+    if (o.animation) {
+      const PagedSprite& sprite = pages_->sprite(it->second);
+      std::string names;
+      for (size_t a = 0; a < sprite.animations.size(); ++a) {
+        if (sprite.animations[a].name == o.animation->name) clip = int32_t(a);
+        names += (names.empty() ? "\"" : ", \"") + sprite.animations[a].name + "\"";
+      }
+      if (clip < 0)
+        throw scene::SceneFormatError(scene_file, "objects[" + std::to_string(i) + "].animation.name",
+                                      "sprite \"" + o.sprite + "\" has no animation \"" + o.animation->name +
+                                          "\" (it has " + (names.empty() ? std::string("none") : names) + ")");
+    }
+    object_clips_.push_back(clip);
   }
   lights_ = scene::lights_at(scene_, 0.0);
 }
@@ -76,6 +90,13 @@ FrameDesc SceneRuntime::frame(uint32_t frame_number) { return frame_at(scene::fr
 
 FrameDesc SceneRuntime::frame_at(double time_s) {
   lights_ = scene::lights_at(scene_, time_s);
+  // Objects the viewer added or removed (objects() is editable) have no scene animation.
+  for (size_t i = 0; i < objects_.size() && i < object_clips_.size() && i < scene_.objects.size(); ++i) {
+    if (object_clips_[i] < 0) continue;
+    const scene::SceneAnimation& a = *scene_.objects[i].animation;
+    const AnimationClip& clip = pages_->sprite(objects_[i].sprite).animations[size_t(object_clips_[i])];
+    objects_[i].pose = clip.first_pose + animation_frame_at(a.start_s + a.speed * time_s, clip.fps, clip.frames, a.loop);
+  }
   FrameDesc f;
   f.view = {scene_.view.angle_deg, {scene_.view.center_x, scene_.view.center_y, 0.0}, scene_.view.zoom};
   f.lights = &lights_;
@@ -91,7 +112,7 @@ CpuFrameDesc SceneRuntime::cpu_frame(const FrameDesc& frame, uint32_t width, uin
   for (const DrawObject& d : frame.objects) {
     auto it = std::find(sprite_ids_.begin(), sprite_ids_.end(), d.sprite);
     if (it == sprite_ids_.end()) throw std::invalid_argument("scene runtime: an object's sprite is not this scene's");
-    cpu_objects_.push_back({&texels_[size_t(it - sprite_ids_.begin())], d.position, d.rotation_deg, d.clip});
+    cpu_objects_.push_back({&texels_[size_t(it - sprite_ids_.begin())], d.position, d.rotation_deg, d.clip, d.pose});
   }
   CpuFrameDesc c;
   c.width = width, c.height = height;
@@ -104,11 +125,15 @@ CpuFrameDesc SceneRuntime::cpu_frame(const FrameDesc& frame, uint32_t width, uin
   return c;
 }
 
-glm::vec3 display_background(const scene::Scene& scene) {
-  glm::dvec3 b = scene.output.background;
-  if (scene.lighting.model == scene::LightingModel::extended)
+glm::vec3 display_background(const glm::dvec3& linear, bool extended_model) {
+  glm::dvec3 b = linear;
+  if (extended_model)
     for (int i = 0; i < 3; ++i) b[i] = lighting::srgb_encode(b[i]);
   return glm::clamp(glm::vec3(b), glm::vec3(0.0f), glm::vec3(1.0f));
+}
+
+glm::vec3 display_background(const scene::Scene& scene) {
+  return display_background(scene.output.background, scene.lighting.model == scene::LightingModel::extended);
 }
 
 }  // namespace relume::runtime

@@ -54,10 +54,13 @@ class SceneRuntime {
   std::vector<SpriteTexels> texels_;  // by scene.sprites index
   std::vector<CpuObject> cpu_objects_;
   std::vector<DrawObject> objects_;
+  std::vector<int32_t> object_clips_;  // by scene.objects index: the animation it plays, -1 none
   lighting::LightSet lights_;
 };
 
-// The background colour the renderer writes (display-encoded) for a scene's linear background.
+// The background colour the renderer writes (display-encoded) for a linear background colour: sRGB-encoded
+// in the extended model, as it is in the paper's; clamped to [0, 1].
+glm::vec3 display_background(const glm::dvec3& linear, bool extended_model);
 glm::vec3 display_background(const scene::Scene& scene);
 
 }  // namespace relume::runtime

@@ -5,7 +5,7 @@
 #include <optional>
 #include <stdexcept>
 
-#include "engine/core/error.h"
+#include "relume/error.h"
 #include "engine/gpu/context.h"
 #include "engine/gpu/pipeline.h"
 #include "engine/runtime/set_layouts.h"
@@ -91,6 +91,8 @@ SpriteId SpritePages::add(const std::string& name, const SpriteTexels& texels) {
   sprite.box_min = texels.box_min;
   sprite.box_max = texels.box_max;
   sprite.glossy = texels.glossy;
+  sprite.poses = sprite_poses(texels);
+  sprite.animations = texels.animations;
 
   // Place every facing first (opening pages as needed), then upload per page in one submission.
   struct Upload {

@@ -64,7 +64,9 @@ struct PagedSprite {
   uint32_t width = 0, height = 0;
   glm::dvec3 box_min{0.0}, box_max{0.0};
   bool glossy = false;
-  std::vector<PagedFacing> facings;
+  std::vector<PagedFacing> facings;     // every view, as SpriteTexels::facings
+  std::vector<Pose> poses;              // never empty: poses[0] the rest pose
+  std::vector<AnimationClip> animations;
 
   const PagedFacing& facing(FacingId id) const { return facings.at(id.index); }
 };

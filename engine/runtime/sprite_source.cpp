@@ -127,12 +127,9 @@ SpriteTexels load_sprite_texels(const std::filesystem::path& folder) {
   space.origin_x = meta.origin[0];
   space.origin_y = meta.origin[1];
 
-  // The rest pose; a sprite that only has animated views uses each facing's first frame.
-  bool any_rest = std::any_of(meta.views.begin(), meta.views.end(), [](const sprite::View& v) { return !v.animation; });
   LayerFiles files(folder);
-  for (size_t vi = 0; vi < meta.views.size(); ++vi) {
+  auto decode_view = [&](size_t vi) {
     const sprite::View& view = meta.views[vi];
-    if (any_rest ? view.animation.has_value() : view.frame != 0) continue;
     const uint32_t offset_channels = *offset_encoding == sprite::OffsetEncoding::depth16 ? 1 : 3;
     Layer diffuse = find_layer(meta, view, "diffuse", vi, files, meta_file, 4, true);
     Layer normal = find_layer(meta, view, "normal", vi, files, meta_file, 3, true);
@@ -190,10 +187,58 @@ SpriteTexels load_sprite_texels(const std::filesystem::path& folder) {
           t = {channel(o, sx, sy, 0), channel(o, sx, sy, 1), channel(o, sx, sy, 2)};  // exact, no round trip
         put_u16(f.offset, x, y, t.x, t.y, t.z, metal);
       }
-    out.facings.push_back(std::move(f));
+    return f;
+  };
+
+  // Poses: the rest pose, then every frame of every animation, each the views of that pose in the order
+  // the metadata lists them.
+  auto add_pose = [&](const std::optional<std::string>& animation, uint32_t frame) {
+    Pose pose{uint32_t(out.facings.size()), 0};
+    for (size_t vi = 0; vi < meta.views.size(); ++vi) {
+      const sprite::View& v = meta.views[vi];
+      if (v.animation != animation || (animation && v.frame != frame)) continue;
+      out.facings.push_back(decode_view(vi));
+      ++pose.facing_count;
+    }
+    out.poses.push_back(pose);
+    return pose.facing_count;
+  };
+  const bool any_rest = add_pose(std::nullopt, 0) > 0;
+  if (!any_rest) out.poses.clear();
+  for (size_t a = 0; a < meta.animations.size(); ++a) {
+    const sprite::Animation& anim = meta.animations[a];
+    AnimationClip clip{anim.name, anim.fps, anim.frames, uint32_t(out.poses.size()), anim.duration_s};
+    if (!(anim.fps > 0.0) || !std::isfinite(anim.fps))
+      throw SpriteFormatError(meta_file, "animations[" + std::to_string(a) + "].fps", "must be > 0");
+    for (uint32_t frame = 0; frame < anim.frames; ++frame)
+      if (add_pose(anim.name, frame) == 0)
+        throw SpriteFormatError(meta_file, "animations[" + std::to_string(a) + "]",
+                                "\"" + anim.name + "\" frame " + std::to_string(frame) + " has no view");
+    out.animations.push_back(std::move(clip));
   }
   if (out.facings.empty()) throw SpriteFormatError(meta_file, "views", "has no view to draw");
+  // A sprite with animated views only rests on its first animation's first frame.
+  if (!any_rest) {
+    const Pose first = out.poses.front();
+    out.poses.insert(out.poses.begin(), first);
+    for (AnimationClip& clip : out.animations) ++clip.first_pose;
+  }
   return out;
+}
+
+std::vector<Pose> sprite_poses(const SpriteTexels& sprite) {
+  if (!sprite.poses.empty()) return sprite.poses;
+  return {Pose{0, uint32_t(sprite.facings.size())}};
+}
+
+uint32_t animation_frame_at(double time_s, double fps, uint32_t frames, bool loop) {
+  if (frames <= 1 || !(fps > 0.0) || !std::isfinite(time_s)) return 0;
+  const double f = std::floor(time_s * fps + 1e-9);  // a time exactly on a frame boundary shows that frame
+  if (loop) {
+    const double wrapped = f - std::floor(f / frames) * frames;
+    return std::min(uint32_t(wrapped), frames - 1);
+  }
+  return uint32_t(std::clamp(f, 0.0, double(frames - 1)));
 }
 
 DecodedTexel decode_texel(const SpriteTexels& sprite, const FacingTexels& facing, uint32_t x, uint32_t y) {

@@ -25,6 +25,20 @@ struct FacingTexels {
   CpuImage offset;  // RGBA u16: round(65535 (p - box_min)/(box_max - box_min)), a = round(65535 metallic)
 };
 
+// One pose of the model (the rest pose, or one frame of an animation) seen from every pre-rendered
+// rotation: a run of `facing_count` facings starting at `first_facing`, in the order the metadata lists them.
+struct Pose {
+  uint32_t first_facing = 0, facing_count = 0;
+};
+
+struct AnimationClip {
+  std::string name;
+  double fps = 0.0;
+  uint32_t frames = 0;
+  uint32_t first_pose = 0;  // frame f is poses[first_pose + f]
+  double duration_s = 0.0;  // the source animation's length (playback loops every frames / fps)
+};
+
 struct SpriteTexels {
   std::filesystem::path folder;
   double view_angle_deg = 30.0;
@@ -32,8 +46,19 @@ struct SpriteTexels {
   double origin_x = 0.0, origin_y = 0.0;  // continuous image coordinates of the object origin
   glm::dvec3 box_min{0.0}, box_max{0.0};  // world px relative to the origin
   bool glossy = false;                    // some texel has gloss > 0
-  std::vector<FacingTexels> facings;      // rest-pose views, in the order the metadata lists them
+  std::vector<FacingTexels> facings;      // every view: the rest pose's, then each animation frame's
+  // poses[0] is the rest pose (a sprite with animated views only: its first animation's frame 0); then
+  // every frame of every animation. Empty means one pose of all facings (sprites made in code).
+  std::vector<Pose> poses;
+  std::vector<AnimationClip> animations;
 };
+
+// The poses of a sprite: its own, or one pose of all facings when it states none.
+std::vector<Pose> sprite_poses(const SpriteTexels& sprite);
+
+// The frame an animation shows at `time_s` on its own clock: frame floor(time_s * fps), wrapped when it
+// loops (negative times too), else held at the first and last frames.
+uint32_t animation_frame_at(double time_s, double fps, uint32_t frames, bool loop);
 
 // Throws sprite::SpriteFormatError (file + field) or ImageFileError for anything unreadable: a missing
 // layer, an unknown encoding, a layer image of the wrong size, channel count or bit depth.

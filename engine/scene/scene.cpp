@@ -114,6 +114,11 @@ std::string to_json(const Scene& s) {
   for (const SceneObject& o : s.objects) {
     Json obj = {{"sprite", o.sprite}, {"position", vec(o.position)}, {"rotation_deg", o.rotation_deg}};
     if (o.clip_box) obj["clip_box"] = {{"min", vec(o.clip_box->min)}, {"max", vec(o.clip_box->max)}};
+    if (o.animation)
+      obj["animation"] = {{"name", o.animation->name},
+                          {"speed", o.animation->speed},
+                          {"loop", o.animation->loop},
+                          {"start_s", o.animation->start_s}};
     objects.push_back(obj);
   }
   j["objects"] = objects;
@@ -270,7 +275,7 @@ Scene parse_scene_json(const std::string& text, const std::filesystem::path& fil
   for (std::size_t i = 0; i < objects.size(); ++i) {
     std::string path = "objects[" + std::to_string(i) + "]";
     const Json& oj = objects[i];
-    r.object(oj, path, {"sprite", "position", "rotation_deg", "clip_box"});
+    r.object(oj, path, {"sprite", "position", "rotation_deg", "clip_box", "animation"});
     SceneObject o;
     o.sprite = r.text(r.at(oj, "sprite", path), path + ".sprite");
     if (!names.count(o.sprite)) r.fail(path + ".sprite", "no sprite named \"" + o.sprite + "\"");
@@ -283,6 +288,16 @@ Scene parse_scene_json(const std::string& text, const std::filesystem::path& fil
       for (int a = 0; a < 3; ++a)
         if (!(box.max[a] >= box.min[a])) r.fail(path + ".clip_box", "expected max >= min on every axis");
       o.clip_box = box;
+    }
+    if (const Json* aj = r.optional(oj, "animation")) {
+      const std::string ap = path + ".animation";
+      r.object(*aj, ap, {"name", "speed", "loop", "start_s"});
+      SceneAnimation a;
+      a.name = r.text(r.at(*aj, "name", ap), ap + ".name");
+      if (const Json* v = r.optional(*aj, "speed")) a.speed = r.number(*v, ap + ".speed");
+      if (const Json* v = r.optional(*aj, "loop")) a.loop = r.boolean(*v, ap + ".loop");
+      if (const Json* v = r.optional(*aj, "start_s")) a.start_s = r.number(*v, ap + ".start_s");
+      o.animation = std::move(a);
     }
     s.objects.push_back(std::move(o));
   }

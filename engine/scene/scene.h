@@ -15,7 +15,7 @@
 
 #include <glm/vec3.hpp>
 
-#include "engine/core/error.h"
+#include "relume/error.h"
 #include "engine/lighting/lights.h"
 #include "engine/lighting/reference.h"
 #include "engine/scene/paper_map.h"
@@ -56,11 +56,22 @@ struct ClipBox {
   bool operator==(const ClipBox&) const = default;
 };
 
+// An object playing one of its sprite's animations: at scene time t its clock reads start_s + speed * t,
+// and it shows frame floor(clock * fps), wrapped when it loops, else held at the ends.
+struct SceneAnimation {
+  std::string name;
+  double speed = 1.0;
+  bool loop = true;
+  double start_s = 0.0;
+  bool operator==(const SceneAnimation&) const = default;
+};
+
 struct SceneObject {
   std::string sprite;         // a SceneSprite name
   glm::dvec3 position{0.0};   // world px of the sprite's origin
   double rotation_deg = 0.0;  // about Z; the runtime draws the nearest facing
   std::optional<ClipBox> clip_box;
+  std::optional<SceneAnimation> animation;  // absent: the rest pose
   bool operator==(const SceneObject&) const = default;
 };
 

@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "engine/core/error.h"
+#include "relume/error.h"
 
 namespace relume::sprite {
 

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cmath>
+#include <optional>
 
 #include <glm/mat3x3.hpp>
 #include <glm/vec2.hpp>
@@ -28,6 +29,17 @@ inline glm::dmat3 dimetric_rotation(double angle_deg) {
 inline glm::dvec2 project(double angle_deg, const glm::dvec3& world) {
   glm::dvec3 v = dimetric_rotation(angle_deg) * world;
   return {v.x, v.y};
+}
+
+// The inverse of project() at a given height: the world point (relative to the projected origin) at
+// height z that projects to `screen` (y up). None in a side view (angle 0): the ground is edge-on there.
+inline std::optional<glm::dvec3> unproject(double angle_deg, const glm::dvec2& screen, double z) {
+  const double a = angle_deg * (M_PI / 180.0);
+  const double s = std::sin(a), c = std::cos(a);
+  if (s < 1e-6) return std::nullopt;
+  // project: screen.x = (x + y)/sqrt(2), screen.y = (y - x) sin(a)/sqrt(2) + z cos(a).
+  const double sum = std::sqrt(2.0) * screen.x, diff = std::sqrt(2.0) * (screen.y - z * c) / s;
+  return glm::dvec3((sum - diff) / 2, (sum + diff) / 2, z);
 }
 
 // Distance toward the camera (larger = nearer); what depth testing compares.

@@ -15,7 +15,7 @@
 #include <glm/vec3.hpp>
 #include <glm/vec4.hpp>
 
-#include "engine/core/error.h"
+#include "relume/error.h"
 #include "engine/image/cpu_image.h"
 
 namespace relume::prerender {

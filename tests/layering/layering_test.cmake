@@ -9,7 +9,9 @@ set(rules
   "engine/lighting|^(engine/(gpu|runtime|platform|overlay|sprite|scene)|vulkan/|GLFW/|tiny_gltf)"
   "engine/sprite|^(engine/(gpu|runtime|platform|overlay|scene)|vulkan/|GLFW/|tiny_gltf)"
   "engine/scene|^(engine/(gpu|runtime|platform|overlay)|vulkan/|GLFW/|tiny_gltf)"
-  "engine/runtime|tiny_gltf")
+  "engine/runtime|^(tiny_gltf|relume/relume.h)"
+  # The public headers stand alone: nothing internal, no third-party header but Vulkan's.
+  "include|^(engine|prerender|cli|tools|tests|bench|shaders)/|GLFW/|glm/|nlohmann/|yaml-cpp/|tiny_gltf|OpenImageIO/")
 set(violations "")
 foreach(rule IN LISTS rules)
   string(REPLACE "|" ";" parts "${rule}")

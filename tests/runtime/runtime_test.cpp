@@ -614,6 +614,7 @@ TEST_F(RuntimeTest, ASceneWhoseSpriteHasAnotherViewAngleIsRefusedAtLoad) {
 TEST(NearestFacing, PicksTheClosestFacingAcrossTheWrap) {
   runtime::PagedSprite sprite;
   for (double f : {0.0, 90.0, 180.0, 270.0}) sprite.facings.push_back({.facing_deg = f});
+  sprite.poses = {runtime::Pose{0, 4}};
   EXPECT_EQ(runtime::nearest_facing(sprite, 10.0).index, 0u);
   EXPECT_EQ(runtime::nearest_facing(sprite, 350.0).index, 0u);
   EXPECT_EQ(runtime::nearest_facing(sprite, -30.0).index, 0u);
@@ -621,6 +622,69 @@ TEST(NearestFacing, PicksTheClosestFacingAcrossTheWrap) {
   EXPECT_EQ(runtime::nearest_facing(sprite, 225.0 + 1e-6).index, 3u);
   EXPECT_EQ(runtime::nearest_facing(sprite, 225.0).index, 2u);  // a tie goes to the first listed
   EXPECT_EQ(runtime::nearest_facing(sprite, 720.0 + 181.0).index, 2u);
+}
+
+TEST(NearestFacing, ChoosesAmongThePosesFacingsOnly) {
+  runtime::PagedSprite sprite;
+  sprite.name = "walker";
+  // Pose 0: facings 0 and 180; pose 1 (an animation frame): 0, 90, 180, 270.
+  for (double f : {0.0, 180.0, 0.0, 90.0, 180.0, 270.0}) sprite.facings.push_back({.facing_deg = f});
+  sprite.poses = {runtime::Pose{0, 2}, runtime::Pose{2, 4}};
+  EXPECT_EQ(runtime::nearest_facing(sprite, 80.0, 0).index, 0u);
+  EXPECT_EQ(runtime::nearest_facing(sprite, 100.0, 0).index, 1u);
+  EXPECT_EQ(runtime::nearest_facing(sprite, 80.0, 1).index, 3u);
+  EXPECT_EQ(runtime::nearest_facing(sprite, 300.0, 1).index, 5u);
+  EXPECT_THROW(runtime::nearest_facing(sprite, 0.0, 2), std::invalid_argument);
+}
+
+TEST(AnimationFrame, FollowsTheClockAndWrapsOrHolds) {
+  using runtime::animation_frame_at;
+  EXPECT_EQ(animation_frame_at(0.0, 10.0, 4, true), 0u);
+  EXPECT_EQ(animation_frame_at(0.0999, 10.0, 4, true), 0u);
+  EXPECT_EQ(animation_frame_at(0.1, 10.0, 4, true), 1u);  // exactly on a boundary: that frame
+  EXPECT_EQ(animation_frame_at(0.35, 10.0, 4, true), 3u);
+  EXPECT_EQ(animation_frame_at(0.45, 10.0, 4, true), 0u);
+  EXPECT_EQ(animation_frame_at(-0.05, 10.0, 4, true), 3u);  // played backwards
+  EXPECT_EQ(animation_frame_at(0.45, 10.0, 4, false), 3u);
+  EXPECT_EQ(animation_frame_at(-1.0, 10.0, 4, false), 0u);
+  EXPECT_EQ(animation_frame_at(1e300, 10.0, 4, true), 0u) << "a time past float precision is still a frame";
+  EXPECT_LT(animation_frame_at(1e9 + 0.123, 30.0, 7, true), 7u);
+  EXPECT_EQ(animation_frame_at(std::nan(""), 10.0, 4, true), 0u);
+}
+
+// Every pose's texels reach the GPU: an object in pose k draws pose k's colour.
+TEST_F(RuntimeTest, AnObjectDrawsThePoseItIsIn) {
+  runtime::SpriteTexels sprite = test::make_dome({.radius = 20.0, .albedo_code = {0.2, 0.2, 0.2}});
+  const runtime::FacingTexels rest = sprite.facings.front();
+  const glm::dvec3 codes[] = {{0.2, 0.2, 0.2}, {0.9, 0.1, 0.1}, {0.1, 0.9, 0.1}, {0.1, 0.1, 0.9}};
+  for (int k = 1; k < 4; ++k) {
+    runtime::FacingTexels f = rest;
+    for (uint32_t y = 0; y < f.height; ++y)
+      for (uint32_t x = 0; x < f.width; ++x)
+        if (f.color.u8(x, y, 3) > 0)
+          for (int c = 0; c < 3; ++c) f.color.pixel(x, y)[c] = std::byte(uint8_t(std::lround(codes[k][c] * 255.0)));
+    sprite.facings.push_back(f);
+  }
+  sprite.poses = {{0, 1}, {1, 1}, {2, 1}, {3, 1}};
+  sprite.animations = {{"Pulse", 10.0, 3, 1, 0.3}};
+  runtime::SpritePages pages(device());
+  const runtime::SpriteId id = pages.add("pulse", sprite);
+  ASSERT_EQ(pages.sprite(id).poses.size(), 4u);
+  const lighting::LightSet lights = ambient_only(1.0f);  // the paper's model: the stored codes exactly
+  FrameDesc frame;
+  frame.view = {30.0, {0, 0, 0}, 1.0};
+  frame.lights = &lights;
+  for (uint32_t pose = 0; pose < 4; ++pose) {
+    const DrawObject object{id, {0, 0, 0}, 0.0, {}, pose};
+    frame.objects = {&object, 1};
+    const CpuImage image = render(pages, frame);
+    for (int c = 0; c < 3; ++c)
+      EXPECT_EQ(int(image.u8(kWidth / 2, kHeight / 2, uint32_t(c))), int(std::lround(codes[pose][c] * 255.0)))
+          << "pose " << pose << " channel " << c;
+  }
+  const DrawObject bad{id, {0, 0, 0}, 0.0, {}, 4};
+  frame.objects = {&bad, 1};
+  EXPECT_THROW(render(pages, frame), std::invalid_argument);
 }
 
 // Hostile sprite folders: each refused with the file and the field, never a crash or a wrong image.
