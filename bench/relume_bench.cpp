@@ -11,7 +11,8 @@
 //   --lights      4d8p, 2d6p (the paper's two measured sets: directional + point lights of
 //                 scene_from_paper_map, moving along fixed paths, frame n in round n), 100p, 1000p (that many
 //                 range-limited inverse-square point lights, fixed, spread over the visible scene, plus the
-//                 paper's 2 directional)
+//                 paper's 2 directional), 2d6p-s1 and 2d6p-s4 (the paper's 2 + 6 with the first 1 or 4
+//                 point lights casting shadows: what shadows cost; the GL2 paths have none)
 //   --paths       gl2-<variant> for each gl2::kVariants (the paper's GL2 renderer step by step), vk-default,
 //                 vk-instance, vk-full-screen, vk-tile-lists, vk-all-lights (RendererDesc changed one at a
 //                 time); "gl2" or "vk" selects a family
@@ -86,14 +87,17 @@ struct LightSpec {
   std::string name;
   uint32_t directional = 0, point = 0;  // the paper's sets (scene_from_paper_map)
   uint32_t range_limited = 0;           // > 0: that many inverse-square point lights + 2 directional
+  uint32_t shadowed = 0;                // the first this many point lights cast shadows (Vulkan only)
   std::string describe() const {
     if (range_limited)
       return std::to_string(range_limited) + " range-limited inverse-square point lights (fixed) + 2 directional";
     return std::to_string(directional) + " directional + " + std::to_string(point) +
-           " point lights (the paper's, squared falloff, moving)";
+           " point lights (the paper's, squared falloff, moving)" +
+           (shadowed ? ", " + std::to_string(shadowed) + " of them casting shadows" : std::string());
   }
 };
-const LightSpec kLightSpecs[] = {{"4d8p", 4, 8, 0}, {"2d6p", 2, 6, 0}, {"100p", 2, 0, 100}, {"1000p", 2, 0, 1000}};
+const LightSpec kLightSpecs[] = {{"4d8p", 4, 8, 0},      {"2d6p", 2, 6, 0},      {"100p", 2, 0, 100},
+                                 {"1000p", 2, 0, 1000},  {"2d6p-s1", 2, 6, 0, 1}, {"2d6p-s4", 2, 6, 0, 4}};
 
 const char* const kScenes[] = {"map", "benchmark"};
 
@@ -143,7 +147,7 @@ struct Options {
   bool images = false;  // frame 0 of every path, the reference and |difference| x 32 as PNGs in out/images
   std::vector<std::string> scenes{std::begin(kScenes), std::end(kScenes)};
   std::vector<std::string> resolutions{"1024x768", "1920x1080"};
-  std::vector<std::string> lights{"4d8p", "2d6p", "100p", "1000p"};
+  std::vector<std::string> lights{"4d8p", "2d6p", "100p", "1000p", "2d6p-s1", "2d6p-s4"};
   std::vector<std::string> paths;  // empty: every path
   // A path whose first frame takes longer (every light at every pixel with 1,000 lights: ~17 s at
   // 1920x1080) is measured on slow_frames frames, so the whole table stays under an hour.
@@ -278,6 +282,10 @@ void add_gl2_paths(std::vector<Path>& paths, std::vector<Skip>& skipped, const r
   if (!any_gl2_wanted(o)) return;
   if (lights.range_limited) {
     skipped.push_back({"gl2-*", "the paper's renderer holds at most 4 + 8 lights"});
+    return;
+  }
+  if (lights.shadowed) {
+    skipped.push_back({"gl2-*", "the paper's renderer casts no shadows"});
     return;
   }
   std::vector<const runtime::SpriteTexels*> sprites;
@@ -568,6 +576,8 @@ void run_config(Config& c, const gpu::Device& device, SceneSetup& setup, const O
   runtime::SceneRuntime& rt = *setup.runtime;
   rt.scene().lights = c.lights.range_limited ? paper_lights(setup.map, 2, 0)
                                              : paper_lights(setup.map, c.lights.directional, c.lights.point);
+  for (uint32_t i = 0; i < c.lights.shadowed && i < rt.scene().lights.point.size(); ++i)
+    rt.scene().lights.point[i].shadow = scene::SceneShadow{};
   // Range-limited lights stay where they are; the directional ones are fixed in the paper's sets too.
   lighting::LightSet many;
   if (c.lights.range_limited) {
@@ -733,9 +743,9 @@ int main(int argc, char** argv) {
   app.add_option("--resolution", o.resolutions, "1024x768, 1920x1080")
       ->delimiter(',')
       ->check(CLI::IsMember({"1024x768", "1920x1080"}));
-  app.add_option("--lights", o.lights, "4d8p, 2d6p, 100p, 1000p")
+  app.add_option("--lights", o.lights, "4d8p, 2d6p, 100p, 1000p, 2d6p-s1, 2d6p-s4 (1 or 4 lights casting shadows)")
       ->delimiter(',')
-      ->check(CLI::IsMember({"4d8p", "2d6p", "100p", "1000p"}));
+      ->check(CLI::IsMember({"4d8p", "2d6p", "100p", "1000p", "2d6p-s1", "2d6p-s4"}));
   std::vector<std::string> path_names = all_path_names();
   path_names.push_back("vk");
   path_names.push_back("gl2");

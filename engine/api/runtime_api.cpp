@@ -3,9 +3,12 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <optional>
 #include <variant>
+
+#include <glm/common.hpp>
 
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
@@ -124,6 +127,9 @@ lighting::PointLight to_point(const PointLightDesc& d, const char* what) {
   p.falloff = to_falloff(d.falloff);
   p.k = d.k;
   p.range = d.range;
+  if (!std::isfinite(d.shadow_softness) || d.shadow_softness < 0)
+    throw usage(std::string(what) + ".shadow_softness: must be finite and >= 0");
+  p.shadow = {d.shadows, d.shadow_softness};
   return p;
 }
 
@@ -156,6 +162,7 @@ struct Runtime::Impl {
   struct SpriteRecord {
     runtime::SpriteId id;
     std::filesystem::path folder;
+    glm::dvec3 texel_min{0.0}, texel_max{0.0};
   };
   std::vector<SpriteRecord> sprites;
   std::map<std::filesystem::path, uint64_t> sprite_by_folder;
@@ -215,6 +222,19 @@ struct Runtime::Impl {
     if (e.kind == kSpot) return lights.spot[e.dense].light;
     throw usage(std::string(call) + ": a directional light has no position");
   }
+  // Shadow-casting lights now, against the renderer's limit.
+  size_t casting() const {
+    size_t n = 0;
+    for (const auto& l : lights.directional) n += l.shadow.enabled;
+    for (const auto& l : lights.point) n += l.shadow.enabled;
+    for (const auto& l : lights.spot) n += l.light.shadow.enabled;
+    return n;
+  }
+  void check_casting(bool adds) const {
+    if (adds && casting() >= lighting::kMaxShadowedLights)
+      throw usage("shadows: " + std::to_string(lighting::kMaxShadowedLights) +
+                  " lights cast shadows already, the most one frame can march");
+  }
   template <class T>
   LightHandle add_light(std::vector<T>& items, uint8_t kind, T light) {
     items.push_back(std::move(light));
@@ -222,9 +242,18 @@ struct Runtime::Impl {
     light_slots[kind].push_back(SlotMap::slot_of(id));
     return {id};
   }
-  LightHandle add_light(const lighting::PointLight& p) { return add_light(lights.point, kPoint, p); }
-  LightHandle add_light(const lighting::SpotLight& s) { return add_light(lights.spot, kSpot, s); }
-  LightHandle add_light(const lighting::DirectionalLight& d) { return add_light(lights.directional, kDirectional, d); }
+  LightHandle add_light(const lighting::PointLight& p) {
+    check_casting(p.shadow.enabled);
+    return add_light(lights.point, kPoint, p);
+  }
+  LightHandle add_light(const lighting::SpotLight& s) {
+    check_casting(s.light.shadow.enabled);
+    return add_light(lights.spot, kSpot, s);
+  }
+  LightHandle add_light(const lighting::DirectionalLight& d) {
+    check_casting(d.shadow.enabled);
+    return add_light(lights.directional, kDirectional, d);
+  }
 
   VkExtent2D current_extent() const {
     if (embedded) return last_extent;
@@ -241,6 +270,7 @@ struct Runtime::Impl {
     runtime::FrameDesc f;
     f.view = {view_angle_deg, to_glm(camera.centre), camera.zoom};
     lights.ambient.colour = to_glm(lighting.ambient);
+    lights.shadows = {lighting.shadow_thickness, lighting.shadow_reach};
     f.lights = &lights;
     f.options.mode = lighting.model == LightingModel::extended ? lighting::Mode::extended : lighting::Mode::paper;
     f.options.view_angle_deg = view_angle_deg;
@@ -268,6 +298,7 @@ struct Runtime::Impl {
     i.objects_drawn = s.objects_drawn;
     i.objects_culled = s.objects_culled;
     i.point_lights = s.point_lights, i.spot_lights = s.spot_lights, i.directional_lights = s.directional_lights;
+    i.shadowed_lights = s.shadowed_lights;
     i.draws = s.draws;
     i.cpu_ms = s.cpu_ms;
     return i;
@@ -352,7 +383,15 @@ SpriteHandle Runtime::load_sprite(const std::filesystem::path& folder) {
                                       std::to_string(texels.view_angle_deg) + " degrees, this Runtime draws at " +
                                       std::to_string(m.view_angle_deg) + " (re-render it with --angle)");
   runtime::SpriteId id = m.pages->add(folder.filename().string(), texels);
-  m.sprites.push_back({id, folder});
+  glm::dvec3 lo(std::numeric_limits<double>::infinity()), hi(-lo);
+  for (const runtime::FacingTexels& f : texels.facings)
+    for (uint32_t y = 0; y < f.height; ++y)
+      for (uint32_t x = 0; x < f.width; ++x) {
+        const runtime::DecodedTexel t = runtime::decode_texel(texels, f, x, y);
+        if (t.covered) lo = glm::min(lo, t.offset), hi = glm::max(hi, t.offset);
+      }
+  if (!(hi.x >= lo.x)) lo = hi = glm::dvec3(0.0);
+  m.sprites.push_back({id, folder, lo, hi});
   const uint64_t handle = m.sprites.size();
   m.sprite_by_folder[key] = handle;
   return {handle};
@@ -369,6 +408,8 @@ SpriteInfo Runtime::sprite_info(SpriteHandle sprite) const {
   for (const runtime::AnimationClip& clip : s.animations)
     i.animations.push_back({clip.name, clip.fps, clip.frames, clip.duration_s});
   i.box_min = from_glm(s.box_min), i.box_max = from_glm(s.box_max);
+  const Impl::SpriteRecord& record = impl_->sprites[sprite.id - 1];
+  i.texel_min = from_glm(record.texel_min), i.texel_max = from_glm(record.texel_max);
   i.view_angle_deg = s.view_angle_deg;
   return i;
 }
@@ -492,10 +533,13 @@ LightHandle Runtime::create_light(const DirectionalLightDesc& desc) {
     throw usage("DirectionalLightDesc.toward: must be finite and non-zero");
   if (!finite_non_negative(desc.colour)) throw usage("DirectionalLightDesc.colour: must be finite and >= 0");
   if (!std::isfinite(desc.intensity) || desc.intensity < 0) throw usage("DirectionalLightDesc.intensity: must be >= 0");
+  if (!std::isfinite(desc.shadow_softness) || desc.shadow_softness < 0)
+    throw usage("DirectionalLightDesc.shadow_softness: must be finite and >= 0");
   lighting::DirectionalLight d;
   d.toward = to_glm(desc.toward);
   d.colour = to_glm(desc.colour);
   d.intensity = desc.intensity;
+  d.shadow = {desc.shadows, desc.shadow_softness};
   return impl_->add_light(d);
 }
 
@@ -535,6 +579,16 @@ void Runtime::set_light_colour(LightHandle light, const Rgb& colour) {
     m.movable_light(light, "set_light_colour").colour = to_glm(colour);
 }
 
+void Runtime::set_light_shadows(LightHandle light, bool shadows, float softness) {
+  Impl& m = *impl_;
+  if (!std::isfinite(softness) || softness < 0) throw usage("set_light_shadows: the softness must be finite and >= 0");
+  SlotMap::Entry& e = m.light(light);
+  lighting::Shadow& shadow = e.kind == kDirectional ? m.lights.directional[e.dense].shadow
+                                                    : m.movable_light(light, "set_light_shadows").shadow;
+  m.check_casting(shadows && !shadow.enabled);
+  shadow = {shadows, softness};
+}
+
 size_t Runtime::light_count() const {
   const lighting::LightSet& l = impl_->lights;
   return l.point.size() + l.spot.size() + l.directional.size();
@@ -544,6 +598,10 @@ void Runtime::set_lighting(const LightingDesc& lighting) {
   if (!finite_non_negative(lighting.ambient)) throw usage("LightingDesc.ambient: must be finite and >= 0");
   if (!finite_non_negative(lighting.background)) throw usage("LightingDesc.background: must be finite and >= 0");
   if (!(std::isfinite(lighting.exposure) && lighting.exposure > 0)) throw usage("LightingDesc.exposure: must be > 0");
+  if (!(std::isfinite(lighting.shadow_thickness) && lighting.shadow_thickness > 0))
+    throw usage("LightingDesc.shadow_thickness: must be > 0");
+  if (!(std::isfinite(lighting.shadow_reach) && lighting.shadow_reach > 0))
+    throw usage("LightingDesc.shadow_reach: must be > 0");
   impl_->lighting = lighting;
 }
 const LightingDesc& Runtime::lighting() const { return impl_->lighting; }
@@ -627,6 +685,8 @@ Runtime::SceneContents Runtime::load_scene(const std::filesystem::path& scene_fi
                                                                       : ToneMap::clamp;
   lit.specular = scene::specular_enabled(s);
   lit.background = {float(s.output.background.x), float(s.output.background.y), float(s.output.background.z)};
+  lit.shadow_thickness = s.lighting.shadows.thickness;
+  lit.shadow_reach = s.lighting.shadows.reach;
   m.lighting = lit;
   m.camera = {{s.view.center_x, s.view.center_y, 0.0}, s.view.zoom};
   return out;

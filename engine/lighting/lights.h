@@ -5,6 +5,7 @@
 // precision; colours are per-channel floats in linear units (what the GPU receives).
 #pragma once
 
+#include <cstddef>
 #include <vector>
 
 #include <glm/vec3.hpp>
@@ -26,11 +27,23 @@ struct AmbientLight {
   glm::vec3 colour{0.0f};
 };
 
+// Shadows cast by sprites onto sprites (docs/LIGHTING.md, "Shadows"): each lit pixel's ray toward the
+// light is marched across the frame's visible texels (their reconstructed 3D positions); a visible
+// surface in front of the ray by less than the scene's shadow thickness blocks it.
+struct Shadow {
+  bool enabled = false;
+  bool operator==(const Shadow&) const = default;
+  // World px: the light's radius (point, spot) or its spread at the ray's reach (directional). 0: one ray,
+  // hard edges; > 0: four rays to points that far off the light, averaged (a four-step penumbra).
+  float softness = 0.0f;
+};
+
 // Infinitely distant light; al = 1 everywhere.
 struct DirectionalLight {
   glm::dvec3 toward{0.0, 0.0, 1.0};  // direction TOWARD the light (need not be unit; normalised on use)
   glm::vec3 colour{1.0f};
   float intensity = 1.0f;  // id = colour * intensity
+  Shadow shadow;
 };
 
 struct PointLight {
@@ -40,6 +53,7 @@ struct PointLight {
   Falloff falloff = Falloff::paper_linear;
   float k = 0.01f;     // the paper's `attenuation` parameter (per px; per px^2 for inverse_square)
   float range = 0.0f;  // inverse_square only: window radius in world px (<= 0: no window)
+  Shadow shadow;       // for a spot light, SpotLight::light.shadow
 };
 
 // A point light restricted to a cone: full inside inner_deg, smoothstep to 0 at outer_deg (half
@@ -51,12 +65,24 @@ struct SpotLight {
   float outer_deg = 30.0f;
 };
 
+// What a 2D sprite cannot know, stated once per scene: how far behind its visible surface an occluder
+// extends (its hidden back side), and how far a directional light's shadow ray runs.
+struct ShadowSettings {
+  double thickness = 40.0;  // world px
+  double reach = 320.0;     // world px
+  bool operator==(const ShadowSettings&) const = default;
+};
+
 struct LightSet {
   AmbientLight ambient;
   std::vector<DirectionalLight> directional;
   std::vector<PointLight> point;
   std::vector<SpotLight> spot;
+  ShadowSettings shadows;
 };
+
+// At most this many shadow-casting lights in one frame (each costs a ray march per lit pixel).
+inline constexpr size_t kMaxShadowedLights = 8;
 
 // Attenuation al(d) of a point/spot light (double; the reference and the binning share it).
 double attenuation(const PointLight& light, double distance);

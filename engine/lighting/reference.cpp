@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 #include <glm/geometric.hpp>
 
@@ -71,7 +72,7 @@ double display_slope(const Options& options) {
   return best * 1.001 * std::max(0.0, options.exposure);
 }
 
-Shaded shade(const Surface& s, const LightSet& lights, const Options& options) {
+Shaded shade(const Surface& s, const LightSet& lights, const Options& options, const ShadowTest& shadows) {
   const bool paper = options.mode == Mode::paper;
   const glm::dvec3 n = s.normal;
   const glm::dvec3 md = s.albedo;
@@ -84,9 +85,19 @@ Shaded shade(const Surface& s, const LightSet& lights, const Options& options) {
   const double spec_norm = (n_spec + 8.0) / 8.0;  // keeps highlight energy ~constant as gloss grows
 
   Sum sum;
-  auto add = [&](const glm::dvec3& l, const glm::dvec3& radiance) {
+  // `shadow`: the light casts shadows (target, softness as ShadowTest takes them).
+  struct Caster {
+    glm::dvec3 target;
+    double softness;
+  };
+  auto add = [&](const glm::dvec3& l, glm::dvec3 radiance, const std::optional<Caster>& shadow = std::nullopt) {
     double nl = glm::dot(n, l);
     if (nl <= 0.0) return;  // max(0, N.L): back-facing lights add nothing, specular included
+    if (shadow && shadows) {
+      const double visible = shadows(s, shadow->target, shadow->softness);
+      if (visible <= 0.0) return;
+      radiance *= visible;
+    }
     sum.diffuse += diffuse_colour * radiance * nl;
     if (!glossy) return;
     glm::dvec3 h = l + v;
@@ -99,7 +110,10 @@ Shaded shade(const Surface& s, const LightSet& lights, const Options& options) {
   for (const DirectionalLight& d : lights.directional) {
     double len = glm::length(d.toward);
     if (!(len > 0.0)) continue;
-    add(d.toward / len, dv(d.colour) * double(d.intensity));
+    const glm::dvec3 l = d.toward / len;
+    std::optional<Caster> caster;
+    if (d.shadow.enabled) caster = Caster{s.position + l * lights.shadows.reach, double(d.shadow.softness)};
+    add(l, dv(d.colour) * double(d.intensity), caster);
   }
   auto local = [&](const PointLight& p, const SpotLight* spot) {
     glm::dvec3 to = p.position - s.position;
@@ -109,7 +123,9 @@ Shaded shade(const Surface& s, const LightSet& lights, const Options& options) {
     double scale = attenuation(p, d) * double(p.intensity);
     if (spot) scale *= spot_factor(*spot, l);
     if (scale <= 0.0) return;
-    add(l, dv(p.colour) * scale);
+    std::optional<Caster> caster;
+    if (p.shadow.enabled) caster = Caster{p.position, double(p.shadow.softness)};
+    add(l, dv(p.colour) * scale, caster);
   };
   for (const PointLight& p : lights.point) local(p, nullptr);
   for (const SpotLight& sp : lights.spot) local(sp.light, &sp);

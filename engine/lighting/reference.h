@@ -2,6 +2,8 @@
 // GPU tests compare against it "within 1/255"; the model is written out in docs/LIGHTING.md.
 #pragma once
 
+#include <functional>
+
 #include <glm/vec3.hpp>
 
 #include "engine/lighting/lights.h"
@@ -60,6 +62,12 @@ double srgb_decode(double encoded);
 // below kDefaultThreshold / display_slope(o) changes no 8-bit output. Sampled numerically.
 double display_slope(const Options& options);
 
-Shaded shade(const Surface& surface, const LightSet& lights, const Options& options);
+// How much of a shadow-casting light reaches a surface point, in [0, 1]: `target` is the light's position
+// (point, spot) or the point `reach` along its direction (directional), `softness` the light's. shade()
+// asks only for lights that would add something there (N.L > 0, in range).
+using ShadowTest = std::function<double(const Surface& surface, const glm::dvec3& target, double softness)>;
+
+// Without a ShadowTest, shadow-casting lights are summed unshadowed.
+Shaded shade(const Surface& surface, const LightSet& lights, const Options& options, const ShadowTest& shadows = {});
 
 }  // namespace relume::lighting

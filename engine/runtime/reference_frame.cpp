@@ -67,20 +67,10 @@ class Frame {
     out.width = desc_.width, out.height = desc_.height;
     out.display.assign(size_t(out.width) * out.height, background_);
     out.coverage.assign(out.display.size(), Coverage::background);
-    // Rows in chunks, taken by whichever thread is free: a chunk's pixels belong to it alone.
-    constexpr uint32_t kChunk = 4;
-    std::atomic<uint32_t> next{0};
-    auto work = [&] {
-      std::vector<Hit> hits;
-      for (uint32_t y0; (y0 = next.fetch_add(kChunk)) < out.height;)
-        render_rows(y0, std::min(y0 + kChunk, out.height), hits, out);
-    };
-    const uint32_t threads =
-        std::max(1u, std::min(std::thread::hardware_concurrency(), (out.height + kChunk - 1) / kChunk));
-    std::vector<std::thread> pool;
-    for (uint32_t i = 1; i < threads; ++i) pool.emplace_back(work);
-    work();
-    for (std::thread& t : pool) t.join();
+    // The G-buffer of the whole frame first (shadow rays read any pixel of it), then the shading.
+    hits_.assign(out.display.size(), Hit{});
+    in_parallel(out.height, [&](uint32_t y0, uint32_t y1) { gbuffer_rows(y0, y1); });
+    in_parallel(out.height, [&](uint32_t y0, uint32_t y1) { shade_rows(y0, y1, out); });
     return out;
   }
 
@@ -90,6 +80,21 @@ class Frame {
     uint32_t c = 0, r = 0;
     double t = -std::numeric_limits<double>::infinity();
   };
+
+  // Rows [0, rows) in chunks, taken by whichever thread is free: a chunk's pixels belong to it alone.
+  template <class Work>
+  static void in_parallel(uint32_t rows, const Work& work) {
+    constexpr uint32_t kChunk = 4;
+    std::atomic<uint32_t> next{0};
+    auto run = [&] {
+      for (uint32_t y0; (y0 = next.fetch_add(kChunk)) < rows;) work(y0, std::min(y0 + kChunk, rows));
+    };
+    const uint32_t threads = std::max(1u, std::min(std::thread::hardware_concurrency(), (rows + kChunk - 1) / kChunk));
+    std::vector<std::thread> pool;
+    for (uint32_t i = 1; i < threads; ++i) pool.emplace_back(run);
+    run();
+    for (std::thread& t : pool) t.join();
+  }
 
   void place_objects() {
     for (const CpuObject& object : desc_.objects) {
@@ -171,30 +176,73 @@ class Frame {
     s.position = texel.position;
     s.gloss = desc_.specular ? texel.decoded.gloss : 0.0;
     s.metallic = texel.decoded.metallic;
-    return lighting::shade(s, lights_, options_).display;
+    return lighting::shade(s, lights_, options_, shadow_test_).display;
   }
 
-  void render_rows(uint32_t row0, uint32_t row1, std::vector<Hit>& hits, ReferenceFrame& out) const {
+  // ---- Shadows: the march of lighting.glsl (shadow_ray, shadow_visibility), in double, over hits_.
+  glm::dvec2 screen_of(const glm::dvec3& world) const { return lighting::to_screen(view_, world); }
+
+  double shadow_ray(const glm::dvec3& start, const glm::dvec3& target) const {
+    const glm::dvec2 s0 = screen_of(start), s1 = screen_of(target);
+    const double t0 = glm::dot(start - desc_.view.centre, view_dir_), t1 = glm::dot(target - desc_.view.centre, view_dir_);
+    const int steps = int(std::clamp(std::ceil(glm::length(s1 - s0) / double(gpu::kShadowStepPx)), 1.0,
+                                     double(gpu::kShadowMaxSteps)));
+    const double thickness = lights_.shadows.thickness;
+    for (int k = 1; k <= steps; ++k) {
+      const double f = double(k) / double(steps);
+      const glm::dvec2 q = glm::mix(s0, s1, f);
+      if (q.x < 0.0 || q.y < 0.0 || q.x >= desc_.width || q.y >= desc_.height) return 1.0;
+      const Hit& h = hits_[size_t(q.y) * desc_.width + size_t(q.x)];
+      if (h.object < 0) continue;
+      const double ahead = h.t - glm::mix(t0, t1, f);
+      if (ahead > double(gpu::kShadowDepthBias) && ahead < thickness) return 0.0;
+    }
+    return 1.0;
+  }
+
+  double shadow_visibility(const lighting::Surface& s, const glm::dvec3& target, double softness) const {
+    const glm::dvec3 start = s.position + s.normal * double(gpu::kShadowNormalBias);
+    if (!(softness > 0.0)) return shadow_ray(start, target);
+    glm::dvec3 d = target - start;
+    const double len = glm::length(d);
+    if (!(len > 0.0)) return 1.0;
+    d /= len;
+    const glm::dvec3 u =
+        glm::normalize(glm::cross(d, std::abs(d.z) < 0.9 ? glm::dvec3(0, 0, 1) : glm::dvec3(1, 0, 0))) * softness;
+    const glm::dvec3 v = glm::cross(d, u);
+    return 0.25 * (shadow_ray(start, target + u) + shadow_ray(start, target - u) + shadow_ray(start, target + v) +
+                   shadow_ray(start, target - v));
+  }
+
+  bool overlaps(const Placed& p, uint32_t row0, uint32_t row1) const {
+    return uint32_t(p.y0) < row1 && uint32_t(p.y1) > row0;
+  }
+
+  // 1. The nearest opaque texel per pixel (the G-buffer pass), later objects winning exact ties.
+  void gbuffer_rows(uint32_t row0, uint32_t row1) {
     const uint32_t w = desc_.width;
-    hits.assign(size_t(row1 - row0) * w, Hit{});
-    auto overlaps = [&](const Placed& p) { return uint32_t(p.y0) < row1 && uint32_t(p.y1) > row0; };
-    // 1. The nearest opaque texel per pixel (the G-buffer pass), later objects winning exact ties.
+    std::vector<Hit>& hits = hits_;
     for (uint32_t i = 0; i < placed_.size(); ++i) {
       const Placed& p = placed_[i];
-      if (!overlaps(p)) continue;
+      if (!overlaps(p, row0, row1)) continue;
       for (uint32_t py = std::max(row0, uint32_t(p.y0)); py < std::min(row1, uint32_t(p.y1)); ++py)
         for (uint32_t px = uint32_t(p.x0); px < uint32_t(p.x1); ++px) {
           uint32_t c, r;
           if (!texel_at(p, px, py, c, r) || p.facing->color.u8(c, r, 3) / 255.0 < gpu::kOpaqueAlpha) continue;
           const Texel t = decode(p, c, r);
-          Hit& h = hits[size_t(py - row0) * w + px];
+          Hit& h = hits[size_t(py) * w + px];
           if (t.t >= h.t) h = {int32_t(i), c, r, t.t};
         }
     }
+  }
+
+  void shade_rows(uint32_t row0, uint32_t row1, ReferenceFrame& out) const {
+    const uint32_t w = desc_.width;
+    const std::vector<Hit>& hits = hits_;
     // 2. Those texels lit (the lighting pass): each pixel's survivor only.
     for (uint32_t py = row0; py < row1; ++py)
       for (uint32_t px = 0; px < w; ++px) {
-        const Hit& h = hits[size_t(py - row0) * w + px];
+        const Hit& h = hits[size_t(py) * w + px];
         if (h.object < 0) continue;
         const size_t o = size_t(py) * w + px;
         out.display[o] = shade(decode(placed_[size_t(h.object)], h.c, h.r));
@@ -203,7 +251,7 @@ class Frame {
     // 3. Translucent texels at least as near as the opaque one, back to front (the forward pass).
     for (uint32_t i : forward_order_) {
       const Placed& p = placed_[i];
-      if (!overlaps(p)) continue;
+      if (!overlaps(p, row0, row1)) continue;
       for (uint32_t py = std::max(row0, uint32_t(p.y0)); py < std::min(row1, uint32_t(p.y1)); ++py)
         for (uint32_t px = uint32_t(p.x0); px < uint32_t(p.x1); ++px) {
           uint32_t c, r;
@@ -211,7 +259,7 @@ class Frame {
           const double alpha = p.facing->color.u8(c, r, 3) / 255.0;
           if (alpha >= gpu::kOpaqueAlpha) continue;
           const Texel t = decode(p, c, r);
-          if (t.t < hits[size_t(py - row0) * w + px].t) continue;  // behind the opaque texel
+          if (t.t < hits[size_t(py) * w + px].t) continue;  // behind the opaque texel
           const size_t o = size_t(py) * w + px;
           out.display[o] = alpha * shade(t) + (1.0 - alpha) * out.display[o];
           out.coverage[o] = Coverage::translucent;
@@ -227,6 +275,10 @@ class Frame {
   glm::dvec3 background_{0.0};
   std::vector<Placed> placed_;
   std::vector<uint32_t> forward_order_;
+  std::vector<Hit> hits_;  // the whole frame's G-buffer
+  lighting::ShadowTest shadow_test_ = [this](const lighting::Surface& s, const glm::dvec3& target, double softness) {
+    return shadow_visibility(s, target, softness);
+  };
 };
 
 }  // namespace

@@ -14,6 +14,7 @@
 #include "engine/gpu/error.h"
 #include "engine/gpu/target.h"
 #include "engine/runtime/set_layouts.h"
+#include "engine/view/dimetric.h"
 #include "relume/push/sprite.h"
 #include "relume/runtime.h"
 #include "relume/shading.h"
@@ -101,6 +102,10 @@ gpu::GpuSpotLight to_gpu(const lighting::SpotLight& s, const glm::dvec3& centre)
                       {float(cos_inner), cos_inner <= cos_outer ? 1.0f : 0.0f, 0.0f, 0.0f}};
   if (!(len > 0.0)) g.radiance = {0, 0, 0, 0};  // the reference: a spot without an axis adds nothing
   return g;
+}
+
+gpu::GpuShadowLight shadow_to_gpu(const gpu::GpuSpotLight& g, uint32_t kind, float softness) {
+  return {g.position, g.radiance, {g.falloff.x, g.falloff.y, float(kind), std::max(softness, 0.0f)}, g.direction, g.cone};
 }
 
 // The falloffs in use, one bit each (the shaders contain only their code).
@@ -390,8 +395,9 @@ struct Renderer::PreparedFrame {
 
   // Pipeline variants: what this frame's lighting needs; the G-buffer pass does no lighting, only the
   // object path matters to it (fewer variants).
-  gpu::LightUniforms light_uniforms{};  // kLightLoopAllUniforms only
-  std::array<gpu::SpecValue, 12> lighting_spec{};
+  gpu::LightUniforms light_uniforms{};  // kLightLoopAllUniforms, and the shadow-casting lights
+  uint32_t shadow_lights = 0;           // in light_uniforms.shadow
+  std::array<gpu::SpecValue, 13> lighting_spec{};
   std::array<gpu::SpecValue, 2> gbuffer_spec{};
 };
 
@@ -521,7 +527,7 @@ const gpu::Pipeline& Renderer::pipeline(Pass pass, std::span<const gpu::SpecValu
   auto it = pipelines_.find(key);
   if (it != pipelines_.end()) return it->second;
 
-  gpu::SetBindings sets[2] = {frame_bindings_, texture_bindings_};
+  gpu::SetBindings sets[3] = {frame_bindings_, texture_bindings_, texture_bindings_};
   gpu::GraphicsPipelineDesc d;
   d.specialization = spec;
   d.declared_sets = sets;
@@ -676,18 +682,65 @@ double Renderer::binning_threshold(const lighting::Options& options, bool specul
 
 void Renderer::prepare_lights(const lighting::View& view, const FrameDesc& frame, bool specular, PreparedFrame& out,
                               FrameStats& stats) {
-  const lighting::LightSet& lights = lights_of(frame);
-  for (const lighting::DirectionalLight& d : lights.directional) {
+  const lighting::LightSet& frame_lights = lights_of(frame);
+  // Shadow-casting lights go to their own array (LightUniforms::shadow): every lit pixel marches their
+  // rays, so they are neither binned nor in the other loops.
+  const lighting::LightSet* lights = &frame_lights;
+  auto casts = [](const auto& light) { return light.shadow.enabled; };
+  const bool any_shadows = std::any_of(frame_lights.directional.begin(), frame_lights.directional.end(), casts) ||
+                           std::any_of(frame_lights.point.begin(), frame_lights.point.end(), casts) ||
+                           std::any_of(frame_lights.spot.begin(), frame_lights.spot.end(), [](const lighting::SpotLight& l) {
+                             return l.light.shadow.enabled;
+                           });
+  if (any_shadows) {
+    unshadowed_.ambient = frame_lights.ambient;
+    unshadowed_.directional.clear(), unshadowed_.point.clear(), unshadowed_.spot.clear();
+    std::vector<gpu::GpuShadowLight> shadowed;
+    for (const lighting::DirectionalLight& d : frame_lights.directional) {
+      const double len = glm::length(d.toward);
+      if (!d.shadow.enabled) {
+        unshadowed_.directional.push_back(d);
+      } else if (len > 0.0) {
+        gpu::GpuSpotLight g{};
+        g.radiance = v4(glm::dvec3(d.colour) * double(d.intensity));
+        g.direction = v4(d.toward / len);
+        shadowed.push_back(shadow_to_gpu(g, gpu::kShadowKindDirectional, d.shadow.softness));
+      }
+    }
+    for (const lighting::PointLight& l : frame_lights.point) {
+      if (!l.shadow.enabled) {
+        unshadowed_.point.push_back(l);
+        continue;
+      }
+      const gpu::GpuPointLight g = to_gpu(l, frame.view.centre);
+      shadowed.push_back(shadow_to_gpu({g.position, g.radiance, g.falloff, {}, {}}, gpu::kShadowKindPoint, l.shadow.softness));
+    }
+    for (const lighting::SpotLight& l : frame_lights.spot) {
+      if (!l.light.shadow.enabled) {
+        unshadowed_.spot.push_back(l);
+        continue;
+      }
+      shadowed.push_back(shadow_to_gpu(to_gpu(l, frame.view.centre), gpu::kShadowKindSpot, l.light.shadow.softness));
+    }
+    if (shadowed.size() > gpu::kMaxShadowLights)
+      throw std::invalid_argument("renderer: " + std::to_string(shadowed.size()) +
+                                  " shadow-casting lights in one frame; at most " +
+                                  std::to_string(gpu::kMaxShadowLights));
+    std::copy(shadowed.begin(), shadowed.end(), out.light_uniforms.shadow);
+    out.shadow_lights = uint32_t(shadowed.size());
+    lights = &unshadowed_;
+  }
+  for (const lighting::DirectionalLight& d : lights->directional) {
     const double len = glm::length(d.toward);
     if (!(len > 0.0)) continue;
     out.directional.push_back({v4(d.toward / len), v4(glm::dvec3(d.colour) * double(d.intensity))});
   }
-  for (const lighting::PointLight& l : lights.point) out.point_lights.push_back(to_gpu(l, frame.view.centre));
-  for (const lighting::SpotLight& s : lights.spot) out.spot_lights.push_back(to_gpu(s, frame.view.centre));
+  for (const lighting::PointLight& l : lights->point) out.point_lights.push_back(to_gpu(l, frame.view.centre));
+  for (const lighting::SpotLight& s : lights->spot) out.spot_lights.push_back(to_gpu(s, frame.view.centre));
 
   const double threshold = binning_threshold(frame.options, specular);
-  lighting::bin_point_lights(lights.point, view, point_tiles_, desc_.tile_size, threshold);
-  lighting::bin_spot_lights(lights.spot, view, spot_tiles_, desc_.tile_size, threshold);
+  lighting::bin_point_lights(lights->point, view, point_tiles_, desc_.tile_size, threshold);
+  lighting::bin_spot_lights(lights->spot, view, spot_tiles_, desc_.tile_size, threshold);
   flatten(point_tiles_, out.point_tiles);
   flatten(spot_tiles_, out.spot_tiles);
 
@@ -714,6 +767,7 @@ void Renderer::prepare_lights(const lighting::View& view, const FrameDesc& frame
   stats.point_lights = uint32_t(out.point_lights.size());
   stats.spot_lights = uint32_t(out.spot_lights.size());
   stats.directional_lights = uint32_t(out.directional.size());
+  stats.shadowed_lights = out.shadow_lights;
 }
 
 Renderer::PreparedFrame Renderer::prepare(VkExtent2D extent, const FrameDesc& frame, FrameStats& stats) {
@@ -737,6 +791,14 @@ Renderer::PreparedFrame Renderer::prepare(VkExtent2D extent, const FrameDesc& fr
   u.tiles = {uint32_t(point_tiles_.tile_size), uint32_t(point_tiles_.tiles_x), uint32_t(point_tiles_.tiles_y), 0u};
   u.counts = {uint32_t(out.directional.size()), uint32_t(out.point_lights.size()), uint32_t(out.spot_lights.size()),
               0u};
+  // Screen px of a camera-relative point: view::project's rows scaled by the zoom (y down), about the centre.
+  const glm::dvec2 px = view::project(frame.view.angle_deg, {1, 0, 0}) * frame.view.zoom;
+  const glm::dvec2 py = view::project(frame.view.angle_deg, {0, 1, 0}) * frame.view.zoom;
+  const glm::dvec2 pz = view::project(frame.view.angle_deg, {0, 0, 1}) * frame.view.zoom;
+  u.project_x = v4({px.x, py.x, pz.x}, 0.5 * width);
+  u.project_y = v4({-px.y, -py.y, -pz.y}, 0.5 * height);
+  const lighting::ShadowSettings& shadows = lights_of(frame).shadows;
+  u.shadow = {float(shadows.thickness), float(shadows.reach), 0.0f, 0.0f};
 
   const uint32_t falloffs = falloff_mask(lights_of(frame));
   const uint32_t from_buffer = desc_.object_path == ObjectPath::instance_buffer ? 1u : 0u;
@@ -753,6 +815,7 @@ Renderer::PreparedFrame Renderer::prepare(VkExtent2D extent, const FrameDesc& fr
       {gpu::kSpecLightLoop, out.light_loop},
       {gpu::kSpecUniformPointCount, out.light_loop == gpu::kLightLoopAllUniforms ? uint32_t(out.point_lights.size()) : 0u},
       {gpu::kSpecUniformSpotCount, out.light_loop == gpu::kLightLoopAllUniforms ? uint32_t(out.spot_lights.size()) : 0u},
+      {gpu::kSpecShadowLights, out.shadow_lights},
   }};
   out.gbuffer_spec = {{{gpu::kSpecObjectsFromBuffer, from_buffer}, {gpu::kSpecSpriteTriangles, 1u}}};
   return out;
@@ -776,6 +839,12 @@ uint64_t Renderer::upload(Slot& slot, const PreparedFrame& frame) const {
 
 // ---- pass recording ----
 
+// The G-buffer as the shadow march reads it (set kSetShadow; both shading passes declare it).
+void Renderer::bind_shadow_set(VkCommandBuffer cmd, const gpu::Pipeline& p) const {
+  vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, p.layout.get(), gpu::kSetShadow, 1, &gbuffer_->set, 0,
+                          nullptr);
+}
+
 // 1. Opaque texels into the G-buffer, in page order (fewest set binds; the depth test makes the order
 // irrelevant), depth from each texel's reconstructed position.
 void Renderer::record_gbuffer_pass(VkCommandBuffer cmd, const gpu::Pipeline& p, const PreparedFrame& frame,
@@ -794,6 +863,13 @@ void Renderer::record_gbuffer_pass(VkCommandBuffer cmd, const gpu::Pipeline& p, 
   for (int i = 0; i < 3; ++i)
     colors[i] = gpu::attachment(gbuffer_->color[i].view.get(), VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, color_load,
                                 VK_ATTACHMENT_STORE_OP_STORE);
+  // The shadow march reads positions at any pixel: where no texel is, one far behind everything
+  // (kShadowFarBehind along the view direction), so that one fetch says both "empty" and "not in front".
+  if (frame.shadow_lights) {
+    colors[2].loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
+    const glm::dvec3 far = -double(gpu::kShadowFarBehind) * frame.view_dir;
+    colors[2].clearValue.color = {{float(far.x), float(far.y), float(far.z), 0.0f}};
+  }
   VkClearValue farthest{};
   farthest.depthStencil = {1.0f, 0};
   const VkRenderingAttachmentInfo depth =
@@ -801,7 +877,7 @@ void Renderer::record_gbuffer_pass(VkCommandBuffer cmd, const gpu::Pipeline& p, 
                       VK_ATTACHMENT_STORE_OP_STORE, farthest);
   gpu::begin_rendering(cmd, gbuffer_->extent, colors, &depth);
   const std::span<const PreparedFrame::SpriteDraw> draws = frame.gbuffer_draws();
-  if (!draws.empty() && !getenv("XX_NOGB")) {
+  if (!draws.empty()) {
     binder.bind(p);
     for (size_t i = 0; i < draws.size();) {
       const PageId page = draws[i].page;
@@ -840,10 +916,11 @@ void Renderer::record_gbuffer_pass(VkCommandBuffer cmd, const gpu::Pipeline& p, 
 // (LightingBounds::covered), or one rect over the target that also writes the background.
 void Renderer::record_lighting_pass(VkCommandBuffer cmd, const gpu::Pipeline& p, const PreparedFrame& frame,
                                     SpriteBinder& binder) const {
-  if (frame.lighting_rects.empty() || getenv("XX_NOLIGHT")) return;
+  if (frame.lighting_rects.empty()) return;
   binder.bind(p);
   vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, p.layout.get(), gpu::kSetGBuffer, 1, &gbuffer_->set, 0,
                           nullptr);
+  bind_shadow_set(cmd, p);
   vkCmdDraw(cmd, 6 * uint32_t(frame.lighting_rects.size()), 1, 0, 0);
   ++binder.stats.draws;
 }
@@ -851,6 +928,7 @@ void Renderer::record_lighting_pass(VkCommandBuffer cmd, const gpu::Pipeline& p,
 // 3. Translucent texels blended over the lit image, back to front, depth-tested against the G-buffer.
 void Renderer::record_forward_pass(const gpu::Pipeline& p, const PreparedFrame& frame, SpriteBinder& binder) const {
   binder.bind(p);
+  bind_shadow_set(binder.cmd, p);
   for (const PreparedFrame::SpriteDraw& d : frame.forward_draws()) {
     binder.bind_page(d.page);
     binder.draw_rects(&frame.objects[d.object], d.first, d.count);
@@ -892,7 +970,7 @@ FrameStats Renderer::record(VkCommandBuffer cmd, const gpu::FrameTarget& target,
                       VK_ATTACHMENT_STORE_OP_DONT_CARE);
   gpu::begin_rendering(cmd, target.extent, {&color, 1}, &depth);
   record_lighting_pass(cmd, lighting_pipeline, prepared, binder);
-  if (forward_pipeline && !getenv("XX_NOFWD")) record_forward_pass(*forward_pipeline, prepared, binder);
+  if (forward_pipeline) record_forward_pass(*forward_pipeline, prepared, binder);
   vkCmdEndRendering(cmd);
   if (frame.overlay) record_overlay_pass(cmd, target, frame);
 

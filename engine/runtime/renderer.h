@@ -98,7 +98,8 @@ struct FrameStats {
   uint32_t objects_culled = 0;  // off screen, clipped away or empty facings
   uint32_t draws = 0;           // draw calls of the frame (sprite passes and lighting)
   uint32_t page_binds = 0;
-  uint32_t point_lights = 0, spot_lights = 0, directional_lights = 0;
+  uint32_t point_lights = 0, spot_lights = 0, directional_lights = 0;  // without the shadow-casting ones
+  uint32_t shadowed_lights = 0;  // shadow-casting lights of any kind (each marches a ray per lit pixel)
   uint32_t max_lights_per_tile = 0;
   double mean_lights_per_tile = 0.0;
   bool light_lists_used = false;  // the lighting read per-tile lists (LightLoop) this frame
@@ -153,6 +154,7 @@ class Renderer {
   void record_lighting_pass(VkCommandBuffer cmd, const gpu::Pipeline& p, const PreparedFrame& frame,
                             SpriteBinder& binder) const;
   void record_forward_pass(const gpu::Pipeline& p, const PreparedFrame& frame, SpriteBinder& binder) const;
+  void bind_shadow_set(VkCommandBuffer cmd, const gpu::Pipeline& p) const;
 
   const gpu::Device& device_;
   const SpritePages& pages_;
@@ -165,6 +167,7 @@ class Renderer {
   std::unique_ptr<GBuffer> gbuffer_;
   std::map<std::vector<uint32_t>, gpu::Pipeline> pipelines_;
   lighting::TileLists point_tiles_, spot_tiles_;
+  lighting::LightSet unshadowed_;  // prepare_lights' scratch: the frame's lights less the shadow-casting ones
   mutable std::vector<uint8_t> covered_tiles_;  // lighting_rects' scratch, kept to reuse its memory
   mutable std::vector<TexelSpan> span_scratch_;        // the sprite rects' and polygons' likewise
   mutable std::vector<glm::dvec2> polygon_scratch_;

@@ -128,6 +128,7 @@ std::string to_json(const Scene& s) {
   for (const SceneDirectionalLight& l : s.lights.directional) {
     Json d = {{"direction", vec(l.direction)}, {"color", vec(l.color)}, {"intensity", l.intensity}};
     if (l.spin) d["motion"] = {{"spin", {{"period_s", l.spin->period_s}}}};
+    if (l.shadow) d["shadow"] = {{"softness", l.shadow->softness}};
     directional.push_back(d);
   }
   lights["directional"] = directional;
@@ -140,6 +141,7 @@ std::string to_json(const Scene& s) {
     p["intensity"] = l.intensity;
     put_attenuation(p, l.falloff, l.k, l.range);
     if (l.orbit) p["motion"] = orbit_json(*l.orbit);
+    if (l.shadow) p["shadow"] = {{"softness", l.shadow->softness}};
     point.push_back(p);
   }
   lights["point"] = point;
@@ -154,6 +156,7 @@ std::string to_json(const Scene& s) {
     p["inner_deg"] = l.inner_deg;
     p["outer_deg"] = l.outer_deg;
     if (l.orbit) p["motion"] = orbit_json(*l.orbit);
+    if (l.shadow) p["shadow"] = {{"softness", l.shadow->softness}};
     spot.push_back(p);
   }
   lights["spot"] = spot;
@@ -161,7 +164,9 @@ std::string to_json(const Scene& s) {
   j["lighting"] = {{"model", to_string(s.lighting.model)},
                    {"exposure", s.lighting.exposure},
                    {"tonemap", to_string(s.lighting.tonemap)},
-                   {"specular", s.lighting.specular}};
+                   {"specular", s.lighting.specular},
+                   {"shadow_thickness", s.lighting.shadows.thickness},
+                   {"shadow_reach", s.lighting.shadows.reach}};
   // nlohmann writes doubles in the shortest form that reads back to the same bits.
   return j.dump(2) + "\n";
 }
@@ -221,6 +226,16 @@ struct Reader : JsonReader<SceneFormatError> {
     position = orbit_position(o, 0.0);
   }
 };
+
+// "shadow": {"softness": s}: the light casts shadows.
+std::optional<SceneShadow> read_shadow(const Reader& r, const Json& j, const std::string& path) {
+  const Json* sj = r.optional(j, "shadow");
+  if (!sj) return std::nullopt;
+  r.object(*sj, path + ".shadow", {"softness"});
+  SceneShadow shadow;
+  if (const Json* v = r.optional(*sj, "softness")) shadow.softness = r.non_negative(*v, path + ".shadow.softness");
+  return shadow;
+}
 
 }  // namespace
 
@@ -309,7 +324,7 @@ Scene parse_scene_json(const std::string& text, const std::filesystem::path& fil
       const Json& list = r.array(*lj, "directional", "lights");
       for (std::size_t i = 0; i < list.size(); ++i) {
         std::string path = "lights.directional[" + std::to_string(i) + "]";
-        r.object(list[i], path, {"direction", "color", "intensity", "motion"});
+        r.object(list[i], path, {"direction", "color", "intensity", "motion", "shadow"});
         SceneDirectionalLight l;
         l.direction = r.direction(r.at(list[i], "direction", path), path + ".direction");
         l.color = r.color(r.at(list[i], "color", path), path + ".color");
@@ -320,6 +335,7 @@ Scene parse_scene_json(const std::string& text, const std::filesystem::path& fil
           r.object(sj, path + ".motion.spin", {"period_s"});
           l.spin = LightSpin{r.positive(r.at(sj, "period_s", path + ".motion.spin"), path + ".motion.spin.period_s")};
         }
+        l.shadow = read_shadow(r, list[i], path);
         s.lights.directional.push_back(l);
       }
     }
@@ -327,12 +343,13 @@ Scene parse_scene_json(const std::string& text, const std::filesystem::path& fil
       const Json& list = r.array(*lj, "point", "lights");
       for (std::size_t i = 0; i < list.size(); ++i) {
         std::string path = "lights.point[" + std::to_string(i) + "]";
-        r.object(list[i], path, {"position", "color", "intensity", "falloff", "k", "range", "motion"});
+        r.object(list[i], path, {"position", "color", "intensity", "falloff", "k", "range", "motion", "shadow"});
         ScenePointLight l;
         r.placement(list[i], path, l.position, l.orbit);
         l.color = r.color(r.at(list[i], "color", path), path + ".color");
         r.intensity(list[i], path, l.intensity);
         r.attenuation(list[i], path, l.falloff, l.k, l.range);
+        l.shadow = read_shadow(r, list[i], path);
         s.lights.point.push_back(l);
       }
     }
@@ -342,7 +359,7 @@ Scene parse_scene_json(const std::string& text, const std::filesystem::path& fil
         std::string path = "lights.spot[" + std::to_string(i) + "]";
         r.object(list[i], path,
                  {"position", "direction", "color", "intensity", "falloff", "k", "range", "inner_deg", "outer_deg",
-                  "motion"});
+                  "motion", "shadow"});
         SceneSpotLight l;
         r.placement(list[i], path, l.position, l.orbit);
         l.direction = r.direction(r.at(list[i], "direction", path), path + ".direction");
@@ -353,19 +370,30 @@ Scene parse_scene_json(const std::string& text, const std::filesystem::path& fil
         if (const Json* v = r.optional(list[i], "outer_deg")) l.outer_deg = r.number(*v, path + ".outer_deg");
         if (!(l.inner_deg >= 0.0 && l.inner_deg <= l.outer_deg && l.outer_deg < 90.0))
           r.fail(path, "expected 0 <= inner_deg <= outer_deg < 90");
+        l.shadow = read_shadow(r, list[i], path);
         s.lights.spot.push_back(l);
       }
     }
   }
   if (const Json* lj = r.optional(j, "lighting")) {
-    r.object(*lj, "lighting", {"model", "exposure", "tonemap", "specular"});
+    r.object(*lj, "lighting", {"model", "exposure", "tonemap", "specular", "shadow_thickness", "shadow_reach"});
     if (const Json* m = r.optional(*lj, "model"))
       s.lighting.model = r.choice(*m, "lighting.model", {LightingModel::paper, LightingModel::extended});
     if (const Json* e = r.optional(*lj, "exposure")) s.lighting.exposure = r.positive(*e, "lighting.exposure");
     if (const Json* t = r.optional(*lj, "tonemap"))
       s.lighting.tonemap = r.choice(*t, "lighting.tonemap", {ToneMap::clamp, ToneMap::reinhard, ToneMap::aces_fitted});
     if (const Json* sp = r.optional(*lj, "specular")) s.lighting.specular = r.boolean(*sp, "lighting.specular");
+    if (const Json* t = r.optional(*lj, "shadow_thickness"))
+      s.lighting.shadows.thickness = r.positive(*t, "lighting.shadow_thickness");
+    if (const Json* t = r.optional(*lj, "shadow_reach")) s.lighting.shadows.reach = r.positive(*t, "lighting.shadow_reach");
   }
+  size_t casting = 0;
+  for (const auto& l : s.lights.directional) casting += l.shadow.has_value();
+  for (const auto& l : s.lights.point) casting += l.shadow.has_value();
+  for (const auto& l : s.lights.spot) casting += l.shadow.has_value();
+  if (casting > lighting::kMaxShadowedLights)
+    r.fail("lights", std::to_string(casting) + " lights cast shadows; at most " +
+                         std::to_string(lighting::kMaxShadowedLights) + " may (each marches a ray per lit pixel)");
   return s;
 }
 

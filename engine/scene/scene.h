@@ -95,12 +95,19 @@ struct LightSpin {
   bool operator==(const LightSpin&) const = default;
 };
 
+// A light that casts shadows (JSON "shadow": {"softness": s}); absent: it casts none.
+struct SceneShadow {
+  double softness = 0.0;  // world px, >= 0 (lighting::Shadow)
+  bool operator==(const SceneShadow&) const = default;
+};
+
 // New members go last so existing aggregate initialisers keep their meaning.
 struct SceneDirectionalLight {
   glm::dvec3 direction{0.0, 0.0, 1.0};  // toward the light at t = 0 (need not be unit length; not zero)
   glm::dvec3 color{1.0};
   double intensity = 1.0;         // >= 0, multiplies color
   std::optional<LightSpin> spin;  // JSON "motion": {"spin": ...}
+  std::optional<SceneShadow> shadow;
   bool operator==(const SceneDirectionalLight&) const = default;
 };
 
@@ -114,6 +121,7 @@ struct ScenePointLight {
   std::optional<double> range;      // world px; absent = unbounded (required for inverse_square)
   double intensity = 1.0;           // >= 0, multiplies color
   std::optional<LightOrbit> orbit;  // JSON "motion": {"orbit": ...}
+  std::optional<SceneShadow> shadow;
   bool operator==(const ScenePointLight&) const = default;
 };
 
@@ -127,6 +135,7 @@ struct SceneSpotLight {
   double inner_deg = 20.0, outer_deg = 30.0;  // full intensity inside inner, none outside outer (half-angles)
   double intensity = 1.0;
   std::optional<LightOrbit> orbit;  // as ScenePointLight; the direction does not turn with it
+  std::optional<SceneShadow> shadow;
   bool operator==(const SceneSpotLight&) const = default;
 };
 
@@ -148,6 +157,7 @@ struct SceneLighting {
   double exposure = 1.0;
   ToneMap tonemap = ToneMap::clamp;
   bool specular = true;  // extended model only: Blinn-Phong for sprites with a gloss layer (no effect in paper)
+  lighting::ShadowSettings shadows;  // "shadow_thickness", "shadow_reach" (world px, > 0)
   bool operator==(const SceneLighting&) const = default;
 };
 

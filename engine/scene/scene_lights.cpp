@@ -29,11 +29,14 @@ lighting::LightSet lights_at(const Scene& scene, double time_s) {
     d.toward = l.spin ? spin_direction(l.direction, *l.spin, time_s) : l.direction;
     d.colour = colour(l.color);
     d.intensity = float(l.intensity);
+    if (l.shadow) d.shadow = {true, float(l.shadow->softness)};
     out.directional.push_back(d);
   }
-  for (const ScenePointLight& l : in.point)
+  for (const ScenePointLight& l : in.point) {
     out.point.push_back(point_light(l.orbit ? orbit_position(*l.orbit, time_s) : l.position, l.color, l.intensity,
                                     l.falloff, l.k, l.range));
+    if (l.shadow) out.point.back().shadow = {true, float(l.shadow->softness)};
+  }
   for (const SceneSpotLight& l : in.spot) {
     lighting::SpotLight sp;
     sp.light = point_light(l.orbit ? orbit_position(*l.orbit, time_s) : l.position, l.color, l.intensity, l.falloff,
@@ -41,8 +44,10 @@ lighting::LightSet lights_at(const Scene& scene, double time_s) {
     sp.direction = l.direction;
     sp.inner_deg = float(l.inner_deg);
     sp.outer_deg = float(l.outer_deg);
+    if (l.shadow) sp.light.shadow = {true, float(l.shadow->softness)};
     out.spot.push_back(sp);
   }
+  out.shadows = scene.lighting.shadows;
   return out;
 }
 

@@ -107,7 +107,7 @@ int run(const Options& o) {
     const relume::Vec3 p = relume.object(h).position;
     if (p.z == ground_z) ground.push_back({p.x, p.y});
   }
-  const double half_tile = tile.box_max.x;
+  const double half_tile = std::max(tile.texel_max.x, tile.texel_max.y);
   auto walkable = [&](double x, double y) {
     return std::any_of(ground.begin(), ground.end(), [&](const Ground& g) {
       return std::abs(x - g.x) <= half_tile && std::abs(y - g.y) <= half_tile;
@@ -124,21 +124,22 @@ int run(const Options& o) {
       if (std::hypot(g.x + g.y - r, g.y - g.x - u) < std::hypot(best->x + best->y - r, best->y - best->x - u)) best = &g;
     return *best;
   };
-  ground_z += tile.box_max.z;  // the tiles' top face
+  ground_z += tile.texel_max.z;  // the tiles' top face: their highest texels
 
   // The character stands on the ground: its sprite's lowest texel on the tiles' top face.
   const relume::SpriteHandle player_sprite = relume.load_sprite(o.seed_assets / "sprites/player");
-  const double feet = -relume.sprite_info(player_sprite).box_min.z;
+  const double feet = -relume.sprite_info(player_sprite).texel_min.z;
   const Ground start = ground_at(0.5, 0.5);
   relume::Vec3 at{start.x, start.y, ground_z + feet};
   const relume::ObjectHandle player = relume.create_object({.sprite = player_sprite, .position = at});
   const relume::Vec3 lamp_offset{0, 0, 60};
   const relume::LightHandle lamp = relume.create_light(relume::PointLightDesc{
       .position = {at.x, at.y, at.z + lamp_offset.z}, .colour = {1.0f, 0.85f, 0.6f}, .intensity = 1.6f,
-      .falloff = relume::Falloff::paper_squared, .k = 1.0f});
+      .falloff = relume::Falloff::paper_squared, .k = 1.0f, .shadows = true, .shadow_softness = 4.0f});
 
   // Torches on four ground tiles around the map: a glowing sphere each, its light just above it (a light
-  // inside the sphere would light only its inside).
+  // inside the sphere would light only its inside). The lamp alone casts shadows (each shadow-casting
+  // light marches a ray per lit pixel: on a CPU rasterizer that is the frame's largest cost).
   const relume::SpriteHandle flame_sprite = relume.load_sprite(o.seed_assets / "sprites/lights/point");
   const relume::SpriteInfo flame = relume.sprite_info(flame_sprite);
   std::vector<Torch> torches;
@@ -146,13 +147,13 @@ int run(const Options& o) {
   for (double fr : {0.2, 0.8})
     for (double fu : {0.2, 0.8}) {
       const Ground g = ground_at(fr, fu);
-      const relume::Vec3 p{g.x, g.y, ground_z - flame.box_min.z + 24.0};
+      const relume::Vec3 p{g.x, g.y, ground_z - flame.texel_min.z + 24.0};
       Torch t;
       t.flame = relume.create_object({.sprite = flame_sprite, .position = p});
       t.base = 1.3f;
       t.phase = 1.7 * i++;
       t.light = relume.create_light(relume::PointLightDesc{
-          .position = {p.x, p.y, p.z + flame.box_max.z + 12.0}, .colour = {1.0f, 0.55f, 0.25f},
+          .position = {p.x, p.y, p.z + flame.texel_max.z + 12.0}, .colour = {1.0f, 0.55f, 0.25f},
           .intensity = t.base, .falloff = relume::Falloff::paper_squared, .k = 1.2f});
       torches.push_back(t);
     }

@@ -66,6 +66,9 @@ enum class Falloff : uint8_t {
   inverse_square,  // 1/(1 + k d^2), windowed to reach 0 at `range` (range <= 0: no window)
 };
 
+// Shadows from sprites onto sprites: each lit pixel's ray toward the light is marched across the frame's
+// visible texels (their 3D positions). At most 8 shadow-casting lights at once; each costs a ray march per
+// lit pixel, so a scene keeps a few among hundreds of plain ones. docs/LIGHTING.md, "Shadows".
 struct PointLightDesc {
   Vec3 position;  // world px
   Rgb colour;
@@ -73,6 +76,8 @@ struct PointLightDesc {
   Falloff falloff = Falloff::paper_linear;
   float k = 0.01f;
   float range = 0.0f;  // inverse_square only
+  bool shadows = false;
+  float shadow_softness = 0.0f;  // world px: the light's radius (0: hard edges, one ray; else four)
 };
 
 struct SpotLightDesc {
@@ -86,6 +91,8 @@ struct DirectionalLightDesc {
   Vec3 toward{0.0, 0.0, 1.0};  // direction toward the light, any non-zero length
   Rgb colour;
   float intensity = 1.0f;
+  bool shadows = false;
+  float shadow_softness = 0.0f;  // world px of spread at the shadow ray's reach
 };
 
 enum class LightingModel : uint8_t {
@@ -101,6 +108,10 @@ struct LightingDesc {
   ToneMap tone_map = ToneMap::clamp;
   bool specular = true;              // extended only
   Rgb background{0.0f, 0.0f, 0.0f};  // linear colour where no sprite is
+  // What a sprite cannot know: how far behind its visible surface an occluder extends (its hidden back
+  // side), and how far a directional light's shadow ray runs (world px, > 0).
+  double shadow_thickness = 40.0;
+  double shadow_reach = 320.0;
 };
 
 // ---- The camera: which world point is at the centre of the image, and how large.
@@ -137,7 +148,10 @@ struct SpriteInfo {
   uint32_t facings = 0;                    // pre-rendered rotations of the rest pose
   std::vector<double> facing_degrees;      // in the order the sprite lists them
   std::vector<AnimationInfo> animations;   // every frame of each is on the GPU: playing uploads nothing
-  Vec3 box_min, box_max;                   // world px around the origin that its texels occupy
+  Vec3 box_min, box_max;                   // the sprite's stated box (world px around the origin)
+  // The box its covered texels actually occupy, over every view (tight: the stated box may be larger).
+  // To stand a sprite on a surface, put its origin texel_min.z above it.
+  Vec3 texel_min, texel_max;
   double view_angle_deg = 30.0;
 };
 
@@ -153,7 +167,8 @@ struct PlayDesc {
 struct FrameInfo {
   uint32_t objects_drawn = 0;
   uint32_t objects_culled = 0;  // off screen or empty
-  uint32_t point_lights = 0, spot_lights = 0, directional_lights = 0;
+  uint32_t point_lights = 0, spot_lights = 0, directional_lights = 0;  // casting no shadows
+  uint32_t shadowed_lights = 0;
   uint32_t draws = 0;
   double cpu_ms = 0.0;  // Relume's recording and uploads
 };
@@ -242,6 +257,7 @@ class RELUME_API Runtime {
   void set_light_position(LightHandle light, const Vec3& position);
   void set_light_intensity(LightHandle light, float intensity);
   void set_light_colour(LightHandle light, const Rgb& colour);
+  void set_light_shadows(LightHandle light, bool shadows, float softness = 0.0f);
   size_t light_count() const;
 
   // -- The whole frame.

@@ -32,9 +32,11 @@ set_tests_properties(Examples.BuildAgainstInstalledPackage PROPERTIES FIXTURES_S
 set(seed ${PROJECT_SOURCE_DIR}/../shared/seed-assets)
 set(examples_bin ${install_work}/examples-build)
 add_test(NAME Examples.WalkerHeadless
-         COMMAND ${examples_bin}/walker/relume-walker ${seed} --headless --frames 90 --out ${install_work}/walker.png)
+         COMMAND ${examples_bin}/walker/relume-walker ${seed} --headless --frames 40 --width 640 --height 480
+                 --out ${install_work}/walker.png)
 add_test(NAME Examples.WalkerInAWindow
-         COMMAND ${XVFB_RUN} -a -s "-screen 0 1024x768x24" ${examples_bin}/walker/relume-walker ${seed} --frames 30)
+         COMMAND ${XVFB_RUN} -a -s "-screen 0 1024x768x24" ${examples_bin}/walker/relume-walker ${seed} --frames 20
+                 --width 640 --height 480 --autopilot)
 add_test(NAME Examples.EmbeddedDrawsIntoTheGamesImage
          COMMAND ${examples_bin}/embedded/relume-embedded ${seed} --out ${install_work}/embedded.png)
 foreach(t Examples.WalkerHeadless Examples.WalkerInAWindow Examples.EmbeddedDrawsIntoTheGamesImage)

@@ -286,6 +286,36 @@ TEST_F(ApiTest, SceneAnimationsPlayTheSameInTheCliAndTheApi) {
   }
 }
 
+// Shadows through the API: a light switched to cast shadows darkens part of the map and nothing else
+// changes; the ninth shadow-casting light is refused.
+TEST_F(ApiTest, LightsCastShadowsWhenAsked) {
+  runtime = std::make_unique<relume::Runtime>(headless(320, 240));
+  relume::Runtime::SceneContents map = runtime->load_scene(kSeed / "maps/testMap.yaml");
+  runtime->draw();
+  const relume::Image lit = runtime->read_image();
+  for (relume::LightHandle h : map.lights) runtime->set_light_shadows(h, true);
+  EXPECT_EQ(runtime->draw().shadowed_lights, map.lights.size());
+  const relume::Image shadowed = runtime->read_image();
+  size_t darker = 0, brighter = 0;
+  for (size_t i = 0; i < lit.rgba.size(); ++i) {
+    darker += shadowed.rgba[i] + 8 < lit.rgba[i];
+    brighter += shadowed.rgba[i] > lit.rgba[i] + 1;
+  }
+  EXPECT_GT(darker, 2000u) << "the map's walls cast no shadow";
+  EXPECT_EQ(brighter, 0u) << "a shadow can only take light away";
+  for (relume::LightHandle h : map.lights) runtime->set_light_shadows(h, false);
+  runtime->draw();
+  EXPECT_EQ(runtime->read_image().rgba, lit.rgba) << "shadows off draws the frame as before";
+
+  std::vector<relume::LightHandle> casting;
+  for (int i = 0; i < 8; ++i)
+    casting.push_back(runtime->create_light(relume::PointLightDesc{.position = {double(i), 0, 50}, .shadows = true}));
+  EXPECT_THROW(runtime->create_light(relume::PointLightDesc{.shadows = true}), relume::Error);
+  EXPECT_THROW(runtime->set_light_shadows(map.lights.front(), true), relume::Error);
+  runtime->destroy_light(casting.back());
+  runtime->set_light_shadows(map.lights.front(), true);  // room again
+}
+
 // The paper's map through load_scene draws exactly what `relume render` draws of it (the CLI's image is
 // written by the fixture Api.RenderMapWithCli).
 TEST_F(ApiTest, LoadSceneDrawsWhatTheCliRenders) {

@@ -19,6 +19,9 @@
 #include "engine/scene/paper_map.h"
 #include "engine/scene/scene.h"
 #include "tests/gpu_fixture.h"
+#include "tests/runtime/synthetic_sprites.h"
+#include "engine/lighting/light_binning.h"
+#include "engine/runtime/sprite_source.h"
 
 namespace relume {
 namespace {
@@ -118,6 +121,145 @@ TEST_F(ReferenceFrameTest, ClipBoxesAndThePapersLightsMatchTheRenderer) {
   for (size_t i = 0; i < whole.display.size(); ++i) differ += whole.display[i] != ref.display[i];
   std::printf("  %zu px differ from the unclipped frame\n", differ);
   EXPECT_GT(differ, 1000u);
+}
+
+// ---- Shadows (docs/LIGHTING.md): the renderer's march against the reference's, on the same G-buffer.
+
+// Pixels where the reference with shadows is darker than without by more than `by` units.
+size_t shadowed_pixels(const runtime::ReferenceFrame& lit, const runtime::ReferenceFrame& shadowed, double by) {
+  size_t n = 0;
+  for (size_t i = 0; i < lit.display.size(); ++i)
+    n += (lit.display[i].r + lit.display[i].g + lit.display[i].b) -
+             (shadowed.display[i].r + shadowed.display[i].g + shadowed.display[i].b) >
+         3.0 * by;
+  return n;
+}
+
+// The paper's map with both of its point lights and both directional lights casting shadows: walls and
+// bridges shadow the ground. The renderer agrees with the reference wherever the two marches agree; a ray
+// grazing an occluder's edge may step onto the other pixel in float, so a few edge pixels differ.
+TEST_F(ReferenceFrameTest, ShadowsOnThePapersMapMatchTheReference) {
+  runtime::SceneRuntime scene(device(), kMapFile);
+  constexpr uint32_t w = 320, h = 240;
+  runtime::FrameDesc frame = scene.frame(2);
+  lighting::LightSet lights = *frame.lights;
+  const runtime::ReferenceFrame unshadowed = reference(scene.cpu_frame(frame, w, h));
+  for (lighting::PointLight& l : lights.point) l.shadow.enabled = true;
+  for (lighting::DirectionalLight& l : lights.directional) l.shadow.enabled = true;
+  frame.lights = &lights;
+  runtime::Renderer renderer(device(), scene.pages(), {});
+  gpu::OffscreenTarget target(device(), {.width = w, .height = h, .color_format = VK_FORMAT_R8G8B8A8_UNORM});
+  runtime::FrameStats stats;
+  target.render([&](VkCommandBuffer cmd, const gpu::FrameTarget& t) { stats = renderer.record(cmd, t, frame); });
+  EXPECT_EQ(stats.shadowed_lights, 4u);
+  EXPECT_EQ(stats.point_lights + stats.directional_lights, 0u) << "shadow-casting lights are in no other loop";
+  const CpuImage image = target.read_color();
+  const runtime::ReferenceFrame ref = reference(scene.cpu_frame(frame, w, h));
+  const runtime::FrameError e = compare(image, ref, "map, 4 shadow-casting lights");
+  const size_t in_shadow = shadowed_pixels(unshadowed, ref, 4.0);
+  std::printf("  %zu px in shadow (darker by > 4 units than without shadows)\n", in_shadow);
+  EXPECT_GT(in_shadow, 1500u) << "the map's walls must shadow the ground";
+  EXPECT_LT(e.share_over_one, 0.004) << "more than edge pixels disagree";
+  EXPECT_EQ(e.max_background, 0.0);
+}
+
+// A known occluder: a dome held 60 px above a floor of the paper's grass tiles, a directional light at 45
+// degrees from +x. Its shadow is the dome's outline moved 60 px toward -x: the floor there is dark, the
+// floor as far toward +x is lit as without shadows, and a light with nothing in its way changes no pixel.
+TEST_F(ReferenceFrameTest, ADomeCastsItsShadowWhereTheRayCastPutsIt) {
+  std::vector<runtime::SpriteTexels> texels;
+  texels.push_back(runtime::load_sprite_texels(std::filesystem::path(RELUME_SHARED_DIR) /
+                                               "seed-assets/sprites/tiles/grass01/flat"));
+  texels.push_back(test::make_dome({.radius = 24.0, .albedo_code = {0.8, 0.8, 0.8}}));
+  runtime::SpritePages pages(device());
+  const runtime::SpriteId tile = pages.add("tile", texels[0]), dome = pages.add("dome", texels[1]);
+  // The tile's top face (its sprite's box is the paper's, not tight).
+  const double top = scene::kPaperTileTopWorld, cell = scene::kPaperCellWorld;
+  std::vector<runtime::DrawObject> objects;
+  std::vector<runtime::CpuObject> cpu_objects;
+  for (int y = -2; y <= 2; ++y)
+    for (int x = -2; x <= 2; ++x) {
+      objects.push_back({tile, {x * cell, y * cell, 0.0}, 0.0, {}});
+      cpu_objects.push_back({&texels[0], {x * cell, y * cell, 0.0}});
+    }
+  const glm::dvec3 dome_at{0.0, 0.0, top + 60.0};
+  objects.push_back({dome, dome_at, 0.0, {}});
+  cpu_objects.push_back({&texels[1], dome_at});
+
+  lighting::LightSet lights;
+  lights.ambient.colour = glm::vec3(0.15f);
+  lighting::DirectionalLight sun;
+  sun.toward = {1.0, 0.0, 1.0};
+  sun.intensity = 0.9f;
+  lights.directional.push_back(sun);
+  constexpr uint32_t w = 400, h = 300;
+  runtime::FrameDesc frame;
+  frame.view = {30.0, {0.0, 0.0, top}, 1.0};
+  frame.objects = objects;
+  runtime::CpuFrameDesc cpu;
+  cpu.width = w, cpu.height = h;
+  cpu.view = frame.view;
+  cpu.objects = cpu_objects;
+  auto draw = [&](const lighting::LightSet& l) {
+    frame.lights = &l;
+    runtime::Renderer renderer(device(), pages, {});
+    gpu::OffscreenTarget target(device(), {.width = w, .height = h, .color_format = VK_FORMAT_R8G8B8A8_UNORM});
+    target.render([&](VkCommandBuffer cmd, const gpu::FrameTarget& t) { renderer.record(cmd, t, frame); });
+    return target.read_color();
+  };
+  const CpuImage lit = draw(lights);
+  lighting::LightSet casting = lights;
+  casting.directional[0].shadow.enabled = true;
+  const CpuImage shadowed = draw(casting);
+  cpu.lights = &casting;
+  const runtime::FrameError e = compare(shadowed, reference(cpu), "dome over tiles, hard shadow");
+  EXPECT_LT(e.share_over_one, 0.002);
+
+  const lighting::View view{30.0, frame.view.centre, 1.0, int(w), int(h)};
+  auto sum_at = [&](const CpuImage& image, const glm::dvec3& world) {
+    const glm::dvec2 p = lighting::to_screen(view, world);
+    const uint32_t x = uint32_t(p.x), y = uint32_t(p.y);
+    return int(image.u8(x, y, 0)) + image.u8(x, y, 1) + image.u8(x, y, 2);
+  };
+  // Where the ray cast puts the shadow's centre, and a floor point as far the other way.
+  const glm::dvec3 in_shadow{-60.0, 0.0, top}, in_light{60.0, 0.0, top};
+
+  EXPECT_LT(sum_at(shadowed, in_shadow), sum_at(lit, in_shadow) - 100) << "no shadow where the dome's falls";
+  EXPECT_EQ(sum_at(shadowed, in_light), sum_at(lit, in_light)) << "a shadow where the light is unobstructed";
+  // The shadow's extent along y at its centre: the dome's radius either side (within 4 px of edge stepping).
+  int inside = 0;
+  for (double y = -40.0; y <= 40.0; y += 1.0) inside += sum_at(shadowed, {-60.0, y, top}) < sum_at(lit, {-60.0, y, top}) - 100;
+  EXPECT_NEAR(inside, 2 * 24 + 1, 8) << "the shadow's width across the ray is not the dome's";
+
+  // Soft: four rays; the penumbra holds values between lit and shadowed.
+  casting.directional[0].shadow.softness = 12.0f;
+  const CpuImage soft = draw(casting);
+  const runtime::FrameError es = compare(soft, reference(cpu), "dome over tiles, soft shadow");
+  EXPECT_LT(es.share_over_one, 0.002);
+  int between = 0;
+  for (double y = -40.0; y <= 40.0; y += 1.0) {
+    const int s0 = sum_at(shadowed, {-60.0, y, top}), s1 = sum_at(soft, {-60.0, y, top}), l = sum_at(lit, {-60.0, y, top});
+    between += s1 > s0 + 30 && s1 < l - 30;
+  }
+  EXPECT_GT(between, 4) << "a soft shadow has a penumbra";
+
+  // The floor alone under a lamp: nothing is in the way of any ray, and no pixel may change (the floor
+  // must not shadow itself).
+  frame.objects = std::span(objects).first(25);
+  lighting::LightSet open = lights;
+  open.directional.clear();
+  lighting::PointLight lamp;
+  lamp.position = {2 * cell, -2 * cell, top + 80.0};
+  lamp.falloff = lighting::Falloff::paper_squared;
+  lamp.k = 1.0f;
+  open.point.push_back(lamp);
+  const CpuImage unshadowed_lamp = draw(open);
+  open.point[0].shadow.enabled = true;
+  const CpuImage shadowed_lamp = draw(open);
+  size_t changed = 0;
+  for (size_t i = 0; i < unshadowed_lamp.pixels.size(); ++i) changed += unshadowed_lamp.pixels[i] != shadowed_lamp.pixels[i];
+  std::printf("  lamp over the open floor: %zu bytes change with shadows on\n", changed);
+  EXPECT_LT(changed, unshadowed_lamp.pixels.size() / 200) << "the floor shadows itself";
 }
 
 // Negative control: the reference with one light moved must disagree with the renderer, or the

@@ -356,7 +356,10 @@ Scene sample_scene() {
                            10.0,
                            0.0,
                            spot_orbit});
-  s.lighting = {LightingModel::extended, 1.5, ToneMap::aces_fitted, false};
+  s.lighting = {LightingModel::extended, 1.5, ToneMap::aces_fitted, false, {33.5, 250.25}};
+  s.objects[1].animation = SceneAnimation{"Walk", -0.5, false, 0.125};
+  s.lights.point[0].shadow = SceneShadow{2.5};
+  s.lights.directional[0].shadow = SceneShadow{};
   return s;
 }
 
@@ -387,6 +390,12 @@ TEST(SceneJson, RoundTripIsExactAndDeterministic) {
   EXPECT_EQ(back.lights.point[2].intensity, 3.0);
   EXPECT_EQ(back.lights.spot[1].orbit->period_s, 1e-3);
   EXPECT_EQ(back.lights.spot[0].intensity, 0.25);
+  EXPECT_EQ(back.objects[1].animation, (SceneAnimation{"Walk", -0.5, false, 0.125}));
+  EXPECT_FALSE(back.objects[0].animation);
+  EXPECT_EQ(back.lights.point[0].shadow, SceneShadow{2.5});
+  EXPECT_FALSE(back.lights.point[1].shadow);
+  EXPECT_EQ(back.lighting.shadows.thickness, 33.5);
+  EXPECT_EQ(back.lighting.shadows.reach, 250.25);
   // An orbiting light's position is not written (the orbit is the one answer) but derived on reading.
   std::size_t motion = text.find("\"orbit\"");
   ASSERT_NE(motion, std::string::npos) << text;
@@ -452,6 +461,12 @@ TEST(SceneJson, ErrorsNameTheFileAndTheJsonPath) {
   EXPECT_EQ(broken("\"width\": 1920", "\"width\": 0"),
             "scene.json: output.width: expected a whole number in [1, 65536]");
   EXPECT_EQ(broken("\"zoom\": 1.25", "\"zoom\": 0"), "scene.json: view.zoom: expected a number > 0");
+  EXPECT_EQ(broken("\"softness\": 2.5", "\"softness\": -1"),
+            "scene.json: lights.point[0].shadow.softness: expected a number >= 0");
+  EXPECT_EQ(broken("\"shadow_thickness\": 33.5", "\"shadow_thickness\": 0"),
+            "scene.json: lighting.shadow_thickness: expected a number > 0");
+  EXPECT_EQ(broken("\"name\": \"Walk\"", "\"name\": 7"), "scene.json: objects[1].animation.name: expected a non-empty string");
+  EXPECT_EQ(broken("\"loop\": false", "\"loop\": 0"), "scene.json: objects[1].animation.loop: expected true or false");
   EXPECT_EQ(
       error_of([] { parse_scene_json("{\"format\": ", "scene.json"); }).rfind("scene.json: (document): not JSON", 0),
       0u);

@@ -17,6 +17,7 @@ layout(constant_id = kSpecLightLoop) const uint spec_light_loop = kLightLoopTile
 layout(constant_id = kSpecUniformPointCount) const uint spec_uniform_point_count = 0;
 layout(constant_id = kSpecUniformSpotCount) const uint spec_uniform_spot_count = 0;
 layout(constant_id = kSpecSpriteTriangles) const uint spec_sprite_triangles = 0;
+layout(constant_id = kSpecShadowLights) const uint spec_shadow_lights = 0;
 
 layout(set = kSetFrame, binding = kBindingFrameUniforms, std140) uniform FrameBlock { FrameUniforms frame; };
 layout(set = kSetFrame, binding = kBindingDirectional, std430) readonly buffer DirectionalBlock {

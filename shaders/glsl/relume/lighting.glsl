@@ -75,12 +75,14 @@ void add_light(inout ShadeState s, vec3 l, vec3 radiance) {
   s.sum += s.f0 * radiance * (s.spec_norm * pow(nh, s.n_spec) * nl);
 }
 
-void add_local(inout ShadeState s, vec3 p, vec4 position, vec4 radiance, vec4 falloff, bool is_spot,
-               vec4 direction, vec4 cone) {
+// A point or spot light's attenuation (and cone) at p, and the unit direction l toward it; 0 when it
+// adds nothing there.
+float local_scale(vec3 p, vec4 position, vec4 falloff, bool is_spot, vec4 direction, vec4 cone, out vec3 l) {
   vec3 to = position.xyz - p;
   float d = length(to);
-  if (!(d > 0.0)) return;
-  vec3 l = to / d;
+  l = vec3(0.0, 0.0, 1.0);
+  if (!(d > 0.0)) return 0.0;
+  l = to / d;
   float scale = attenuation(position, falloff, d);
   if (is_spot) {
     float cos_angle = dot(-l, direction.xyz);
@@ -92,8 +94,67 @@ void add_local(inout ShadeState s, vec3 p, vec4 position, vec4 radiance, vec4 fa
       scale *= t * t * (3.0 - 2.0 * t);
     }
   }
+  return scale;
+}
+
+void add_local(inout ShadeState s, vec3 p, vec4 position, vec4 radiance, vec4 falloff, bool is_spot,
+               vec4 direction, vec4 cone) {
+  vec3 l;
+  float scale = local_scale(p, position, falloff, is_spot, direction, cone, l);
   if (scale <= 0.0) return;
   add_light(s, l, radiance.rgb * scale);
+}
+
+// ---- Shadows (docs/LIGHTING.md): the ray toward the light marched across the G-buffer, which set
+// kSetShadow holds in the lighting and forward passes. engine/runtime/reference_frame.cpp marches the
+// same way in double precision over its own G-buffer.
+// xyz; where no texel is, kShadowFarBehind behind the camera's centre (the renderer clears it so).
+layout(set = kSetShadow, binding = kBindingGBufferPosition) uniform sampler2D shadow_position;
+
+vec2 screen_of(vec3 p) {
+  return vec2(dot(frame.project_x.xyz, p) + frame.project_x.w, dot(frame.project_y.xyz, p) + frame.project_y.w);
+}
+
+// 1 when no visible surface blocks the segment start -> target, else 0. Off screen nothing is known: lit.
+float shadow_ray(vec3 start, vec3 target) {
+  vec2 s0 = screen_of(start), s1 = screen_of(target);
+  float t0 = dot(frame.view_dir.xyz, start), t1 = dot(frame.view_dir.xyz, target);
+  int steps = int(clamp(ceil(length(s1 - s0) / kShadowStepPx), 1.0, float(kShadowMaxSteps)));
+  for (int k = 1; k <= steps; ++k) {
+    float f = float(k) / float(steps);
+    vec2 q = mix(s0, s1, f);
+    if (q.x < 0.0 || q.y < 0.0 || q.x >= frame.screen.x || q.y >= frame.screen.y) return 1.0;
+    float ahead = dot(frame.view_dir.xyz, texelFetch(shadow_position, ivec2(q), 0).xyz) - mix(t0, t1, f);
+    if (ahead > kShadowDepthBias && ahead < frame.shadow.x) return 0.0;
+  }
+  return 1.0;
+}
+
+// How much of the light reaches p: one ray, or the mean of four toward points `softness` off the target.
+float shadow_visibility(vec3 p, vec3 n, vec3 target, float softness) {
+  vec3 start = p + n * kShadowNormalBias;
+  if (!(softness > 0.0)) return shadow_ray(start, target);
+  vec3 d = target - start;
+  float len = length(d);
+  if (!(len > 0.0)) return 1.0;
+  d /= len;
+  vec3 u = normalize(cross(d, abs(d.z) < 0.9 ? vec3(0.0, 0.0, 1.0) : vec3(1.0, 0.0, 0.0))) * softness;
+  vec3 v = cross(d, u);
+  return 0.25 * (shadow_ray(start, target + u) + shadow_ray(start, target - u) + shadow_ray(start, target + v) +
+                 shadow_ray(start, target - v));
+}
+
+void add_shadowed(inout ShadeState s, vec3 p, GpuShadowLight light) {
+  uint kind = uint(light.falloff.z);
+  vec3 l = light.direction.xyz;
+  float scale = 1.0;
+  if (kind != kShadowKindDirectional)
+    scale = local_scale(p, light.position, light.falloff, kind == kShadowKindSpot, light.direction, light.cone, l);
+  if (scale <= 0.0 || dot(s.n, l) <= 0.0) return;  // adds nothing here: no ray to march
+  vec3 target = kind == kShadowKindDirectional ? p + l * frame.shadow.y : light.position.xyz;
+  float visible = shadow_visibility(p, s.n, target, light.falloff.w);
+  if (visible <= 0.0) return;
+  add_light(s, l, light.radiance.rgb * (scale * visible));
 }
 
 // Display value in [0,1] per channel (what an 8-bit UNORM target stores); `pixel` picks the tile list.
@@ -158,6 +219,8 @@ vec3 shade(ShadeInput surface, vec2 pixel) {
       }
     }
   }
+
+  for (uint i = 0u; i < spec_shadow_lights; ++i) add_shadowed(s, surface.position, light_uniforms.shadow[i]);
 
   vec3 linear = frame.ambient.rgb * md + s.sum;
   return paper ? clamp(linear, 0.0, 1.0) : srgb_encode(tone_map(frame.view_dir.w * linear));

@@ -73,6 +73,22 @@ RELUME_CONSTANT(uint, kMaxUniformPointLights, 32);
 RELUME_CONSTANT(uint, kMaxUniformSpotLights, 16);
 RELUME_CONSTANT(uint, kMaxUniformDirectional, 8);
 RELUME_CONSTANT(uint, kSpecSpriteTriangles, 12);    // sprite.vert: 1 = a triangle list of SpriteVertex, 0 = SpriteRect quads
+RELUME_CONSTANT(uint, kSpecShadowLights, 13);       // shadow-casting lights (LightUniforms::shadow): 0 = no march code
+
+// Shadows (docs/LIGHTING.md, "Shadows"): a shadow-casting light's ray from a lit pixel is marched across
+// the G-buffer in screen steps of kShadowStepPx (at most kShadowMaxSteps, longer steps beyond); a step
+// whose pixel shows a surface between kShadowDepthBias and the scene's thickness in front of the ray
+// blocks it. The ray starts kShadowNormalBias world px off the surface along its normal.
+RELUME_CONSTANT(uint, kSetShadow, 2);               // the G-buffer again, for the march (lighting and forward passes)
+RELUME_CONSTANT(uint, kMaxShadowLights, 8);
+RELUME_CONSTANT(float, kShadowStepPx, 2.0f);
+RELUME_CONSTANT(int, kShadowMaxSteps, 32);
+RELUME_CONSTANT(float, kShadowFarBehind, 1e9f);   // world px: the G-buffer position where no texel is
+RELUME_CONSTANT(float, kShadowNormalBias, 1.5f);
+RELUME_CONSTANT(float, kShadowDepthBias, 1.0f);
+RELUME_CONSTANT(uint, kShadowKindPoint, 0);
+RELUME_CONSTANT(uint, kShadowKindSpot, 1);
+RELUME_CONSTANT(uint, kShadowKindDirectional, 2);
 
 // Tone-map codes (lighting::ToneMap order; engine/runtime/interface_checks.cpp checks it).
 RELUME_CONSTANT(uint, kToneMapClamp, 0);
@@ -99,6 +115,9 @@ RELUME_STRUCT(FrameUniforms) {
   vec4 background;   // rgb: display-encoded colour of pixels no sprite covers; a: 1
   uvec4 tiles;       // tile size px, tiles x, tiles y, 0
   uvec4 counts;      // directional, point, spot lights, 0
+  vec4 project_x;    // screen x (px) of a camera-relative point p: dot(project_x.xyz, p) + project_x.w
+  vec4 project_y;    // screen y (px, down): dot(project_y.xyz, p) + project_y.w
+  vec4 shadow;       // x: occluder thickness, y: directional reach (world px)
 };
 
 RELUME_STRUCT(GpuDirectionalLight) {
@@ -120,10 +139,20 @@ RELUME_STRUCT(GpuSpotLight) {
   vec4 cone;       // x: cos(inner); y: 1 if inner <= outer (hard edge), zw: 0
 };
 
+// A shadow-casting light of any kind (shadow-casting lights are never in the other arrays).
+RELUME_STRUCT(GpuShadowLight) {
+  vec4 position;   // point, spot: as GpuPointLight; directional: xyz 0, w 0
+  vec4 radiance;   // rgb: colour * intensity
+  vec4 falloff;    // x: k, y: range; z: kind (kShadowKind*); w: softness (world px)
+  vec4 direction;  // spot: as GpuSpotLight; directional: xyz unit toward the light
+  vec4 cone;       // spot: as GpuSpotLight
+};
+
 RELUME_STRUCT(LightUniforms) {
   GpuDirectionalLight directional[kMaxUniformDirectional];
   GpuPointLight point[kMaxUniformPointLights];
   GpuSpotLight spot[kMaxUniformSpotLights];
+  GpuShadowLight shadow[kMaxShadowLights];
 };
 
 // Per-object data: a push-constant block (the default) or one element of the object buffer.
@@ -152,12 +181,13 @@ RELUME_STRUCT(SpriteVertex) {
 };
 
 #ifdef __cplusplus
-static_assert(sizeof(FrameUniforms) == 112);
+static_assert(sizeof(FrameUniforms) == 160);
+static_assert(sizeof(GpuShadowLight) == 80);
 static_assert(sizeof(GpuPointLight) == 48);
 static_assert(sizeof(GpuSpotLight) == 80);
 static_assert(sizeof(SpriteObject) == 80);
 static_assert(sizeof(SpriteRect) == 48);
-static_assert(sizeof(LightUniforms) == 3072);  // within every device's 16 KiB maxUniformBufferRange
+static_assert(sizeof(LightUniforms) == 3712);  // within every device's 16 KiB maxUniformBufferRange
 static_assert(sizeof(SpriteObject) <= kMaxPushConstantBytes);
 }  // namespace relume::gpu
 #endif
