@@ -37,12 +37,20 @@ VKAPI_ATTR VkBool32 VKAPI_CALL on_message(VkDebugUtilsMessageSeverityFlagBitsEXT
   return VK_FALSE;
 }
 
-uint32_t memory_type(VkPhysicalDevice physical, uint32_t bits, VkMemoryPropertyFlags want) {
+// Memory of the first type that has `want`, for what `req` asks.
+VkDeviceMemory allocate(VkPhysicalDevice physical, VkDevice device, const VkMemoryRequirements& req,
+                        VkMemoryPropertyFlags want, const char* what) {
   VkPhysicalDeviceMemoryProperties props;
   vkGetPhysicalDeviceMemoryProperties(physical, &props);
-  for (uint32_t i = 0; i < props.memoryTypeCount; ++i)
-    if ((bits & (1u << i)) && (props.memoryTypes[i].propertyFlags & want) == want) return i;
-  throw std::runtime_error("no suitable memory type");
+  VkMemoryAllocateInfo alloc{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
+  alloc.allocationSize = req.size;
+  alloc.memoryTypeIndex = props.memoryTypeCount;
+  for (uint32_t i = 0; i < props.memoryTypeCount && alloc.memoryTypeIndex == props.memoryTypeCount; ++i)
+    if ((req.memoryTypeBits & (1u << i)) && (props.memoryTypes[i].propertyFlags & want) == want) alloc.memoryTypeIndex = i;
+  if (alloc.memoryTypeIndex == props.memoryTypeCount) throw std::runtime_error(std::string("no memory type for ") + what);
+  VkDeviceMemory memory = VK_NULL_HANDLE;
+  check(vkAllocateMemory(device, &alloc, nullptr, &memory), what);
+  return memory;
 }
 
 void barrier(VkCommandBuffer cmd, VkImage image, VkImageLayout from, VkImageLayout to, VkPipelineStageFlags2 src_stage,
@@ -143,11 +151,7 @@ int run(const std::filesystem::path& seed, const std::filesystem::path& out) {
   check(vkCreateImage(device, &image_info, nullptr, &image), "vkCreateImage");
   VkMemoryRequirements req;
   vkGetImageMemoryRequirements(device, image, &req);
-  VkMemoryAllocateInfo alloc{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
-  alloc.allocationSize = req.size;
-  alloc.memoryTypeIndex = memory_type(physical, req.memoryTypeBits, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT);
-  VkDeviceMemory image_memory = VK_NULL_HANDLE;
-  check(vkAllocateMemory(device, &alloc, nullptr, &image_memory), "vkAllocateMemory (image)");
+  VkDeviceMemory image_memory = allocate(physical, device, req, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT, "the image");
   check(vkBindImageMemory(device, image, image_memory, 0), "vkBindImageMemory");
   VkImageViewCreateInfo view_info{VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO};
   view_info.image = image;
@@ -164,11 +168,8 @@ int run(const std::filesystem::path& seed, const std::filesystem::path& out) {
   VkBuffer readback = VK_NULL_HANDLE;
   check(vkCreateBuffer(device, &buffer_info, nullptr, &readback), "vkCreateBuffer");
   vkGetBufferMemoryRequirements(device, readback, &req);
-  alloc.allocationSize = req.size;
-  alloc.memoryTypeIndex = memory_type(physical, req.memoryTypeBits,
-                                      VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT);
-  VkDeviceMemory readback_memory = VK_NULL_HANDLE;
-  check(vkAllocateMemory(device, &alloc, nullptr, &readback_memory), "vkAllocateMemory (readback)");
+  VkDeviceMemory readback_memory = allocate(
+      physical, device, req, VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT, "the readback");
   check(vkBindBufferMemory(device, readback, readback_memory, 0), "vkBindBufferMemory");
 
   VkCommandPoolCreateInfo pool_info{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
