@@ -63,7 +63,9 @@ scene::Scene demo_scene(uint32_t width, uint32_t height) {
   for (const Prop& p : props)
     s.objects.push_back({p.sprite, at(p.x, p.y, p.level) + glm::dvec3(0.0, 0.0, top), p.rotation, {}});
 
-  // Night: a dim blue moon, warm and cool lamps circling the plateau, one sweeping spot light.
+  // Night: a dim blue moon, warm and cool lamps circling the plateau, one sweeping spot light. The spot
+  // and the orange lamp cast shadows (props and the plateau shadow the ground), the rest do not: each
+  // shadow-casting light marches a ray per lit pixel.
   s.lights.ambient = {0.02, 0.025, 0.045};
   s.lights.directional.push_back({{-0.5, -1.0, 1.4}, {0.45, 0.55, 0.8}, 0.12, {}});
   const glm::dvec3 colours[] = {{1.0, 0.55, 0.25}, {0.3, 0.6, 1.0}, {1.0, 0.85, 0.5},
@@ -78,6 +80,7 @@ scene::Scene demo_scene(uint32_t width, uint32_t height) {
     l.orbit =
         scene::LightOrbit{{-0.5 * cell, 0.5 * cell, 70.0 + 12.0 * (i % 3)}, 110.0 + 45.0 * i, 6.0 + 2.0 * i, 60.0 * i};
     l.position = scene::orbit_position(*l.orbit, 0.0);
+    if (i == 0) l.shadow = scene::SceneShadow{4.0};
     s.lights.point.push_back(l);
   }
   scene::SceneSpotLight spot;
@@ -91,6 +94,7 @@ scene::Scene demo_scene(uint32_t width, uint32_t height) {
   spot.direction = {0.0, 0.0, -1.0};
   spot.orbit = scene::LightOrbit{{0.0, 0.0, 320.0}, 220.0, 10.0, 0.0};
   spot.position = scene::orbit_position(*spot.orbit, 0.0);
+  spot.shadow = scene::SceneShadow{8.0};
   s.lights.spot.push_back(spot);
   return s;
 }
