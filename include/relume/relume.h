@@ -46,15 +46,18 @@ struct Rgb {
 // (32 bits) changes each time it is reused, so a stale handle never names a new object.
 struct SpriteHandle {
   uint64_t id = 0;
-  bool operator==(const SpriteHandle&) const = default;
+  friend bool operator==(SpriteHandle a, SpriteHandle b) { return a.id == b.id; }
+  friend bool operator!=(SpriteHandle a, SpriteHandle b) { return a.id != b.id; }
 };
 struct ObjectHandle {
   uint64_t id = 0;
-  bool operator==(const ObjectHandle&) const = default;
+  friend bool operator==(ObjectHandle a, ObjectHandle b) { return a.id == b.id; }
+  friend bool operator!=(ObjectHandle a, ObjectHandle b) { return a.id != b.id; }
 };
 struct LightHandle {
   uint64_t id = 0;
-  bool operator==(const LightHandle&) const = default;
+  friend bool operator==(LightHandle a, LightHandle b) { return a.id == b.id; }
+  friend bool operator!=(LightHandle a, LightHandle b) { return a.id != b.id; }
 };
 
 // ---- Lights (the model is docs/LIGHTING.md). Zero-initialised fields mean the documented defaults.

@@ -2,7 +2,7 @@
 #   1. the install holds the public headers, the shared library, the CMake package and the pkg-config
 #      file, and nothing internal: no engine/ headers, no exported symbol outside the public API;
 #   2. examples/ configures with find_package(Relume) from that prefix and builds;
-#   3. a program compiled with `pkg-config --cflags --libs relume` alone links and runs.
+#   3. a program compiled as C++17 with `pkg-config --cflags --libs relume` alone links and runs.
 # Inputs (-D): BUILD_DIR, EXAMPLES_DIR, WORK_DIR, CXX_COMPILER, NINJA.
 cmake_minimum_required(VERSION 3.25)
 foreach(var BUILD_DIR EXAMPLES_DIR WORK_DIR CXX_COMPILER NINJA)
@@ -89,7 +89,8 @@ int main() {
   return 1;
 }
 ]=])
-run("${CXX_COMPILER}" -std=c++20 "${WORK_DIR}/pc/main.cpp" -o "${WORK_DIR}/pc/main" ${flags})
+# C++17: what the package promises (cxx_std_17), so a game on an older standard can include the header.
+run("${CXX_COMPILER}" -std=c++17 -Wall -Wextra -Werror "${WORK_DIR}/pc/main.cpp" -o "${WORK_DIR}/pc/main" ${flags})
 get_filename_component(lib_dir "${library}" DIRECTORY)
 run("${CMAKE_COMMAND}" -E env "LD_LIBRARY_PATH=${lib_dir}" "${WORK_DIR}/pc/main")
 message(STATUS "pkg-config program: ${out}")
