@@ -153,7 +153,7 @@ struct SpriteInfo {
   std::vector<AnimationInfo> animations;   // every frame of each is on the GPU: playing uploads nothing
   Vec3 box_min, box_max;                   // the sprite's stated box (world px around the origin)
   // The box its covered texels actually occupy, over every view (tight: the stated box may be larger).
-  // To stand a sprite on a surface, put its origin texel_min.z above it.
+  // To stand a sprite on a surface, put its origin -texel_min.z above it.
   Vec3 texel_min, texel_max;
   double view_angle_deg = 30.0;
 };
