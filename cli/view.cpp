@@ -105,15 +105,11 @@ lighting::View screen_view(const scene::Scene& s, VkExtent2D extent) {
       s.view.angle_deg, {s.view.center_x, s.view.center_y, 0.0}, s.view.zoom, int(extent.width), int(extent.height)};
 }
 
-std::optional<glm::dvec3> world_at(const lighting::View& v, glm::dvec2 screen, double z) {
-  return lighting::from_screen(v, screen, z);
-}
-
 // Moves the view so the ground point under `from` ends up under `to` (drag) or, with from/to swapped,
 // so the view travels by to - from (keys).
 void pan(scene::Scene& s, VkExtent2D extent, glm::dvec2 from, glm::dvec2 to) {
   lighting::View v = screen_view(s, extent);
-  std::optional<glm::dvec3> a = world_at(v, from, 0.0), b = world_at(v, to, 0.0);
+  std::optional<glm::dvec3> a = lighting::from_screen(v, from, 0.0), b = lighting::from_screen(v, to, 0.0);
   if (!a || !b) return;
   s.view.center_x += a->x - b->x;
   s.view.center_y += a->y - b->y;
@@ -121,9 +117,9 @@ void pan(scene::Scene& s, VkExtent2D extent, glm::dvec2 from, glm::dvec2 to) {
 
 // Zoom by `factor` keeping the ground point under `about` where it is.
 void zoom(scene::Scene& s, VkExtent2D extent, glm::dvec2 about, double factor) {
-  std::optional<glm::dvec3> before = world_at(screen_view(s, extent), about, 0.0);
+  std::optional<glm::dvec3> before = lighting::from_screen(screen_view(s, extent), about, 0.0);
   s.view.zoom = std::clamp(s.view.zoom * factor, kMinZoom, kMaxZoom);
-  std::optional<glm::dvec3> after = world_at(screen_view(s, extent), about, 0.0);
+  std::optional<glm::dvec3> after = lighting::from_screen(screen_view(s, extent), about, 0.0);
   if (!before || !after) return;
   s.view.center_x += before->x - after->x;
   s.view.center_y += before->y - after->y;
@@ -219,7 +215,7 @@ struct ViewState {
 
 // ---- Light editing.
 void add_light_at(scene::Scene& s, ViewState& v, VkExtent2D extent, glm::dvec2 at) {
-  if (std::optional<glm::dvec3> p = world_at(screen_view(s, extent), at, v.ground_z + kNewLightHeight))
+  if (std::optional<glm::dvec3> p = lighting::from_screen(screen_view(s, extent), at, v.ground_z + kNewLightHeight))
     s.lights.point.push_back(new_light(*p, v.lights_added++));
 }
 
@@ -241,7 +237,7 @@ bool grab_light_at(scene::Scene& s, ViewState& v, VkExtent2D extent, glm::dvec2 
 
 void drag_grabbed_light(scene::Scene& s, const ViewState& v, VkExtent2D extent, glm::dvec2 cursor) {
   if (!v.grabbed) return;
-  if (std::optional<glm::dvec3> p = world_at(screen_view(s, extent), cursor, v.grabbed_z))
+  if (std::optional<glm::dvec3> p = lighting::from_screen(screen_view(s, extent), cursor, v.grabbed_z))
     light_position(s, *v.grabbed) = *p;
 }
 

@@ -223,15 +223,8 @@ struct Runtime::Impl {
     throw usage(std::string(call) + ": a directional light has no position");
   }
   // Shadow-casting lights now, against the renderer's limit.
-  size_t casting() const {
-    size_t n = 0;
-    for (const auto& l : lights.directional) n += l.shadow.enabled;
-    for (const auto& l : lights.point) n += l.shadow.enabled;
-    for (const auto& l : lights.spot) n += l.light.shadow.enabled;
-    return n;
-  }
   void check_casting(bool adds) const {
-    if (adds && casting() >= lighting::kMaxShadowedLights)
+    if (adds && lighting::shadow_casters(lights) >= lighting::kMaxShadowedLights)
       throw usage("shadows: " + std::to_string(lighting::kMaxShadowedLights) +
                   " lights cast shadows already, the most one frame can march");
   }
@@ -269,8 +262,6 @@ struct Runtime::Impl {
   runtime::FrameDesc frame_desc(uint32_t slot) {
     runtime::FrameDesc f;
     f.view = {view_angle_deg, to_glm(camera.centre), camera.zoom};
-    lights.ambient.colour = to_glm(lighting.ambient);
-    lights.shadows = {lighting.shadow_thickness, lighting.shadow_reach};
     f.lights = &lights;
     f.options.mode = lighting.model == LightingModel::extended ? lighting::Mode::extended : lighting::Mode::paper;
     f.options.view_angle_deg = view_angle_deg;
@@ -449,16 +440,13 @@ void Runtime::play(ObjectHandle object, const std::string& animation, const Play
   if (!std::isfinite(play.speed)) throw usage("PlayDesc.speed: must be finite");
   if (!std::isfinite(play.start_s)) throw usage("PlayDesc.start_s: must be finite");
   const runtime::PagedSprite& sprite = m.pages->sprite(m.objects[i].sprite);
-  int32_t clip = -1;
-  std::string names;
-  for (size_t a = 0; a < sprite.animations.size(); ++a) {
-    if (sprite.animations[a].name == animation) clip = int32_t(a);
-    names += (names.empty() ? "" : ", ") + ("\"" + sprite.animations[a].name + "\"");
-  }
-  if (clip < 0)
+  const std::optional<uint32_t> clip = runtime::find_animation(sprite.animations, animation);
+  if (!clip) {
+    const std::string names = runtime::animation_names(sprite.animations);
     throw usage("play: sprite \"" + sprite.name + "\" has no animation \"" + animation + "\" (it has " +
                 (names.empty() ? std::string("none: pre-render it with --animation") : names) + ")");
-  m.playback[i] = {clip, play.start_s, play.speed, play.loop};
+  }
+  m.playback[i] = {int32_t(*clip), play.start_s, play.speed, play.loop};
   m.pose_object(i);
 }
 
@@ -503,8 +491,7 @@ ObjectDesc Runtime::object(ObjectHandle object) const {
   Impl& m = *impl_;
   const runtime::DrawObject& d = m.object(object);
   ObjectDesc o;
-  for (size_t i = 0; i < m.sprites.size(); ++i)
-    if (m.sprites[i].id == d.sprite) o.sprite = {uint64_t(i + 1)};
+  o.sprite = {uint64_t(d.sprite.index) + 1};  // load_sprite is the pages' only writer: handle = index + 1
   o.position = from_glm(d.position);
   o.rotation_deg = d.rotation_deg;
   if (d.clip) o.clipped = true, o.clip = {from_glm(d.clip->min), from_glm(d.clip->max)};
@@ -603,6 +590,8 @@ void Runtime::set_lighting(const LightingDesc& lighting) {
   if (!(std::isfinite(lighting.shadow_reach) && lighting.shadow_reach > 0))
     throw usage("LightingDesc.shadow_reach: must be > 0");
   impl_->lighting = lighting;
+  impl_->lights.ambient.colour = to_glm(lighting.ambient);
+  impl_->lights.shadows = {lighting.shadow_thickness, lighting.shadow_reach};
 }
 const LightingDesc& Runtime::lighting() const { return impl_->lighting; }
 
@@ -659,8 +648,7 @@ Runtime::SceneContents Runtime::load_scene(const std::filesystem::path& scene_fi
   for (size_t i = 0; i < s.objects.size(); ++i) {
     if (!s.objects[i].animation) continue;
     const runtime::PagedSprite& sprite = m.paged(descs[i].sprite);
-    if (std::none_of(sprite.animations.begin(), sprite.animations.end(),
-                     [&](const runtime::AnimationClip& c) { return c.name == s.objects[i].animation->name; }))
+    if (!runtime::find_animation(sprite.animations, s.objects[i].animation->name))
       throw scene::SceneFormatError(scene_file, "objects[" + std::to_string(i) + "].animation.name",
                                     "sprite \"" + s.objects[i].sprite + "\" has no animation \"" +
                                         s.objects[i].animation->name + "\"");
@@ -687,7 +675,7 @@ Runtime::SceneContents Runtime::load_scene(const std::filesystem::path& scene_fi
   lit.background = {float(s.output.background.x), float(s.output.background.y), float(s.output.background.z)};
   lit.shadow_thickness = s.lighting.shadows.thickness;
   lit.shadow_reach = s.lighting.shadows.reach;
-  m.lighting = lit;
+  set_lighting(lit);
   m.camera = {{s.view.center_x, s.view.center_y, 0.0}, s.view.zoom};
   return out;
 }

@@ -67,4 +67,12 @@ double influence_radius(const PointLight& light, double threshold) {
   return inf;
 }
 
+size_t shadow_casters(const LightSet& lights) {
+  size_t n = 0;
+  for (const DirectionalLight& l : lights.directional) n += l.shadow.enabled;
+  for (const PointLight& l : lights.point) n += l.shadow.enabled;
+  for (const SpotLight& l : lights.spot) n += l.light.shadow.enabled;
+  return n;
+}
+
 }  // namespace relume::lighting

@@ -83,6 +83,8 @@ struct LightSet {
 
 // At most this many shadow-casting lights in one frame (each costs a ray march per lit pixel).
 inline constexpr size_t kMaxShadowedLights = 8;
+// How many of `lights` cast shadows, of every kind.
+size_t shadow_casters(const LightSet& lights);
 
 // Attenuation al(d) of a point/spot light (double; the reference and the binning share it).
 double attenuation(const PointLight& light, double distance);

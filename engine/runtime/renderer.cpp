@@ -686,13 +686,7 @@ void Renderer::prepare_lights(const lighting::View& view, const FrameDesc& frame
   // Shadow-casting lights go to their own array (LightUniforms::shadow): every lit pixel marches their
   // rays, so they are neither binned nor in the other loops.
   const lighting::LightSet* lights = &frame_lights;
-  auto casts = [](const auto& light) { return light.shadow.enabled; };
-  const bool any_shadows = std::any_of(frame_lights.directional.begin(), frame_lights.directional.end(), casts) ||
-                           std::any_of(frame_lights.point.begin(), frame_lights.point.end(), casts) ||
-                           std::any_of(frame_lights.spot.begin(), frame_lights.spot.end(), [](const lighting::SpotLight& l) {
-                             return l.light.shadow.enabled;
-                           });
-  if (any_shadows) {
+  if (lighting::shadow_casters(frame_lights) > 0) {
     unshadowed_.ambient = frame_lights.ambient;
     unshadowed_.directional.clear(), unshadowed_.point.clear(), unshadowed_.spot.clear();
     std::vector<gpu::GpuShadowLight> shadowed;

@@ -71,15 +71,14 @@ void SceneRuntime::load(const std::filesystem::path& scene_file) {
     int32_t clip = -1;
     if (o.animation) {
       const PagedSprite& sprite = pages_->sprite(it->second);
-      std::string names;
-      for (size_t a = 0; a < sprite.animations.size(); ++a) {
-        if (sprite.animations[a].name == o.animation->name) clip = int32_t(a);
-        names += (names.empty() ? "\"" : ", \"") + sprite.animations[a].name + "\"";
-      }
-      if (clip < 0)
+      const std::optional<uint32_t> found = find_animation(sprite.animations, o.animation->name);
+      if (!found) {
+        const std::string names = animation_names(sprite.animations);
         throw scene::SceneFormatError(scene_file, "objects[" + std::to_string(i) + "].animation.name",
                                       "sprite \"" + o.sprite + "\" has no animation \"" + o.animation->name +
                                           "\" (it has " + (names.empty() ? std::string("none") : names) + ")");
+      }
+      clip = int32_t(*found);
     }
     object_clips_.push_back(clip);
   }

@@ -226,6 +226,18 @@ SpriteTexels load_sprite_texels(const std::filesystem::path& folder) {
   return out;
 }
 
+std::optional<uint32_t> find_animation(const std::vector<AnimationClip>& clips, const std::string& name) {
+  for (uint32_t i = 0; i < clips.size(); ++i)
+    if (clips[i].name == name) return i;
+  return std::nullopt;
+}
+
+std::string animation_names(const std::vector<AnimationClip>& clips) {
+  std::string names;
+  for (const AnimationClip& clip : clips) names += (names.empty() ? "\"" : ", \"") + clip.name + "\"";
+  return names;
+}
+
 std::vector<Pose> sprite_poses(const SpriteTexels& sprite) {
   if (!sprite.poses.empty()) return sprite.poses;
   return {Pose{0, uint32_t(sprite.facings.size())}};

@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -52,6 +53,10 @@ struct SpriteTexels {
   std::vector<Pose> poses;
   std::vector<AnimationClip> animations;
 };
+
+// The clip named `name` among `clips` (index), if any; and every name quoted, for a message that lists them.
+std::optional<uint32_t> find_animation(const std::vector<AnimationClip>& clips, const std::string& name);
+std::string animation_names(const std::vector<AnimationClip>& clips);
 
 // The poses of a sprite: its own, or one pose of all facings when it states none.
 std::vector<Pose> sprite_poses(const SpriteTexels& sprite);
