@@ -6,6 +6,7 @@ add_library(relume_prerender
   layers/tight_box.cpp
   output/texturepacker_json.cpp
   procedural/demo_models.cpp
+  procedural/gltf_writer.cpp
   prerender.cpp)
 target_include_directories(relume_prerender PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(relume_prerender PRIVATE RELUME_VERSION="${PROJECT_VERSION}")

@@ -49,6 +49,10 @@ struct ImageWriteOptions {
 // rename, so a failure never leaves a half-written image behind.
 void write_image_file(const std::filesystem::path& path, const CpuImage& image, const ImageWriteOptions& options = {});
 
+// The same PNG bytes write_image_file would put in a file (8 or 16 bit, straight alpha), in memory: for
+// images embedded in generated glTF files.
+std::vector<std::byte> encode_png_memory(const CpuImage& image, const std::string& label);
+
 // Every image Relume writes says so in its "Software" text chunk (no version: output stays identical
 // across releases), which is how an --out file is known to be Relume's to overwrite.
 inline constexpr const char* kWriterTag = "Relume";

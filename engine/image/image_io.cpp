@@ -80,6 +80,27 @@ void write_image_file(const std::filesystem::path& path, const CpuImage& image, 
   }
 }
 
+std::vector<std::byte> encode_png_memory(const CpuImage& image, const std::string& label) {
+  if (image.width == 0 || image.height == 0 || image.channels == 0 || image.channels > 4 ||
+      image.type == PixelType::f32 || image.pixels.size() != size_t(image.height) * image.row_bytes())
+    throw ImageFileError(label, "cannot encode an image of " + std::to_string(image.width) + "x" +
+                                    std::to_string(image.height) + "x" + std::to_string(image.channels) + " as PNG");
+  std::vector<unsigned char> bytes;
+  OIIO::Filesystem::IOVecOutput proxy(bytes);
+  std::unique_ptr<OIIO::ImageOutput> out = OIIO::ImageOutput::create("png");
+  if (!out || !out->set_ioproxy(&proxy)) throw ImageFileError(label, "no in-memory PNG writer: " + OIIO::geterror());
+  OIIO::ImageSpec spec(int(image.width), int(image.height), int(image.channels), oiio_type(image.type));
+  spec.attribute("oiio:ColorSpace", "");
+  spec.attribute("oiio:UnassociatedAlpha", 1);
+  spec.attribute("Software", kWriterTag);
+  bool ok = out->open("memory.png", spec) && out->write_image(oiio_type(image.type), image.pixels.data());
+  ok = out->close() && ok;
+  if (!ok) throw ImageFileError(label, "PNG encoding failed: " + out->geterror(), ErrorKind::io);
+  std::vector<std::byte> result(bytes.size());
+  std::memcpy(result.data(), bytes.data(), bytes.size());
+  return result;
+}
+
 namespace {
 
 constexpr std::array<unsigned char, 8> kPngSignature = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};

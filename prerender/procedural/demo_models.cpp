@@ -11,12 +11,13 @@
 
 #include "prerender/camera.h"
 #include "prerender/prerender.h"
+#include "prerender/procedural/gltf_writer.h"
 
 namespace relume::prerender {
 
 namespace {
 
-using nlohmann::json;
+using gltf::json;
 
 // ---- Geometry, built Z up in model units -----------------------------------------------------------
 
@@ -260,88 +261,12 @@ void fit_sprite(const Mesh& mesh, uint32_t facings, uint32_t& width, uint32_t& h
 
 // ---- glTF writing ---------------------------------------------------------------------------------
 
-std::string base64(const std::string& bytes) {
-  static const char kDigits[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-  std::string out;
-  out.reserve((bytes.size() + 2) / 3 * 4);
-  for (size_t i = 0; i < bytes.size(); i += 3) {
-    uint32_t v = uint32_t(uint8_t(bytes[i])) << 16;
-    if (i + 1 < bytes.size()) v |= uint32_t(uint8_t(bytes[i + 1])) << 8;
-    if (i + 2 < bytes.size()) v |= uint32_t(uint8_t(bytes[i + 2]));
-    out += kDigits[v >> 18 & 63];
-    out += kDigits[v >> 12 & 63];
-    out += i + 1 < bytes.size() ? kDigits[v >> 6 & 63] : '=';
-    out += i + 2 < bytes.size() ? kDigits[v & 63] : '=';
-  }
-  return out;
-}
-
 // Model space (Z up) -> the file's axes. The loader maps a Y-up file's (X, Y, Z) to (X, -Z, Y), so a
 // Y-up file stores (x, z, -y).
 glm::vec3 to_file(glm::vec3 p, UpAxis up) { return up == UpAxis::z ? p : glm::vec3(p.x, p.z, -p.y); }
 
-class BufferWriter {
- public:
-  // Appends one bufferView (padded to 4 bytes, which every accessor's component alignment needs).
-  size_t add_view(const void* data, size_t bytes, int target) {
-    size_t offset = bin_.size();
-    bin_.append(static_cast<const char*>(data), bytes);
-    bin_.resize((bin_.size() + 3) / 4 * 4, '\0');
-    views_.push_back({{"buffer", 0}, {"byteOffset", offset}, {"byteLength", bytes}, {"target", target}});
-    return views_.size() - 1;
-  }
-  size_t add_accessor(json accessor) {
-    accessors_.push_back(std::move(accessor));
-    return accessors_.size() - 1;
-  }
-  size_t add_vec3s(const std::vector<glm::vec3>& values, bool with_bounds) {
-    std::vector<float> flat;
-    for (const glm::vec3& v : values) flat.insert(flat.end(), {v.x, v.y, v.z});
-    size_t view = add_view(flat.data(), flat.size() * sizeof(float), 34962);  // ARRAY_BUFFER
-    json a = {{"bufferView", view}, {"componentType", 5126}, {"count", values.size()}, {"type", "VEC3"}};
-    if (with_bounds) {
-      glm::vec3 lo = values[0], hi = values[0];
-      for (const glm::vec3& v : values) {
-        lo = glm::min(lo, v);
-        hi = glm::max(hi, v);
-      }
-      // As doubles equal to the stored floats, so that the bounds are exact (glTF requires them on POSITION).
-      a["min"] = {double(lo.x), double(lo.y), double(lo.z)};
-      a["max"] = {double(hi.x), double(hi.y), double(hi.z)};
-    }
-    return add_accessor(std::move(a));
-  }
-  size_t add_indices(const std::vector<uint32_t>& indices, size_t vertex_count) {
-    bool shorts = vertex_count <= 65535;
-    std::string bytes;
-    for (uint32_t i : indices) {
-      if (shorts) {
-        auto s = uint16_t(i);
-        bytes.append(reinterpret_cast<const char*>(&s), 2);
-      } else {
-        bytes.append(reinterpret_cast<const char*>(&i), 4);
-      }
-    }
-    size_t view = add_view(bytes.data(), bytes.size(), 34963);  // ELEMENT_ARRAY_BUFFER
-    return add_accessor({{"bufferView", view},
-                         {"componentType", shorts ? 5123 : 5125},  // UNSIGNED_SHORT / INT
-                         {"count", indices.size()},
-                         {"type", "SCALAR"}});
-  }
-  json buffer() const {
-    return {{"byteLength", bin_.size()}, {"uri", "data:application/octet-stream;base64," + base64(bin_)}};
-  }
-  const json& views() const { return views_; }
-  const json& accessors() const { return accessors_; }
-
- private:
-  std::string bin_;
-  json views_ = json::array();
-  json accessors_ = json::array();
-};
-
 std::string to_gltf(const std::string& name, const Mesh& mesh, UpAxis up) {
-  BufferWriter buffer;
+  gltf::Buffer buffer;
   json primitives = json::array();
   for (const Part& part : mesh.parts) {
     std::vector<glm::vec3> positions, normals, colors;
@@ -363,7 +288,7 @@ std::string to_gltf(const std::string& name, const Mesh& mesh, UpAxis up) {
         {{"name", m.name},
          {"pbrMetallicRoughness",
           {{"baseColorFactor", m.base_color}, {"metallicFactor", m.metallic}, {"roughnessFactor", m.roughness}}}});
-  json gltf = {
+  json file = {
       {"asset", {{"version", "2.0"}, {"generator", "relume demo_models"}}},
       {"scene", 0},
       {"scenes", {{{"nodes", {0}}}}},
@@ -374,7 +299,7 @@ std::string to_gltf(const std::string& name, const Mesh& mesh, UpAxis up) {
       {"bufferViews", buffer.views()},
       {"accessors", buffer.accessors()},
   };
-  return gltf.dump(1) + "\n";  // keys sorted, so the bytes depend only on the content
+  return gltf::to_text(file);
 }
 
 }  // namespace
