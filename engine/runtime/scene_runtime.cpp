@@ -89,8 +89,13 @@ FrameDesc SceneRuntime::frame(uint32_t frame_number) { return frame_at(scene::fr
 
 FrameDesc SceneRuntime::frame_at(double time_s) {
   lights_ = scene::lights_at(scene_, time_s);
-  // Objects the viewer added or removed (objects() is editable) have no scene animation.
+  // Objects the viewer added or removed (objects() is editable) have no scene animation or path.
   for (size_t i = 0; i < objects_.size() && i < object_clips_.size() && i < scene_.objects.size(); ++i) {
+    if (const std::optional<scene::ObjectPath>& path = scene_.objects[i].path) {
+      const scene::PathPlacement at = scene::path_placement(*path, time_s);
+      objects_[i].position = at.position;
+      objects_[i].rotation_deg = scene_.objects[i].rotation_deg + (path->face_travel ? at.heading_deg : 0.0);
+    }
     if (object_clips_[i] < 0) continue;
     const scene::SceneAnimation& a = *scene_.objects[i].animation;
     const AnimationClip& clip = pages_->sprite(objects_[i].sprite).animations[size_t(object_clips_[i])];

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include <glm/common.hpp>
+#include <glm/geometric.hpp>
 #include <glm/vec2.hpp>
 #include <nlohmann/json.hpp>
 
@@ -69,6 +70,89 @@ glm::dvec3 spin_direction(const glm::dvec3& d, const LightSpin& spin, double tim
   return {d.x * c - d.y * s, d.x * s + d.y * c, d.z};
 }
 
+PathPlacement path_placement(const ObjectPath& path, double time_s) {
+  const size_t n = path.points.size();
+  if (n < 2) return {n ? path.points[0] : glm::dvec3(0.0), 0.0};
+  const size_t segments = path.closed ? n : n - 1;
+  auto end_of = [&](size_t i) { return path.points[(i + 1) % n]; };
+  double total = 0.0;
+  for (size_t i = 0; i < segments; ++i) total += glm::length(end_of(i) - path.points[i]);
+  if (!(total > 0.0)) return {path.points[0], 0.0};
+  // Distance along the round; an open path is walked there and back, a round of twice its length.
+  const double round = path.closed ? total : 2.0 * total;
+  double d = path.speed * (time_s + path.start_s);
+  d -= round * std::floor(d / round);
+  bool returning = false;
+  if (!path.closed && d > total) {
+    d = round - d;
+    returning = true;
+  }
+  for (size_t i = 0; i < segments; ++i) {
+    const glm::dvec3 a = path.points[i], b = end_of(i);
+    const double length = glm::length(b - a);
+    if (d > length && i + 1 < segments) {
+      d -= length;
+      continue;
+    }
+    const double f = length > 0.0 ? std::min(d / length, 1.0) : 0.0;
+    const glm::dvec3 travel = returning ? a - b : b - a;
+    return {a + (b - a) * f, std::atan2(travel.y, travel.x) * (180.0 / M_PI)};
+  }
+  return {path.points[0], 0.0};  // not reached: the loop returns on its last segment
+}
+
+LightKeyValue timeline_at(const LightTimeline& timeline, double time_s) {
+  const std::vector<LightKey>& keys = timeline.keys;
+  if (keys.empty()) return {};
+  const std::optional<double> period = timeline.period_s;
+  double t = time_s;
+  if (period) t -= *period * std::floor(t / *period);
+  // The keys around t and t's place between them. Before the first key and after the last, a repeating
+  // timeline goes from the last key to the next round's first; one that does not repeat holds the end.
+  const LightKey* a = &keys.front();
+  const LightKey* b = a;
+  double f = 0.0;
+  if (t < keys.front().t_s || t >= keys.back().t_s) {
+    if (period) {
+      a = &keys.back(), b = &keys.front();
+      const double gap = keys.front().t_s + *period - keys.back().t_s;  // > 0: period > the last key
+      const double from = t < keys.front().t_s ? keys.back().t_s - *period : keys.back().t_s;
+      f = (t - from) / gap;
+    } else if (t >= keys.back().t_s) {
+      a = b = &keys.back();
+    }
+  } else {
+    for (size_t i = 0; i + 1 < keys.size(); ++i)
+      if (t < keys[i + 1].t_s) {
+        a = &keys[i], b = &keys[i + 1];
+        f = (t - a->t_s) / (b->t_s - a->t_s);
+        break;
+      }
+  }
+  LightKeyValue v;
+  if (a->intensity && b->intensity) v.intensity = *a->intensity + (*b->intensity - *a->intensity) * f;
+  if (a->color && b->color) v.color = *a->color + (*b->color - *a->color) * f;
+  if (a->direction && b->direction) {
+    const glm::dvec3 from = glm::normalize(*a->direction), to = glm::normalize(*b->direction);
+    const glm::dvec3 mid = from + (to - from) * f;
+    v.direction = glm::length(mid) > 1e-9 ? glm::normalize(mid) : from;  // opposite keys: hold the first
+  }
+  return v;
+}
+
+double flicker_factor(const LightFlicker& flicker, double time_s) {
+  // Three incommensurate partials (no visible period); each phase is a hash of the seed and the partial.
+  constexpr double kFrequency[3] = {1.0, 1.7320508, 2.9129}, kWeight[3] = {0.5, 0.3, 0.2};
+  double sum = 0.0;
+  for (uint32_t k = 0; k < 3; ++k) {
+    uint32_t h = flicker.seed * 0x9E3779B1u ^ (k + 1) * 0x85EBCA77u;
+    h ^= h >> 15, h *= 0x2C1B3C6Du, h ^= h >> 12, h *= 0x297A2D39u, h ^= h >> 15;
+    const double phase = double(h) / 4294967296.0 * 2.0 * M_PI;
+    sum += kWeight[k] * std::sin(2.0 * M_PI * flicker.rate_hz * kFrequency[k] * time_s + phase);
+  }
+  return 1.0 - flicker.amount * 0.5 * (sum + 1.0);  // sum in [-1, 1]
+}
+
 const char* to_string(LightingModel model) { return model == LightingModel::paper ? "paper" : "extended"; }
 const char* to_string(ToneMap tonemap) {
   switch (tonemap) {
@@ -96,6 +180,30 @@ Json orbit_json(const LightOrbit& o) {
            {{"center", vec(o.center)}, {"radius", o.radius}, {"period_s", o.period_s}, {"phase_deg", o.phase_deg}}}};
 }
 
+Json timeline_json(const LightTimeline& t) {
+  Json j;
+  if (t.period_s) j["period_s"] = *t.period_s;
+  Json keys = Json::array();
+  for (const LightKey& k : t.keys) {
+    Json key = {{"t_s", k.t_s}};
+    if (k.intensity) key["intensity"] = *k.intensity;
+    if (k.color) key["color"] = vec(*k.color);
+    if (k.direction) key["direction"] = vec(*k.direction);
+    keys.push_back(key);
+  }
+  j["keys"] = keys;
+  return j;
+}
+
+void put_animation(Json& j, const std::optional<LightTimeline>& timeline, const std::optional<LightFlicker>& flicker) {
+  if (timeline) j["timeline"] = timeline_json(*timeline);
+  if (flicker) j["flicker"] = {{"amount", flicker->amount}, {"rate_hz", flicker->rate_hz}, {"seed", flicker->seed}};
+}
+
+bool keys_direction(const std::optional<LightTimeline>& timeline) {
+  return timeline && !timeline->keys.empty() && timeline->keys[0].direction.has_value();
+}
+
 }  // namespace
 
 std::string to_json(const Scene& s) {
@@ -112,23 +220,39 @@ std::string to_json(const Scene& s) {
   j["sprites"] = sprites;
   Json objects = Json::array();
   for (const SceneObject& o : s.objects) {
-    Json obj = {{"sprite", o.sprite}, {"position", vec(o.position)}, {"rotation_deg", o.rotation_deg}};
+    Json obj = {{"sprite", o.sprite}};
+    if (!o.path) obj["position"] = vec(o.position);  // a path places the object (one source of truth)
+    obj["rotation_deg"] = o.rotation_deg;
     if (o.clip_box) obj["clip_box"] = {{"min", vec(o.clip_box->min)}, {"max", vec(o.clip_box->max)}};
     if (o.animation)
       obj["animation"] = {{"name", o.animation->name},
                           {"speed", o.animation->speed},
                           {"loop", o.animation->loop},
                           {"start_s", o.animation->start_s}};
+    if (o.path) {
+      Json points = Json::array();
+      for (const glm::dvec3& p : o.path->points) points.push_back(vec(p));
+      obj["path"] = {{"points", points},
+                     {"speed", o.path->speed},
+                     {"closed", o.path->closed},
+                     {"start_s", o.path->start_s},
+                     {"face_travel", o.path->face_travel}};
+    }
     objects.push_back(obj);
   }
   j["objects"] = objects;
   Json lights;
   lights["ambient"] = vec(s.lights.ambient);
+  if (s.lights.ambient_timeline) lights["ambient_timeline"] = timeline_json(*s.lights.ambient_timeline);
   Json directional = Json::array();
   for (const SceneDirectionalLight& l : s.lights.directional) {
-    Json d = {{"direction", vec(l.direction)}, {"color", vec(l.color)}, {"intensity", l.intensity}};
+    Json d;
+    if (!keys_direction(l.timeline)) d["direction"] = vec(l.direction);  // else the keys hold it
+    d["color"] = vec(l.color);
+    d["intensity"] = l.intensity;
     if (l.spin) d["motion"] = {{"spin", {{"period_s", l.spin->period_s}}}};
     if (l.shadow) d["shadow"] = {{"softness", l.shadow->softness}};
+    put_animation(d, l.timeline, std::nullopt);
     directional.push_back(d);
   }
   lights["directional"] = directional;
@@ -142,6 +266,7 @@ std::string to_json(const Scene& s) {
     put_attenuation(p, l.falloff, l.k, l.range);
     if (l.orbit) p["motion"] = orbit_json(*l.orbit);
     if (l.shadow) p["shadow"] = {{"softness", l.shadow->softness}};
+    put_animation(p, l.timeline, l.flicker);
     point.push_back(p);
   }
   lights["point"] = point;
@@ -157,6 +282,7 @@ std::string to_json(const Scene& s) {
     p["outer_deg"] = l.outer_deg;
     if (l.orbit) p["motion"] = orbit_json(*l.orbit);
     if (l.shadow) p["shadow"] = {{"softness", l.shadow->softness}};
+    put_animation(p, l.timeline, l.flicker);
     spot.push_back(p);
   }
   lights["spot"] = spot;
@@ -227,6 +353,76 @@ struct Reader : JsonReader<SceneFormatError> {
   }
 };
 
+// "timeline": {"period_s", "keys": [{"t_s", "intensity", "color", "direction"}]}; direction keys only
+// where `directions` (directional lights).
+LightTimeline read_timeline(const Reader& r, const Json& j, const std::string& path, bool directions) {
+  r.object(j, path, {"period_s", "keys"});
+  LightTimeline t;
+  const Json& keys = r.array(j, "keys", path);
+  if (keys.empty()) r.fail(path + ".keys", "expected at least one key");
+  for (size_t i = 0; i < keys.size(); ++i) {
+    const std::string kp = path + ".keys[" + std::to_string(i) + "]";
+    if (directions)
+      r.object(keys[i], kp, {"t_s", "intensity", "color", "direction"});
+    else
+      r.object(keys[i], kp, {"t_s", "intensity", "color"});
+    LightKey k;
+    k.t_s = r.non_negative(r.at(keys[i], "t_s", kp), kp + ".t_s");
+    if (i > 0 && !(k.t_s > t.keys.back().t_s)) r.fail(kp + ".t_s", "keys must be in increasing time");
+    if (const Json* v = r.optional(keys[i], "intensity")) k.intensity = r.non_negative(*v, kp + ".intensity");
+    if (const Json* v = r.optional(keys[i], "color")) k.color = r.color(*v, kp + ".color");
+    if (const Json* v = r.optional(keys[i], "direction")) k.direction = r.direction(*v, kp + ".direction");
+    if (!k.intensity && !k.color && !k.direction) r.fail(kp, "a key needs a value (intensity, color or direction)");
+    if (i > 0 && (k.intensity.has_value() != t.keys[0].intensity.has_value() ||
+                  k.color.has_value() != t.keys[0].color.has_value() ||
+                  k.direction.has_value() != t.keys[0].direction.has_value()))
+      r.fail(kp, "every key carries the same values as the first");
+    t.keys.push_back(k);
+  }
+  if (const Json* v = r.optional(j, "period_s")) {
+    t.period_s = r.positive(*v, path + ".period_s");
+    if (!(*t.period_s > t.keys.back().t_s)) r.fail(path + ".period_s", "must be greater than the last key's t_s");
+  }
+  return t;
+}
+
+// "flicker": {"amount", "rate_hz", "seed"}.
+LightFlicker read_flicker(const Reader& r, const Json& j, const std::string& path) {
+  r.object(j, path, {"amount", "rate_hz", "seed"});
+  LightFlicker f;
+  f.amount = r.number(r.at(j, "amount", path), path + ".amount");
+  if (f.amount < 0.0 || f.amount > 1.0) r.fail(path + ".amount", "expected a number in [0, 1]");
+  if (const Json* v = r.optional(j, "rate_hz")) f.rate_hz = r.positive(*v, path + ".rate_hz");
+  if (const Json* v = r.optional(j, "seed")) f.seed = r.whole(*v, path + ".seed");
+  return f;
+}
+
+void read_animation(const Reader& r, const Json& j, const std::string& path, std::optional<LightTimeline>& timeline,
+                    std::optional<LightFlicker>& flicker) {
+  if (const Json* v = r.optional(j, "timeline")) timeline = read_timeline(r, *v, path + ".timeline", false);
+  if (const Json* v = r.optional(j, "flicker")) flicker = read_flicker(r, *v, path + ".flicker");
+}
+
+// "path": {"points", "speed", "closed", "start_s", "face_travel"}.
+ObjectPath read_path(const Reader& r, const Json& j, const std::string& path) {
+  r.object(j, path, {"points", "speed", "closed", "start_s", "face_travel"});
+  ObjectPath p;
+  const Json& points = r.array(j, "points", path);
+  if (points.size() < 2) r.fail(path + ".points", "expected at least two points");
+  for (size_t i = 0; i < points.size(); ++i) {
+    const std::string pp = path + ".points[" + std::to_string(i) + "]";
+    p.points.push_back(r.vec3(points[i], pp));
+    if (i > 0 && p.points[i] == p.points[i - 1]) r.fail(pp, "repeats the point before it");
+  }
+  if (const Json* v = r.optional(j, "closed")) p.closed = r.boolean(*v, path + ".closed");
+  if (p.closed && p.points.back() == p.points.front())
+    r.fail(path + ".points", "a closed path returns to its first point by itself: leave out the repeat");
+  p.speed = r.positive(r.at(j, "speed", path), path + ".speed");
+  if (const Json* v = r.optional(j, "start_s")) p.start_s = r.number(*v, path + ".start_s");
+  if (const Json* v = r.optional(j, "face_travel")) p.face_travel = r.boolean(*v, path + ".face_travel");
+  return p;
+}
+
 // "shadow": {"softness": s}: the light casts shadows.
 std::optional<SceneShadow> read_shadow(const Reader& r, const Json& j, const std::string& path) {
   const Json* sj = r.optional(j, "shadow");
@@ -290,11 +486,17 @@ Scene parse_scene_json(const std::string& text, const std::filesystem::path& fil
   for (std::size_t i = 0; i < objects.size(); ++i) {
     std::string path = "objects[" + std::to_string(i) + "]";
     const Json& oj = objects[i];
-    r.object(oj, path, {"sprite", "position", "rotation_deg", "clip_box", "animation"});
+    r.object(oj, path, {"sprite", "position", "rotation_deg", "clip_box", "animation", "path"});
     SceneObject o;
     o.sprite = r.text(r.at(oj, "sprite", path), path + ".sprite");
     if (!names.count(o.sprite)) r.fail(path + ".sprite", "no sprite named \"" + o.sprite + "\"");
-    o.position = r.vec3(r.at(oj, "position", path), path + ".position");
+    if (const Json* pj = r.optional(oj, "path")) {
+      if (r.optional(oj, "position")) r.fail(path + ".position", "not allowed with \"path\" (the path places the object)");
+      o.path = read_path(r, *pj, path + ".path");
+      o.position = path_placement(*o.path, 0.0).position;
+    } else {
+      o.position = r.vec3(r.at(oj, "position", path), path + ".position");
+    }
     if (const Json* rot = r.optional(oj, "rotation_deg")) o.rotation_deg = r.number(*rot, path + ".rotation_deg");
     if (const Json* cb = r.optional(oj, "clip_box")) {
       r.object(*cb, path + ".clip_box", {"min", "max"});
@@ -318,18 +520,29 @@ Scene parse_scene_json(const std::string& text, const std::filesystem::path& fil
   }
 
   if (const Json* lj = r.optional(j, "lights")) {
-    r.object(*lj, "lights", {"ambient", "directional", "point", "spot"});
+    r.object(*lj, "lights", {"ambient", "ambient_timeline", "directional", "point", "spot"});
     if (const Json* a = r.optional(*lj, "ambient")) s.lights.ambient = r.color(*a, "lights.ambient");
+    if (const Json* a = r.optional(*lj, "ambient_timeline"))
+      s.lights.ambient_timeline = read_timeline(r, *a, "lights.ambient_timeline", false);
     if (r.optional(*lj, "directional")) {
       const Json& list = r.array(*lj, "directional", "lights");
       for (std::size_t i = 0; i < list.size(); ++i) {
         std::string path = "lights.directional[" + std::to_string(i) + "]";
-        r.object(list[i], path, {"direction", "color", "intensity", "motion", "shadow"});
+        r.object(list[i], path, {"direction", "color", "intensity", "motion", "shadow", "timeline"});
         SceneDirectionalLight l;
-        l.direction = r.direction(r.at(list[i], "direction", path), path + ".direction");
+        if (const Json* t = r.optional(list[i], "timeline")) l.timeline = read_timeline(r, *t, path + ".timeline", true);
+        if (keys_direction(l.timeline)) {
+          if (r.optional(list[i], "direction"))
+            r.fail(path + ".direction", "not allowed with direction keys (the timeline turns the light)");
+          l.direction = *timeline_at(*l.timeline, 0.0).direction;
+        } else {
+          l.direction = r.direction(r.at(list[i], "direction", path), path + ".direction");
+        }
         l.color = r.color(r.at(list[i], "color", path), path + ".color");
         r.intensity(list[i], path, l.intensity);
         if (const Json* m = r.optional(list[i], "motion")) {
+          if (keys_direction(l.timeline))
+            r.fail(path + ".motion", "not allowed with direction keys (the timeline turns the light)");
           r.object(*m, path + ".motion", {"spin"});
           const Json& sj = r.at(*m, "spin", path + ".motion");
           r.object(sj, path + ".motion.spin", {"period_s"});
@@ -343,13 +556,15 @@ Scene parse_scene_json(const std::string& text, const std::filesystem::path& fil
       const Json& list = r.array(*lj, "point", "lights");
       for (std::size_t i = 0; i < list.size(); ++i) {
         std::string path = "lights.point[" + std::to_string(i) + "]";
-        r.object(list[i], path, {"position", "color", "intensity", "falloff", "k", "range", "motion", "shadow"});
+        r.object(list[i], path,
+                 {"position", "color", "intensity", "falloff", "k", "range", "motion", "shadow", "timeline", "flicker"});
         ScenePointLight l;
         r.placement(list[i], path, l.position, l.orbit);
         l.color = r.color(r.at(list[i], "color", path), path + ".color");
         r.intensity(list[i], path, l.intensity);
         r.attenuation(list[i], path, l.falloff, l.k, l.range);
         l.shadow = read_shadow(r, list[i], path);
+        read_animation(r, list[i], path, l.timeline, l.flicker);
         s.lights.point.push_back(l);
       }
     }
@@ -359,7 +574,7 @@ Scene parse_scene_json(const std::string& text, const std::filesystem::path& fil
         std::string path = "lights.spot[" + std::to_string(i) + "]";
         r.object(list[i], path,
                  {"position", "direction", "color", "intensity", "falloff", "k", "range", "inner_deg", "outer_deg",
-                  "motion", "shadow"});
+                  "motion", "shadow", "timeline", "flicker"});
         SceneSpotLight l;
         r.placement(list[i], path, l.position, l.orbit);
         l.direction = r.direction(r.at(list[i], "direction", path), path + ".direction");
@@ -371,6 +586,7 @@ Scene parse_scene_json(const std::string& text, const std::filesystem::path& fil
         if (!(l.inner_deg >= 0.0 && l.inner_deg <= l.outer_deg && l.outer_deg < 90.0))
           r.fail(path, "expected 0 <= inner_deg <= outer_deg < 90");
         l.shadow = read_shadow(r, list[i], path);
+        read_animation(r, list[i], path, l.timeline, l.flicker);
         s.lights.spot.push_back(l);
       }
     }

@@ -66,12 +66,31 @@ struct SceneAnimation {
   bool operator==(const SceneAnimation&) const = default;
 };
 
+// An object moving along a fixed path of straight segments at constant speed (a character walking its
+// round). At scene time t it has walked speed * (t + start_s) px: round the polygon again and again
+// when closed (last point back to the first), else to the last point and back, over and over.
+struct ObjectPath {
+  std::vector<glm::dvec3> points;  // >= 2, world px; consecutive points differ
+  double speed = 1.0;              // > 0, world px per second
+  bool closed = true;
+  double start_s = 0.0;
+  bool face_travel = true;  // the object's rotation is rotation_deg + the heading of travel
+  bool operator==(const ObjectPath&) const = default;
+};
+struct PathPlacement {
+  glm::dvec3 position{0.0};
+  double heading_deg = 0.0;  // direction of travel about Z, counter-clockwise from +X
+};
+PathPlacement path_placement(const ObjectPath& path, double time_s);
+
 struct SceneObject {
   std::string sprite;         // a SceneSprite name
   glm::dvec3 position{0.0};   // world px of the sprite's origin
   double rotation_deg = 0.0;  // about Z; the runtime draws the nearest facing
   std::optional<ClipBox> clip_box;
   std::optional<SceneAnimation> animation;  // absent: the rest pose
+  // With a path, `position` is not in the file: parsing sets it to the path's position at t = 0.
+  std::optional<ObjectPath> path;
   bool operator==(const SceneObject&) const = default;
 };
 
@@ -95,6 +114,40 @@ struct LightSpin {
   bool operator==(const LightSpin&) const = default;
 };
 
+// A light whose brightness changes over time along keys (dusk falling, torches lit at nightfall). At time
+// t (wrapped by period_s when given, else held at the first and last key) each keyed value is the linear
+// interpolation between the keys around t. `intensity` and `color` keys are factors on the light's own
+// intensity and colour; `direction` keys (directional lights only) replace its direction, interpolated
+// on the sphere (normalised lerp). Every key carries the same values.
+struct LightKey {
+  double t_s = 0.0;
+  std::optional<double> intensity;    // >= 0
+  std::optional<glm::dvec3> color;    // >= 0 per channel
+  std::optional<glm::dvec3> direction;  // toward the light, not zero
+  bool operator==(const LightKey&) const = default;
+};
+struct LightTimeline {
+  std::optional<double> period_s;  // > 0 and > the last key's t_s: the keys repeat
+  std::vector<LightKey> keys;      // >= 1, t_s >= 0 strictly increasing
+  bool operator==(const LightTimeline&) const = default;
+};
+struct LightKeyValue {
+  double intensity = 1.0;
+  glm::dvec3 color{1.0};
+  std::optional<glm::dvec3> direction;
+};
+LightKeyValue timeline_at(const LightTimeline& timeline, double time_s);
+
+// A flame's unsteady brightness: intensity times 1 - amount * n(t), where n in [0, 1] is a smooth,
+// deterministic sum of three sines near rate_hz whose phases come from the seed (so torches differ).
+struct LightFlicker {
+  double amount = 0.0;  // [0, 1]
+  double rate_hz = 1.0;  // > 0
+  uint32_t seed = 0;
+  bool operator==(const LightFlicker&) const = default;
+};
+double flicker_factor(const LightFlicker& flicker, double time_s);
+
 // A light that casts shadows (JSON "shadow": {"softness": s}); absent: it casts none.
 struct SceneShadow {
   double softness = 0.0;  // world px, >= 0 (lighting::Shadow)
@@ -108,6 +161,8 @@ struct SceneDirectionalLight {
   double intensity = 1.0;         // >= 0, multiplies color
   std::optional<LightSpin> spin;  // JSON "motion": {"spin": ...}
   std::optional<SceneShadow> shadow;
+  // With direction keys, `direction` is not in the file: parsing sets it to the keys' value at t = 0.
+  std::optional<LightTimeline> timeline;
   bool operator==(const SceneDirectionalLight&) const = default;
 };
 
@@ -122,6 +177,8 @@ struct ScenePointLight {
   double intensity = 1.0;           // >= 0, multiplies color
   std::optional<LightOrbit> orbit;  // JSON "motion": {"orbit": ...}
   std::optional<SceneShadow> shadow;
+  std::optional<LightTimeline> timeline;
+  std::optional<LightFlicker> flicker;
   bool operator==(const ScenePointLight&) const = default;
 };
 
@@ -136,6 +193,8 @@ struct SceneSpotLight {
   double intensity = 1.0;
   std::optional<LightOrbit> orbit;  // as ScenePointLight; the direction does not turn with it
   std::optional<SceneShadow> shadow;
+  std::optional<LightTimeline> timeline;
+  std::optional<LightFlicker> flicker;
   bool operator==(const SceneSpotLight&) const = default;
 };
 
@@ -144,6 +203,7 @@ struct SceneLights {
   std::vector<SceneDirectionalLight> directional;
   std::vector<ScenePointLight> point;
   std::vector<SceneSpotLight> spot;
+  std::optional<LightTimeline> ambient_timeline;  // intensity and color keys: factors on ambient
   bool operator==(const SceneLights&) const = default;
 };
 

@@ -761,3 +761,160 @@ TEST(SceneLights, FalloffIsTheLightingType) {
   EXPECT_STREQ(to_string(Falloff::paper_linear), "paper-linear");
   EXPECT_STREQ(to_string(Falloff::paper_squared), "paper-squared");
 }
+
+// ---- paths, timelines, flicker ------------------------------------------------------------------
+
+namespace {
+
+Scene animated_scene() {
+  Scene s = sample_scene();
+  ObjectPath walk{{{0.0, 0.0, 0.0}, {100.0, 0.0, 0.0}, {100.0, 50.0, 36.352}}, 25.0, true, 0.5, true};
+  s.objects[0].path = walk;
+  s.objects[0].position = path_placement(walk, 0.0).position;
+  s.lights.ambient_timeline = LightTimeline{8.0, {{0.0, 1.0, glm::dvec3(0.5, 0.6, 1.0), {}}, {4.0, 0.25, glm::dvec3(1.0), {}}}};
+  LightTimeline sun{std::nullopt,
+                    {{0.0, 1.0, std::nullopt, glm::dvec3(0.0, -1.0, 2.0)}, {6.0, 0.0, std::nullopt, glm::dvec3(1.0, 0.0, 0.1)}}};
+  s.lights.directional[0].timeline = sun;
+  s.lights.directional[0].direction = *timeline_at(sun, 0.0).direction;
+  s.lights.point[1].timeline = LightTimeline{std::nullopt, {{2.0, 0.0, {}, {}}, {3.0, 1.0, {}, {}}}};
+  s.lights.point[1].flicker = LightFlicker{0.3, 7.5, 4};
+  s.lights.spot[0].flicker = LightFlicker{1.0, 0.5, 0};
+  return s;
+}
+
+}  // namespace
+
+TEST(ScenePath, ClosedPathsGoRoundAndOpenOnesThereAndBack) {
+  // A 100 x 50 rectangle, 300 px round, walked at 50 px/s.
+  ObjectPath rect{{{0.0, 0.0, 0.0}, {100.0, 0.0, 0.0}, {100.0, 50.0, 0.0}, {0.0, 50.0, 0.0}}, 50.0, true, 0.0, true};
+  EXPECT_EQ(path_placement(rect, 0.0).position, glm::dvec3(0.0));
+  EXPECT_EQ(path_placement(rect, 0.0).heading_deg, 0.0);
+  EXPECT_EQ(path_placement(rect, 1.0).position, glm::dvec3(50.0, 0.0, 0.0));
+  EXPECT_EQ(path_placement(rect, 2.5).position, glm::dvec3(100.0, 25.0, 0.0));
+  EXPECT_DOUBLE_EQ(path_placement(rect, 2.5).heading_deg, 90.0);
+  EXPECT_EQ(path_placement(rect, 4.0).position, glm::dvec3(50.0, 50.0, 0.0));
+  EXPECT_DOUBLE_EQ(std::abs(path_placement(rect, 4.0).heading_deg), 180.0);
+  EXPECT_DOUBLE_EQ(path_placement(rect, 5.5).heading_deg, -90.0);  // the closing segment, back to the start
+  EXPECT_EQ(path_placement(rect, 5.5).position, glm::dvec3(0.0, 25.0, 0.0));
+  EXPECT_EQ(path_placement(rect, 7.0).position, glm::dvec3(50.0, 0.0, 0.0)) << "the second round";
+  EXPECT_EQ(path_placement(rect, -1.0).position, glm::dvec3(0.0, 50.0, 0.0)) << "before t = 0: the round before";
+  rect.start_s = 1.0;
+  EXPECT_EQ(path_placement(rect, 0.0).position, glm::dvec3(50.0, 0.0, 0.0));
+
+  // Open: there (heading +X, then +Y up the rise) and back (headings reversed); z follows the points.
+  ObjectPath open{{{0.0, 0.0, 0.0}, {100.0, 0.0, 0.0}, {100.0, 100.0, 40.0}}, 100.0, false, 0.0, true};
+  const double rise = std::hypot(100.0, 40.0);
+  EXPECT_EQ(path_placement(open, 0.5).position, glm::dvec3(50.0, 0.0, 0.0));
+  EXPECT_DOUBLE_EQ(path_placement(open, 0.5).heading_deg, 0.0);
+  const PathPlacement climbing = path_placement(open, 1.0 + 0.5 * rise / 100.0);
+  EXPECT_NEAR(climbing.position.y, 50.0, 1e-9);
+  EXPECT_NEAR(climbing.position.z, 20.0, 1e-9);
+  EXPECT_DOUBLE_EQ(climbing.heading_deg, 90.0);
+  const double there = (100.0 + rise) / 100.0;
+  const PathPlacement returning = path_placement(open, there + 0.5 * rise / 100.0);
+  EXPECT_NEAR(returning.position.y, 50.0, 1e-9);
+  EXPECT_DOUBLE_EQ(returning.heading_deg, -90.0);
+  EXPECT_DOUBLE_EQ(std::abs(path_placement(open, 2.0 * there - 0.5).heading_deg), 180.0);
+  EXPECT_NEAR(path_placement(open, 2.0 * there).position.x, 0.0, 1e-9) << "back at the start after one round";
+}
+
+TEST(SceneTimeline, KeysInterpolateHoldOrRepeat) {
+  LightTimeline once{std::nullopt, {{1.0, 2.0, glm::dvec3(1.0, 0.0, 0.0), {}}, {3.0, 4.0, glm::dvec3(0.0, 1.0, 0.0), {}}}};
+  EXPECT_EQ(timeline_at(once, 0.0).intensity, 2.0) << "held before the first key";
+  EXPECT_EQ(timeline_at(once, 2.0).intensity, 3.0);
+  EXPECT_EQ(timeline_at(once, 2.0).color, glm::dvec3(0.5, 0.5, 0.0));
+  EXPECT_EQ(timeline_at(once, 3.0).intensity, 4.0);
+  EXPECT_EQ(timeline_at(once, 99.0).intensity, 4.0) << "held after the last";
+  // Repeating every 4 s: from the last key (t = 3) to the first of the next round (t = 5).
+  LightTimeline loop = once;
+  loop.period_s = 4.0;
+  EXPECT_EQ(timeline_at(loop, 4.0).intensity, 3.0);  // half way from 4 back to 2
+  EXPECT_EQ(timeline_at(loop, 0.0).intensity, 3.0);  // the same moment of the round before
+  EXPECT_EQ(timeline_at(loop, 0.5).intensity, 2.5);
+  EXPECT_EQ(timeline_at(loop, 4.5).intensity, 2.5);
+  EXPECT_EQ(timeline_at(loop, 10.0).intensity, 3.0);  // 10 mod 4 = 2
+  EXPECT_EQ(timeline_at(loop, -2.0).intensity, 3.0);
+  // Directions turn on the sphere: half way between +X and +Z is their bisector, unit length.
+  LightTimeline turn{std::nullopt, {{0.0, {}, {}, glm::dvec3(2.0, 0.0, 0.0)}, {1.0, {}, {}, glm::dvec3(0.0, 0.0, 5.0)}}};
+  glm::dvec3 mid = *timeline_at(turn, 0.5).direction;
+  EXPECT_NEAR(mid.x, std::sqrt(0.5), 1e-12);
+  EXPECT_NEAR(mid.z, std::sqrt(0.5), 1e-12);
+  EXPECT_EQ(timeline_at(turn, 0.5).intensity, 1.0) << "values without keys are factors of 1";
+}
+
+TEST(SceneFlicker, StaysInItsRangeVariesAndDiffersBySeed) {
+  LightFlicker a{0.4, 6.0, 1}, b{0.4, 6.0, 2};
+  double lo = 2.0, hi = -1.0, differ = 0.0;
+  for (int i = 0; i < 4000; ++i) {
+    double t = i * 0.0037;
+    double fa = flicker_factor(a, t);
+    lo = std::min(lo, fa), hi = std::max(hi, fa);
+    differ = std::max(differ, std::abs(fa - flicker_factor(b, t)));
+    EXPECT_EQ(fa, flicker_factor(a, t));
+  }
+  EXPECT_GE(lo, 0.6 - 1e-12);
+  EXPECT_LE(hi, 1.0 + 1e-12);
+  EXPECT_GT(hi - lo, 0.25) << "it flickers";
+  EXPECT_GT(differ, 0.1) << "two torches do not flicker in step";
+  EXPECT_EQ(flicker_factor({0.0, 6.0, 1}, 1.234), 1.0);
+}
+
+TEST(SceneJson, PathsTimelinesAndFlickerRoundTripAndDriveTheLights) {
+  Scene s = animated_scene();
+  std::string text = to_json(s);
+  Scene back = parse_scene_json(text, "scene.json");
+  EXPECT_EQ(back, s);
+  EXPECT_EQ(to_json(back), text);
+  EXPECT_EQ(text.find("\"position\": [\n        0,"), std::string::npos) << "a path object's position is the path's";
+  // lights_at applies them: ambient times its keys, the keyed sun turning, the torch keyed and flickering.
+  lighting::LightSet at2 = lights_at(back, 2.0);
+  EXPECT_NEAR(at2.ambient.colour.r, float(0.1 * (0.5 + 0.25) * (1.0 - 0.75 * 0.5)), 1e-6);
+  glm::dvec3 sun = glm::normalize(*timeline_at(*s.lights.directional[0].timeline, 2.0).direction);
+  EXPECT_NEAR(glm::normalize(at2.directional[0].toward).x, sun.x, 1e-12);
+  EXPECT_NEAR(at2.directional[0].intensity, float(1.0 - 2.0 / 6.0), 1e-6);
+  EXPECT_EQ(lights_at(back, 1.0).point[1].intensity, 0.0f) << "not lit before its first key";
+  EXPECT_NEAR(lights_at(back, 2.5).point[1].intensity, float(2.5 * 0.5 * flicker_factor({0.3, 7.5, 4}, 2.5)), 1e-6);
+  EXPECT_NEAR(lights_at(back, 1.0).spot[0].light.intensity, float(0.25 * flicker_factor({1.0, 0.5, 0}, 1.0)), 1e-7);
+}
+
+TEST(SceneJson, PathTimelineAndFlickerErrorsNameTheJsonPath) {
+  auto refused = [](auto change) {
+    Scene s = animated_scene();
+    change(s);
+    return error_of([&] { parse_scene_json(to_json(s), "dir/scene.json"); });
+  };
+  const std::string f = "dir/scene.json: ";
+  EXPECT_EQ(refused([](Scene& s) { s.objects[0].path->points.resize(1); }),
+            f + "objects[0].path.points: expected at least two points");
+  EXPECT_EQ(refused([](Scene& s) { s.objects[0].path->points[2] = s.objects[0].path->points[1]; }),
+            f + "objects[0].path.points[2]: repeats the point before it");
+  EXPECT_EQ(refused([](Scene& s) { s.objects[0].path->points.push_back(glm::dvec3(0.0)); }),
+            f + "objects[0].path.points: a closed path returns to its first point by itself: leave out the repeat");
+  EXPECT_EQ(refused([](Scene& s) { s.objects[0].path->speed = 0.0; }),
+            f + "objects[0].path.speed: expected a number > 0");
+  EXPECT_EQ(refused([](Scene& s) { s.lights.ambient_timeline->keys[1].t_s = 0.0; }),
+            f + "lights.ambient_timeline.keys[1].t_s: keys must be in increasing time");
+  EXPECT_EQ(refused([](Scene& s) { s.lights.ambient_timeline->period_s = 4.0; }),
+            f + "lights.ambient_timeline.period_s: must be greater than the last key's t_s");
+  EXPECT_EQ(refused([](Scene& s) { s.lights.ambient_timeline->keys[1].color.reset(); }),
+            f + "lights.ambient_timeline.keys[1]: every key carries the same values as the first");
+  EXPECT_EQ(refused([](Scene& s) { s.lights.point[1].timeline->keys[0].intensity = -1.0; }),
+            f + "lights.point[1].timeline.keys[0].intensity: expected a number >= 0");
+  EXPECT_EQ(refused([](Scene& s) { s.lights.point[1].timeline->keys[0].direction = glm::dvec3(1.0); }),
+            f + "lights.point[1].timeline.keys[0].direction: unknown key");
+  EXPECT_EQ(refused([](Scene& s) { s.lights.point[1].timeline->keys.clear(); }),
+            f + "lights.point[1].timeline.keys: expected at least one key");
+  EXPECT_EQ(refused([](Scene& s) { s.lights.point[1].flicker->amount = 1.5; }),
+            f + "lights.point[1].flicker.amount: expected a number in [0, 1]");
+  EXPECT_EQ(refused([](Scene& s) { s.lights.spot[0].flicker->rate_hz = 0.0; }),
+            f + "lights.spot[0].flicker.rate_hz: expected a number > 0");
+  // One source of truth: no position beside a path, no direction or spin beside direction keys.
+  std::string base = to_json(animated_scene());
+  auto broken = [&](const std::string& from, const std::string& to) {
+    return error_of([&] { parse_scene_json(edited(base, from, to), "dir/scene.json"); });
+  };
+  EXPECT_EQ(broken("\"sprite\": \"tile\",", "\"sprite\": \"tile\", \"position\": [0, 0, 0],"),
+            f + "objects[0].position: not allowed with \"path\" (the path places the object)");
+  EXPECT_EQ(broken("\"directional\": [\n      {", "\"directional\": [\n      {\"direction\": [0, 0, 1],"),
+            f + "lights.directional[0].direction: not allowed with direction keys (the timeline turns the light)");
+}
