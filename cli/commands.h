@@ -99,7 +99,7 @@ struct DemoOptions {
   bool no_window = false;            // never open the viewer
   uint32_t frames = 0;               // viewer: stop after this many frames (0 = until closed)
   std::filesystem::path screenshot;  // viewer: save the last frame here
-  uint32_t sequence = 24;            // headless frames written to <out dir>/demo/frames/
+  uint32_t sequence = 12;            // headless frames written to <out dir>/demo/frames/ (one day)
   OutputFlags flags;
 };
 void add_demo_command(CLI::App& app, DemoOptions& options);

@@ -19,6 +19,7 @@
 #include "engine/scene/paper_map.h"
 #include "engine/scene/scene.h"
 #include "engine/view/dimetric.h"
+#include "prerender/procedural/demo_character.h"
 #include "prerender/procedural/demo_models.h"
 
 namespace relume::cli {
@@ -27,75 +28,172 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// The demo's map, laid out on the world grid of map cells (engine/scene/paper_map.h): every cell whose
-// projection falls on the screen gets a ground tile; a raised plateau with ramps down one side; props.
+// The demo's village, laid out on the world grid of map cells (engine/scene/paper_map.h), in cell
+// coordinates (x, y) and stack levels: a cottage with a cobbled yard and a well before its door, a dirt
+// lane down to a raised meadow reached by a ramp and by stairs, a walled garden, trees, torches and
+// lamps; every other cell on screen is grass. A villager walks from the door to the meadow and back.
+// One cycle of the light takes kDayS seconds: dusk at t = 0 (the still), night, dawn, day, dusk again.
+constexpr double kDayS = 12.0;
+
 scene::Scene demo_scene(uint32_t width, uint32_t height) {
   scene::Scene s;
-  s.output = {width, height, {0.015, 0.02, 0.04}, 12.0};
-  s.lighting = {scene::LightingModel::extended, 1.1, scene::ToneMap::aces_fitted, true};
+  s.output = {width, height, {0.02, 0.025, 0.045}, 12.0 / kDayS};  // the 12-frame sequence spans a day
+  // Shadow rays reach 200 px: a low sun's long rays are marched in at most 32 steps, and a shorter
+  // reach keeps the steps small enough for a torch's pole to shadow without gaps.
+  s.lighting = {scene::LightingModel::extended, 1.0, scene::ToneMap::aces_fitted, true, {40.0, 200.0}};
   for (const prerender::DemoModel& m : prerender::demo_model_list()) s.sprites.push_back({m.name, "sprites/" + m.name});
 
   const double cell = scene::kPaperCellWorld, level = scene::kPaperTileHeightWorld, top = scene::kPaperTileTopWorld;
-  auto at = [&](int x, int y, int l) { return glm::dvec3(x * cell, y * cell, l * level); };
-  // Cells projecting inside the screen (plus a margin), at zoom 1 around the origin.
-  const double half_w = width / 2.0 + 128.0, half_h = height / 2.0 + 96.0;
+  auto tile_at = [&](double x, double y, double l) { return glm::dvec3(x * cell, y * cell, l * level); };
+  // Where something standing on the ground of level l at (x, y) has its origin.
+  auto ground = [&](double x, double y, double l) { return tile_at(x, y, l) + glm::dvec3(0.0, 0.0, top); };
+  auto place = [&](const char* sprite, glm::dvec3 at, double rotation = 0.0) {
+    s.objects.push_back({sprite, at, rotation, std::nullopt});
+  };
+
+  // Ground: what each cell of level 0 is, and the meadow raised a level (x 3..5, y -2..1) with a ramp
+  // up from the lane on its -X side (x = 2) and stairs down from its front (y = -3).
+  auto house_cell = [](int x, int y) { return (x == -1 || x == 0) && (y == 3 || y == 4); };
+  auto yard = [](int x, int y) { return x >= -3 && x <= 2 && y >= 0 && y <= 2; };
+  auto lane = [](int x, int y) {
+    return (x == 0 && y == -1) || (x == 1 && y == -1) || (x == 0 && y == -2) || (x == -1 && y == -3) ||
+           (x == 0 && y == -3) || (x == -1 && y == -4);
+  };
+  auto meadow = [](int x, int y) { return x >= 3 && x <= 5 && y >= -2 && y <= 1; };
+  auto ramp = [](int x, int y) { return x == 2 && (y == -1 || y == 0); };
+  auto stairs = [](int x, int y) { return x == 4 && y == -3; };
+  const double half_w = width / 2.0 + 128.0, half_h = height / 2.0 + 160.0;
   const int reach = int(std::ceil((half_w + 2.0 * half_h) / cell)) + 2;
-  auto plateau = [](int x, int y) { return x >= -2 && x <= 0 && y >= -1 && y <= 2; };
-  auto ramp = [](int x, int y) { return x == 1 && y >= -1 && y <= 2; };
   for (int x = -reach; x <= reach; ++x)
     for (int y = -reach; y <= reach; ++y) {
-      glm::dvec2 p = view::project(prerender::kDemoViewAngleDeg, at(x, y, 0));
+      glm::dvec2 p = view::project(prerender::kDemoViewAngleDeg, tile_at(x, y, 0));
       if (std::abs(p.x) > half_w || std::abs(p.y) > half_h) continue;
-      s.objects.push_back({"tile-flat", at(x, y, 0), 0.0, {}});
-      if (plateau(x, y)) s.objects.push_back({"tile-flat", at(x, y, 1), 0.0, {}});
-      if (ramp(x, y)) s.objects.push_back({"tile-slope-se", at(x, y, 1), 0.0, {}});
+      const char* floor = yard(x, y) || house_cell(x, y) ? "tile-cobble" : lane(x, y) ? "tile-dirt" : "tile-flat";
+      place(floor, tile_at(x, y, 0));
+      if (meadow(x, y)) place("tile-flat", tile_at(x, y, 1));
+      if (ramp(x, y)) place("tile-slope-nw", tile_at(x, y, 1));
+      if (stairs(x, y)) place("tile-stairs-sw", tile_at(x, y, 1));
     }
-  // Props stand on the top face of the tile below them; rotations pick different facings.
-  struct Prop {
-    const char* sprite;
-    int x, y, level;
-    double rotation;
-  };
-  const Prop props[] = {{"pillar", -2, -1, 1, 0.0}, {"pillar", 0, 2, 1, 0.0},  {"sphere", -1, 0, 1, 30.0},
-                        {"ring", -1, 2, 1, 45.0},   {"crate", 2, -2, 0, 20.0}, {"crate", 3, -2, 0, 70.0},
-                        {"sphere", -3, -3, 0, 0.0}, {"pillar", 3, 3, 0, 0.0},  {"ring", 2, 4, 0, 100.0},
-                        {"crate", -4, 1, 0, 135.0}, {"pillar", -3, 4, 0, 0.0}, {"sphere", 4, 0, 0, 0.0}};
-  for (const Prop& p : props)
-    s.objects.push_back({p.sprite, at(p.x, p.y, p.level) + glm::dvec3(0.0, 0.0, top), p.rotation, {}});
 
-  // Night: a dim blue moon, warm and cool lamps circling the plateau, one sweeping spot light. The spot
-  // and the orange lamp cast shadows (props and the plateau shadow the ground), the rest do not: each
-  // shadow-casting light marches a ray per lit pixel.
-  s.lights.ambient = {0.02, 0.025, 0.045};
-  s.lights.directional.push_back({{-0.5, -1.0, 1.4}, {0.45, 0.55, 0.8}, 0.12, {}});
-  const glm::dvec3 colours[] = {{1.0, 0.55, 0.25}, {0.3, 0.6, 1.0}, {1.0, 0.85, 0.5},
-                                {0.5, 1.0, 0.6},   {1.0, 0.4, 0.7}, {0.9, 0.9, 1.0}};
-  for (int i = 0; i < 6; ++i) {
+  // The cottage (two cells square, its door facing -Y onto the yard) and what stands around it.
+  place("house", ground(-0.5, 3.5, 0));
+  place("well", ground(-2.0, 1.0, 0));
+  place("barrel", ground(1.05, 3.0, 0));
+  place("barrel", ground(1.35, 3.45, 0));
+  place("crate", ground(1.2, 4.1, 0), 15.0);
+  place("crate", ground(-2.1, 3.1, 0), 60.0);
+  place("barrel", ground(-2.3, 2.3, 0));
+  place("crate", ground(1.7, 1.9, 0), 30.0);
+  // A walled garden west of the yard: stone walls on its edges, a gap toward the lane.
+  for (int x = -7; x <= -4; ++x) {
+    place("wall", ground(x, -0.5, 0));
+    if (x != -5) place("wall", ground(x, -4.5, 0));
+  }
+  for (int y = -4; y <= -1; ++y) {
+    place("wall", ground(-3.5, y, 0), 90.0);
+    place("wall", ground(-7.5, y, 0), 90.0);
+  }
+  place("tree", ground(-5.5, -2.0, 0), 0.0);
+  place("tree", ground(-6.6, -3.6, 0), 90.0);
+  place("bush", ground(-4.4, -1.3, 0), 0.0);
+  place("bush", ground(-4.2, -3.8, 0), 180.0);
+  place("bush", ground(-6.8, -1.2, 0), 270.0);
+  // On the meadow.
+  place("tree", ground(4.6, 0.7, 1), 180.0);
+  place("bush", ground(3.3, 0.9, 1), 90.0);
+  place("crate", ground(5.2, -1.6, 1), 10.0);
+  place("barrel", ground(5.3, -0.9, 1));
+  // Trees round the edge of the village.
+  const double trees[][3] = {{-4.5, 5.0, 0},  {-6.0, 2.5, 90}, {3.5, 5.5, 180}, {5.5, 3.8, 270}, {-2.5, -6.5, 90},
+                             {4.5, -6.0, 0},  {7.5, 1.0, 180}, {-9.0, 0.5, 270}, {1.5, 7.5, 90},  {-1.0, -8.5, 0},
+                             {7.0, -3.5, 90}, {-8.0, 5.5, 0}, {2.5, -5.5, 270}};
+  for (const auto& t : trees) place("tree", ground(t[0], t[1], 0), t[2]);
+  const double bushes[][3] = {{2.6, 3.2, 0}, {-3.4, 4.6, 90}, {1.8, -4.4, 180}, {6.2, 0.2, 270}, {-1.8, -5.2, 0}};
+  for (const auto& b : bushes) place("bush", ground(b[0], b[1], 0), b[2]);
+
+  // Light sources: torches by the door, along the lane and on the meadow; lamps at the yard's corners.
+  struct Flame {
+    double x, y, l;
+    bool lamp;
+  };
+  const Flame flames[] = {{0.55, 2.35, 0, false}, {-1.55, 2.35, 0, false}, {-0.45, -1.6, 0, false},
+                          {1.6, -1.55, 0, false}, {3.4, -1.6, 1, false},   {2.6, 2.6, 0, true},
+                          {-3.4, -0.35, 0, true}};
+
+  // The villager: out of the door, across the yard, down the lane, up the ramp onto the meadow and back.
+  scene::SceneObject walker{"walker", {}, 0.0, std::nullopt};
+  walker.path = scene::ObjectPath{{ground(-0.5, 2.2, 0), ground(-0.2, 0.3, 0), ground(0.6, -1.0, 0),
+                                   ground(1.5, -0.6, 0), ground(2.5, -0.6, 1), ground(3.6, -0.4, 1),
+                                   ground(4.2, -1.4, 1)},
+                                  55.0,
+                                  false,
+                                  0.0,
+                                  true};
+  walker.position = scene::path_placement(*walker.path, 0.0).position;
+  walker.animation = scene::SceneAnimation{prerender::kDemoCharacterWalk, 1.0, true, 0.0};
+  s.objects.push_back(walker);
+
+  // The sky: one directional light whose keys turn dusk into night, dawn and day, casting shadows;
+  // the ambient follows it. Flames are lit at dusk, burn through the night and go out in the morning.
+  s.lights.ambient = {0.10, 0.12, 0.17};
+  s.lights.ambient_timeline = scene::LightTimeline{
+      kDayS,
+      {{0.0, 0.6, glm::dvec3(1.0, 0.75, 0.7), std::nullopt},
+       {2.0, 0.55, glm::dvec3(0.9, 0.7, 0.8), std::nullopt},
+       {3.2, 0.3, glm::dvec3(0.55, 0.7, 1.0), std::nullopt},
+       {7.0, 0.3, glm::dvec3(0.55, 0.7, 1.0), std::nullopt},
+       {8.5, 0.7, glm::dvec3(1.0, 0.8, 0.8), std::nullopt},
+       {10.0, 1.1, glm::dvec3(1.0, 1.0, 1.0), std::nullopt}}};
+  scene::SceneDirectionalLight sky;
+  sky.color = {1.0, 1.0, 1.0};
+  sky.shadow = scene::SceneShadow{3.0};
+  sky.timeline = scene::LightTimeline{
+      kDayS,
+      {{0.0, 1.05, glm::dvec3(1.0, 0.5, 0.24), glm::dvec3(-0.85, -0.25, 0.55)},
+       {2.0, 0.7, glm::dvec3(1.0, 0.36, 0.16), glm::dvec3(-0.95, -0.1, 0.12)},
+       {3.2, 0.32, glm::dvec3(0.45, 0.6, 1.0), glm::dvec3(0.3, -0.6, 0.8)},
+       {7.0, 0.32, glm::dvec3(0.45, 0.6, 1.0), glm::dvec3(0.5, -0.4, 0.8)},
+       {8.5, 0.8, glm::dvec3(1.0, 0.6, 0.5), glm::dvec3(0.9, 0.2, 0.2)},
+       {10.0, 1.7, glm::dvec3(1.0, 0.96, 0.9), glm::dvec3(0.35, -0.55, 1.0)}}};
+  sky.direction = *scene::timeline_at(*sky.timeline, 0.0).direction;
+  s.lights.directional.push_back(sky);
+  const scene::LightTimeline lit_at_night{
+      kDayS,
+      {{0.0, 1.0, std::nullopt, std::nullopt},
+       {2.0, 1.0, std::nullopt, std::nullopt},
+       {7.5, 1.0, std::nullopt, std::nullopt},
+       {9.0, 0.0, std::nullopt, std::nullopt},
+       {11.0, 0.0, std::nullopt, std::nullopt}}};
+  uint32_t seed = 1;
+  for (const Flame& f : flames) {
+    place(f.lamp ? "lamp" : "torch", ground(f.x, f.y, f.l));
     scene::ScenePointLight l;
-    l.color = colours[i];
+    // A torch's light sits in front of its flame (toward the viewer, who looks along -x +y), so the
+    // flame's visible side is the lit one; a lamp's is at the lantern's centre, inside the glass.
+    const double toward_viewer = f.lamp ? 0.0 : 0.16 * prerender::kDemoPixelsPerUnit;
+    l.position = ground(f.x, f.y, f.l) + glm::dvec3(toward_viewer, -toward_viewer,
+                                                   (f.lamp ? 2.1 : 1.36) * prerender::kDemoPixelsPerUnit);
+    l.color = f.lamp ? glm::dvec3(1.0, 0.78, 0.45) : glm::dvec3(1.0, 0.5, 0.18);
     l.falloff = scene::Falloff::inverse_square;
-    l.k = 0.0004;
-    l.range = 300.0;
-    l.intensity = 2.2;
-    l.orbit =
-        scene::LightOrbit{{-0.5 * cell, 0.5 * cell, 70.0 + 12.0 * (i % 3)}, 110.0 + 45.0 * i, 6.0 + 2.0 * i, 60.0 * i};
-    l.position = scene::orbit_position(*l.orbit, 0.0);
-    if (i == 0) l.shadow = scene::SceneShadow{4.0};
+    l.k = f.lamp ? 0.0002 : 0.0003;
+    l.range = f.lamp ? 320.0 : 260.0;
+    l.intensity = 2.5;
+    l.timeline = lit_at_night;
+    l.flicker = scene::LightFlicker{f.lamp ? 0.06 : 0.35, f.lamp ? 2.0 : 5.0, seed++};
+    if (f.lamp && f.y > 0.0) l.shadow = scene::SceneShadow{6.0};  // the yard lamp shadows the yard
     s.lights.point.push_back(l);
   }
-  scene::SceneSpotLight spot;
-  spot.color = {1.0, 0.95, 0.85};
-  spot.falloff = scene::Falloff::inverse_square;
-  spot.k = 0.00002;
-  spot.range = 600.0;
-  spot.intensity = 3.0;
-  spot.inner_deg = 10.0;
-  spot.outer_deg = 18.0;
-  spot.direction = {0.0, 0.0, -1.0};
-  spot.orbit = scene::LightOrbit{{0.0, 0.0, 320.0}, 220.0, 10.0, 0.0};
-  spot.position = scene::orbit_position(*spot.orbit, 0.0);
-  spot.shadow = scene::SceneShadow{8.0};
-  s.lights.spot.push_back(spot);
+  // Firelight inside the cottage, spilling out of the doorway.
+  scene::ScenePointLight hearth;
+  hearth.position = ground(-0.5, 3.4, 0) + glm::dvec3(0.0, 0.0, 40.0);
+  hearth.color = {1.0, 0.45, 0.15};
+  hearth.falloff = scene::Falloff::inverse_square;
+  hearth.k = 0.0015;
+  hearth.range = 220.0;
+  hearth.intensity = 3.0;
+  hearth.timeline = lit_at_night;
+  hearth.flicker = scene::LightFlicker{0.25, 3.0, 99};
+  s.lights.point.push_back(hearth);
   return s;
 }
 
@@ -163,9 +261,6 @@ int run_demo(const GlobalOptions& global, const DemoOptions& options) {
   for (size_t i = 0; i < list.size(); ++i) {
     const prerender::DemoModel& m = list[i];
     prerender::PrerenderOptions p = prerender::demo_prerender_options(m, models[i], work / "sprites" / m.name);
-    // Tiles keep hard edges so neighbours meet without seams; props get smooth (translucent) silhouettes,
-    // which the runtime's forward pass blends.
-    p.supersample = m.facings > 1 ? 3 : 1;
     p.replace_file = options.flags.force;
     for (const std::string& warning : prerender::prerender_sprite(device, p).warnings)
       progress.warn(options.flags.no_warnings, m.name + ": " + warning);

@@ -5,12 +5,14 @@ add_library(relume_prerender
   layers/resolve.cpp
   layers/tight_box.cpp
   output/texturepacker_json.cpp
+  procedural/demo_character.cpp
   procedural/demo_models.cpp
+  procedural/demo_textures.cpp
   procedural/gltf_writer.cpp
   prerender.cpp)
 target_include_directories(relume_prerender PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(relume_prerender PRIVATE RELUME_VERSION="${PROJECT_VERSION}")
-target_link_libraries(relume_prerender PUBLIC relume_engine relume_sprite relume_shaders glm::glm PRIVATE nlohmann_json::nlohmann_json relume_warnings)
+target_link_libraries(relume_prerender PUBLIC relume_engine relume_sprite relume_shaders glm::glm PRIVATE relume_lighting nlohmann_json::nlohmann_json relume_warnings)
 
 # glTF loading (model/, interface in model/model.h): a library of its own so tools and tests can load
 # models without the layer renderer. tinygltf's implementation is compiled here (tinygltf_impl.cpp)

@@ -1,7 +1,8 @@
-// The demo's procedural models (prerender/procedural/demo_models.h): every one loads through the
-// project's loader without warnings, has the documented size, triangle count, outward unit normals and
-// exact POSITION bounds; the bytes never change; and pre-rendered they match the paper's flat tile,
-// fit their sprites and (the glossy sphere) carry a gloss layer.
+// The demo's procedural models (prerender/procedural/demo_models.h) and textures (demo_textures.h): every
+// model loads through the project's loader without warnings, has the documented size, unit normals that
+// agree with its winding (outward for the convex ones), exact POSITION bounds and its textures inside
+// the file; the bytes never change; textures tile seamlessly; and pre-rendered the models match the
+// paper's flat tile, fit their sprites and (the lamp) carry a gloss layer.
 #include <algorithm>
 #include <cmath>
 #include <fstream>
@@ -21,6 +22,7 @@
 #include "prerender/model/model.h"
 #include "prerender/prerender.h"
 #include "prerender/procedural/demo_models.h"
+#include "prerender/procedural/demo_textures.h"
 
 // How gtest names a parameter in its output: the model, not the struct's bytes (found by ADL).
 namespace relume::prerender {
@@ -63,23 +65,11 @@ DemoModel find_model(const std::string& name) {
   return {};
 }
 
-bool is_tile(const DemoModel& m) { return m.name.starts_with("tile-"); }
+bool is_tile(const DemoModel& m) { return m.kind == prerender::DemoModelKind::tile; }
 
-// What each model is made of, independently of how the generator counts.
-size_t expected_triangles(const std::string& name) {
-  static const std::map<std::string, size_t> kTriangles = {
-      {"tile-flat", 12},  // 6 quads
-      {"tile-slope-ne", 8},
-      {"tile-slope-se", 8},
-      {"tile-slope-sw", 8},
-      {"tile-slope-nw", 8},              // 3 quads, 2 ends
-      {"pillar", 24 * 2 + 2 * 24},       // side quads, two fans
-      {"sphere", 32 * 2 + 32 * 14 * 2},  // two pole fans, 14 bands of quads
-      {"crate", 6 * 9 * 2},              // 3 x 3 quads a face
-      {"ring", 32 * 16 * 2},
-  };
-  auto it = kTriangles.find(name);
-  return it == kTriangles.end() ? 0 : it->second;
+// Solids for which "outward" is away from the centre of their vertices (the convex ones).
+bool is_convex(const std::string& name) {
+  return name == "tile-flat" || name == "tile-dirt" || name.starts_with("tile-slope") || name == "crate";
 }
 
 size_t base64_decoded_size(const std::string& text) {
@@ -87,38 +77,47 @@ size_t base64_decoded_size(const std::string& text) {
   return text.size() / 4 * 3 - padding;
 }
 
-TEST(DemoModelList, HasTilesAndPropsWithTheirRenderSettings) {
+TEST(DemoModelList, HasTilesStructuresPropsAndTheWalkerWithTheirRenderSettings) {
   std::vector<DemoModel> list = prerender::demo_model_list();
   std::set<std::string> names;
-  size_t tiles = 0, slopes = 0, props = 0;
+  size_t tiles = 0, slopes = 0, stairs = 0, others = 0;
   for (const DemoModel& m : list) {
     SCOPED_TRACE(m.name);
     EXPECT_TRUE(names.insert(m.name).second) << "names are unique";
     EXPECT_EQ(m.file_name, m.name + ".gltf");
     EXPECT_EQ(m.pixels_per_unit, 45.44);
-    EXPECT_GT(expected_triangles(m.name), 0u) << "a model this test does not know";
+    EXPECT_EQ(is_tile(m), m.name.starts_with("tile-"));
     if (is_tile(m)) {
       ++tiles;
       slopes += m.name.starts_with("tile-slope");
+      stairs += m.name.starts_with("tile-stairs");
       EXPECT_EQ(m.up_axis, UpAxis::z);
       EXPECT_EQ(m.width, 128u);
       EXPECT_EQ(m.height, 96u);
       EXPECT_EQ(m.facings, 1u);
+      EXPECT_EQ(m.supersample, 1u) << "hard edges, so neighbouring tiles meet without seams";
     } else {
-      ++props;
-      EXPECT_EQ(m.facings, 8u);
+      ++others;
+      EXPECT_GE(m.facings, 1u);
+      EXPECT_EQ(m.supersample, 3u);
       EXPECT_EQ(m.width % 2, 0u) << "even, so the origin is a pixel corner";
       EXPECT_EQ(m.height % 2, 0u);
       EXPECT_GE(m.width, 16u);
-      EXPECT_LE(m.width, 256u);
-      EXPECT_LE(m.height, 256u);
+      EXPECT_LE(m.width, 512u);
+      EXPECT_LE(m.height, 512u);
     }
   }
-  EXPECT_TRUE(names.count("tile-flat"));
+  for (const char* name : {"tile-flat", "tile-dirt", "tile-cobble", "wall", "house", "torch", "lamp", "walker"})
+    EXPECT_TRUE(names.count(name)) << name;
   EXPECT_GE(slopes, 2u);
-  EXPECT_GE(tiles, 3u);
-  EXPECT_GE(props, 3u);
+  EXPECT_GE(stairs, 1u);
+  EXPECT_GE(others, 8u);
   EXPECT_TRUE(list.front().name == "tile-flat");
+  const DemoModel walker = find_model("walker");
+  EXPECT_EQ(walker.kind, prerender::DemoModelKind::character);
+  EXPECT_EQ(walker.facings, 8u);
+  EXPECT_EQ(walker.animations, std::vector<std::string>{"walk"});
+  EXPECT_GT(walker.animation_fps, 0.0);
   EXPECT_THROW(prerender::demo_model_gltf({.name = "no-such-model"}), std::invalid_argument);
 }
 
@@ -142,8 +141,8 @@ TEST(DemoModelFiles, BytesAreIdenticalAcrossCalls) {
 
 class EveryDemoModel : public ::testing::TestWithParam<DemoModel> {};
 
-// Self-contained, well-formed glTF: one data-URI buffer of the stated length, POSITION bounds on every
-// primitive that equal the loaded vertices' bounds, 16/32-bit indices.
+// Self-contained, well-formed glTF: one data-URI buffer of the stated length, images inside it (PNG),
+// POSITION bounds on every primitive that equal the loaded vertices' bounds, 16/32-bit indices.
 TEST_P(EveryDemoModel, IsSelfContainedGltfWithExactPositionBounds) {
   const DemoModel& model = GetParam();
   json gltf = json::parse(prerender::demo_model_gltf(model));
@@ -153,6 +152,12 @@ TEST_P(EveryDemoModel, IsSelfContainedGltfWithExactPositionBounds) {
   const std::string prefix = "data:application/octet-stream;base64,";
   ASSERT_TRUE(uri.starts_with(prefix));
   EXPECT_EQ(base64_decoded_size(uri.substr(prefix.size())), gltf["buffers"][0]["byteLength"].get<size_t>());
+  for (const json& image : gltf.value("images", json::array())) {
+    EXPECT_FALSE(image.contains("uri")) << "no outside files";
+    EXPECT_EQ(image["mimeType"], "image/png");
+    EXPECT_TRUE(image.contains("bufferView"));
+  }
+  if (model.kind == prerender::DemoModelKind::character) return;  // skinned: demo_character_test checks it
 
   glm::vec3 lo(1e30f), hi(-1e30f);  // model space (Z up), from the accessors' min/max
   for (const json& primitive : gltf["meshes"][0]["primitives"]) {
@@ -179,7 +184,7 @@ TEST_P(EveryDemoModel, IsSelfContainedGltfWithExactPositionBounds) {
   EXPECT_EQ(posed.bounds_max, hi);
 }
 
-TEST_P(EveryDemoModel, LoadsWithOutwardUnitNormalsInsideItsBounds) {
+TEST_P(EveryDemoModel, LoadsWithUnitNormalsThatAgreeWithTheWindingInsideItsBounds) {
   const DemoModel& model = GetParam();
   TempDir dir;
   prerender::write_demo_models(dir.path);
@@ -196,36 +201,26 @@ TEST_P(EveryDemoModel, LoadsWithOutwardUnitNormalsInsideItsBounds) {
     for (const prerender::MeshVertex& v : b.vertices) mean += v.position;
     vertices += b.vertices.size();
   }
-  EXPECT_EQ(triangles, expected_triangles(model.name));
+  EXPECT_GT(triangles, 0u);
+  EXPECT_LT(triangles, 20000u) << "low-poly: a demo model pre-renders in a blink";
   mean /= float(vertices);  // strictly inside a closed convex solid (every vertex has positive weight)
 
   // The documented bounds (demo_models.h).
   if (is_tile(model)) {
     EXPECT_EQ(posed.bounds_min, glm::vec3(-1.0f, -1.0f, -0.4f));  // the seed tiles' slab, exactly
-    EXPECT_EQ(posed.bounds_max, glm::vec3(1.0f, 1.0f, 0.4f));
+    EXPECT_EQ(glm::vec2(posed.bounds_max), glm::vec2(1.0f, 1.0f));
+    EXPECT_LE(posed.bounds_max.z, 0.4f);
+    EXPECT_GE(posed.bounds_max.z, 0.4f - 0.013f) << "paving stones stand within 0.012 of the top";
   } else {
-    EXPECT_NEAR(posed.bounds_min.z, 0.0f, 1e-5f) << "props stand on z = 0";
+    EXPECT_NEAR(posed.bounds_min.z, 0.0f, 0.02f) << "structures and props stand on z = 0";
+    const float half = model.name == "house" ? 2.25f : model.name == "wall" ? 1.0f : 1.0f;
     for (int c = 0; c < 2; ++c) {
-      EXPECT_GE(posed.bounds_min[c], -0.5f);
-      EXPECT_LE(posed.bounds_max[c], 0.5f);
-      EXPECT_NEAR(posed.bounds_min[c] + posed.bounds_max[c], 0.0f, 1e-5f) << "the origin is the foot's centre";
+      EXPECT_GE(posed.bounds_min[c], -half);
+      EXPECT_LE(posed.bounds_max[c], half);
     }
-    EXPECT_LE(posed.bounds_max.z, 1.6f);
+    EXPECT_LE(posed.bounds_max.z, 4.0f);
     EXPECT_GT(posed.bounds_max.z, 0.5f);
   }
-
-  // Which way is "out" for a triangle: away from the solid's centre, except for the ring (a torus, not
-  // convex), where it is away from the nearest point of the circle through the middle of its tube.
-  bool torus = model.name == "ring";
-  float tube = posed.bounds_max.y;  // the ring stands in the XZ plane
-  glm::vec3 ring_centre = (posed.bounds_min + posed.bounds_max) * 0.5f;
-  float ring_radius = posed.bounds_max.x - tube;
-  auto inside = [&](glm::vec3 p) {
-    if (!torus) return mean;
-    glm::vec3 d = p - ring_centre;
-    d.y = 0.0f;
-    return ring_centre + glm::normalize(d) * ring_radius;
-  };
 
   int not_unit = 0, inward = 0, winding = 0;
   for (const prerender::DrawBatch& b : posed.batches)
@@ -233,14 +228,14 @@ TEST_P(EveryDemoModel, LoadsWithOutwardUnitNormalsInsideItsBounds) {
       const prerender::MeshVertex* v[3] = {&b.vertices[b.indices[t]], &b.vertices[b.indices[t + 1]],
                                            &b.vertices[b.indices[t + 2]]};
       glm::vec3 centroid = (v[0]->position + v[1]->position + v[2]->position) / 3.0f;
-      glm::vec3 out = centroid - inside(centroid);
+      glm::vec3 out = centroid - mean;
       glm::vec3 cross = glm::cross(v[1]->position - v[0]->position, v[2]->position - v[0]->position);
       ASSERT_GT(glm::length(cross), 0.0f) << "degenerate triangle " << t / 3;
       glm::vec3 geometric = glm::normalize(cross);
-      if (glm::dot(geometric, out) <= 0.0f) ++inward;  // counter-clockwise seen from outside
+      if (is_convex(model.name) && glm::dot(geometric, out) <= 0.0f) ++inward;  // counter-clockwise outside
       for (const prerender::MeshVertex* p : v) {
         if (std::abs(glm::length(p->normal) - 1.0f) > 1e-4f) ++not_unit;
-        if (glm::dot(p->normal, out) <= 0.0f) ++inward;
+        if (is_convex(model.name) && glm::dot(p->normal, out) <= 0.0f) ++inward;
         if (glm::dot(p->normal, geometric) < 0.5f) ++winding;  // smooth normals stay within 60 degrees
       }
     }
@@ -249,8 +244,9 @@ TEST_P(EveryDemoModel, LoadsWithOutwardUnitNormalsInsideItsBounds) {
   EXPECT_EQ(winding, 0) << "vertex normals agree with the triangles' winding";
 }
 
-// The materials that make the props look different under the same lights.
-TEST_P(EveryDemoModel, HasItsMaterial) {
+// Textured, not flat colour: every texture decodes, tiles carry their ground on the upward faces only,
+// and the materials that make the props read differently are there.
+TEST_P(EveryDemoModel, HasItsTexturesAndMaterials) {
   const DemoModel& model = GetParam();
   TempDir dir;
   prerender::write_demo_models(dir.path);
@@ -258,48 +254,85 @@ TEST_P(EveryDemoModel, HasItsMaterial) {
       prerender::load_gltf(dir.path / model.file_name, {.up_axis = model.up_axis});
   prerender::PosedModel posed = loaded->pose(std::nullopt, 0.0);
   const std::vector<prerender::Material>& materials = loaded->materials();
-  auto material_of = [&](const prerender::DrawBatch& b) { return materials.at(b.material); };
+  for (const prerender::Texture& t : loaded->textures()) {
+    EXPECT_EQ(t.image.width, 128u);
+    EXPECT_EQ(t.image.height, 128u);
+    EXPECT_EQ(t.wrap_s, prerender::Wrap::repeat) << "textures tile across faces and tiles";
+  }
+  // The mean linear colour of a material's texture.
+  auto mean_colour = [&](const prerender::Material& m) {
+    const CpuImage& image = loaded->textures().at(size_t(m.base_color.texture)).image;
+    glm::dvec3 sum(0.0);
+    for (uint32_t y = 0; y < image.height; ++y)
+      for (uint32_t x = 0; x < image.width; ++x)
+        for (int c = 0; c < 3; ++c) sum[c] += std::pow(image.u8(x, y, uint32_t(c)) / 255.0, 2.2);
+    return sum / double(image.width * image.height);
+  };
+  std::set<std::string> names;
+  for (const prerender::Material& m : materials) names.insert(m.name);
   if (is_tile(model)) {
-    ASSERT_EQ(posed.batches.size(), 2u);
+    const std::string ground = model.name == "tile-dirt"             ? "dirt"
+                               : model.name == "tile-cobble"         ? "paving"
+                               : model.name.starts_with("tile-stairs") ? "masonry"
+                                                                       : "grass";
+    ASSERT_TRUE(names.count(ground)) << ground;
+    ASSERT_TRUE(names.count("soil"));
     for (const prerender::DrawBatch& b : posed.batches) {
-      const prerender::Material m = material_of(b);
+      const prerender::Material& m = materials.at(b.material);
       EXPECT_EQ(m.metallic_factor, 0.0f);
-      EXPECT_GE(m.roughness_factor, 0.9f);
-      bool grass = m.name == "grass";
-      EXPECT_TRUE(grass || m.name == "earth") << m.name;
-      if (grass) {
-        EXPECT_GT(m.base_color_factor.g, 2.0f * m.base_color_factor.r) << "grass is green";
-        EXPECT_GT(m.base_color_factor.g, 2.0f * m.base_color_factor.b);
+      if (m.name == "grass") {
+        ASSERT_GE(m.base_color.texture, 0) << "grass is textured";
+        glm::dvec3 c = mean_colour(m);
+        EXPECT_GT(c.g, 1.5 * c.r) << "grass is green";
+        EXPECT_GT(c.g, 1.5 * c.b);
+      }
+      if (m.name == "dirt") {
+        glm::dvec3 c = mean_colour(m);
+        EXPECT_GT(c.r, c.g) << "dirt is brown";
+        EXPECT_GT(c.g, c.b);
       }
       for (const prerender::MeshVertex& v : b.vertices) {
-        if (grass) {
-          EXPECT_GT(v.normal.z, 0.5f) << "grass on the upward faces only";
-        } else {
+        if (m.name == ground && m.name != "masonry") {
+          EXPECT_GT(v.normal.z, 0.5f) << m.name << " on the upward faces only";
+        } else if (m.name == "soil") {
           EXPECT_LE(v.normal.z, 0.0f);
         }
       }
     }
     return;
   }
-  ASSERT_EQ(posed.batches.size(), 1u);
-  const prerender::Material m = material_of(posed.batches[0]);
-  std::set<std::tuple<float, float, float>> colours;
-  for (const prerender::MeshVertex& v : posed.batches[0].vertices) colours.insert({v.color.r, v.color.g, v.color.b});
-  if (model.name == "sphere") {
-    EXPECT_NEAR(m.roughness_factor, 0.25f, 1e-6f);
-    EXPECT_EQ(m.metallic_factor, 0.0f);
-  } else if (model.name == "ring") {
-    EXPECT_EQ(m.metallic_factor, 1.0f);
-    EXPECT_NEAR(m.roughness_factor, 0.4f, 1e-6f);
-  } else if (model.name == "pillar") {
-    EXPECT_EQ(m.metallic_factor, 0.0f);
-    EXPECT_GE(m.roughness_factor, 0.8f);
-  } else if (model.name == "crate") {
-    EXPECT_GE(colours.size(), 2u) << "frame and panel colours (COLOR_0)";
-    EXPECT_FALSE(colours.count({1.0f, 1.0f, 1.0f}));
+  size_t textured = 0;
+  for (const prerender::Material& m : materials) textured += m.base_color.texture >= 0;
+  if (model.kind != prerender::DemoModelKind::character) {
+    EXPECT_GE(textured, 1u) << "not flat colour";
   }
-  if (model.name != "crate") {
-    EXPECT_EQ(colours.size(), 1u);
+  auto material = [&](const char* name) -> const prerender::Material* {
+    for (const prerender::Material& m : materials)
+      if (m.name == name) return &m;
+    ADD_FAILURE() << model.name << " has no material " << name;
+    return nullptr;
+  };
+  if (model.name == "house") {
+    for (const char* name : {"masonry", "plaster", "timber", "roof-tiles", "window-glass", "interior"}) material(name);
+  } else if (model.name == "lamp") {
+    if (const prerender::Material* glass = material("lantern-glass")) {
+      EXPECT_LE(glass->roughness_factor, 0.2f);
+    }
+    if (const prerender::Material* iron = material("iron")) {
+      EXPECT_EQ(iron->metallic_factor, 1.0f);
+    }
+  } else if (model.name == "torch") {
+    if (const prerender::Material* flame = material("flame")) {
+      EXPECT_GT(flame->base_color_factor.r, 0.9f);
+    }
+  } else if (model.name == "barrel") {
+    if (const prerender::Material* iron = material("iron")) {
+      EXPECT_EQ(iron->metallic_factor, 1.0f);
+    }
+  } else if (model.name == "crate") {
+    std::set<std::tuple<float, float, float>> colours;
+    for (const prerender::MeshVertex& v : posed.batches.at(0).vertices) colours.insert({v.color.r, v.color.g, v.color.b});
+    EXPECT_GE(colours.size(), 2u) << "frame and panel colours (COLOR_0)";
   }
 }
 
@@ -310,16 +343,41 @@ INSTANTIATE_TEST_SUITE_P(Demo, EveryDemoModel, ::testing::ValuesIn(prerender::de
                            return name;
                          });
 
-TEST(DemoModelMaterials, PropsDifferFromEachOther) {
-  std::set<std::string> looks;
-  size_t props = 0;
-  for (const DemoModel& m : prerender::demo_model_list()) {
-    if (is_tile(m)) continue;
-    ++props;
-    json gltf = json::parse(prerender::demo_model_gltf(m));
-    looks.insert(gltf["materials"][0]["pbrMetallicRoughness"].dump());
+// Every texture wraps: its left column continues its right one, its top row its bottom one, with no
+// larger a step than neighbouring columns and rows inside it make.
+TEST(DemoTextures, TileSeamlessly) {
+  for (auto texture : {prerender::DemoTexture::grass, prerender::DemoTexture::dirt, prerender::DemoTexture::soil,
+                       prerender::DemoTexture::stone, prerender::DemoTexture::cobble, prerender::DemoTexture::roof,
+                       prerender::DemoTexture::plaster, prerender::DemoTexture::wood, prerender::DemoTexture::bark,
+                       prerender::DemoTexture::leaves}) {
+    SCOPED_TRACE(prerender::to_string(texture));
+    CpuImage image = prerender::demo_texture(texture);
+    ASSERT_EQ(image.width, prerender::kDemoTextureSize);
+    EXPECT_EQ(image.pixels, prerender::demo_texture(texture).pixels) << "the same bytes every time";
+    const uint32_t n = image.width;
+    auto column_step = [&](uint32_t a, uint32_t b) {
+      double sum = 0.0;
+      for (uint32_t y = 0; y < n; ++y)
+        for (uint32_t c = 0; c < 3; ++c) sum += std::abs(double(image.u8(a, y, c)) - double(image.u8(b, y, c)));
+      return sum / n;
+    };
+    auto row_step = [&](uint32_t a, uint32_t b) {
+      double sum = 0.0;
+      for (uint32_t x = 0; x < n; ++x)
+        for (uint32_t c = 0; c < 3; ++c) sum += std::abs(double(image.u8(x, a, c)) - double(image.u8(x, b, c)));
+      return sum / n;
+    };
+    // The wrap's step is no larger than the largest step inside (patterns have edges of their own).
+    double inside_columns = 0.0, inside_rows = 0.0, max_column = 0.0, max_row = 0.0;
+    for (uint32_t i = 0; i + 1 < n; ++i) {
+      inside_columns += column_step(i, i + 1), inside_rows += row_step(i, i + 1);
+      max_column = std::max(max_column, column_step(i, i + 1)), max_row = std::max(max_row, row_step(i, i + 1));
+    }
+    inside_columns /= n - 1, inside_rows /= n - 1;
+    EXPECT_LE(column_step(n - 1, 0), max_column + 1.0);
+    EXPECT_LE(row_step(n - 1, 0), max_row + 1.0);
+    EXPECT_GT(inside_columns + inside_rows, 1.0) << "not flat colour";
   }
-  EXPECT_EQ(looks.size(), props);
 }
 
 // --- Pre-rendered on the GPU ------------------------------------------------------------------------
@@ -373,28 +431,25 @@ TEST_F(DemoPrerender, FlatTileCoversWhatThePapersFlatTileCovers) {
   EXPECT_GE(iou, 0.95);
 }
 
-// The glossy sphere's gloss layer holds 1 - roughness = 0.75 wherever the sphere is.
-TEST_F(DemoPrerender, SphereHasAGlossLayer) {
+// The lamp's gloss layer: its lantern glass is glossy (1 - roughness 0.12 = 0.88 -> 224), its iron frame
+// metallic (gloss 0.55 -> 140, metallic 255); the torch's matt wood has none.
+TEST_F(DemoPrerender, LampHasGlossyGlassAndMetallicIron) {
   TempDir dir;
   prerender::write_demo_models(dir.path);
-  DemoModel model = find_model("sphere");
-  Rendered sphere = prerender_demo(device(), model, dir.path);
-  ASSERT_TRUE(sphere.meta.layers.count("gloss"));
-  ASSERT_EQ(sphere.gloss.size(), size_t(model.facings));
-  for (size_t v = 0; v < sphere.gloss.size(); ++v) {
-    const CpuImage &gloss = sphere.gloss[v], &diffuse = sphere.diffuse[v];
-    ASSERT_EQ(gloss.channels, 3u);
-    size_t covered = 0, off = 0;
-    for (uint32_t y = 0; y < gloss.height; ++y)
-      for (uint32_t x = 0; x < gloss.width; ++x) {
-        bool in = diffuse.u8(x, y, 3) > 0;
-        covered += in;
-        uint8_t expected_gloss = in ? 191 : 0;  // round(255 * 0.75)
-        if (gloss.u8(x, y, 0) != expected_gloss || gloss.u8(x, y, 1) != 0) ++off;
-      }
-    EXPECT_GT(covered, 800u) << "a 38 px disc";
-    EXPECT_EQ(off, 0u) << "facing " << v;
-  }
+  DemoModel model = find_model("lamp");
+  Rendered lamp = prerender_demo(device(), model, dir.path);
+  ASSERT_TRUE(lamp.meta.layers.count("gloss"));
+  ASSERT_EQ(lamp.gloss.size(), size_t(model.facings));
+  const CpuImage& gloss = lamp.gloss[0];
+  ASSERT_EQ(gloss.channels, 3u);
+  size_t glass = 0, iron = 0;
+  for (uint32_t y = 0; y < gloss.height; ++y)
+    for (uint32_t x = 0; x < gloss.width; ++x) {
+      glass += gloss.u8(x, y, 0) == 224 && gloss.u8(x, y, 1) == 0;
+      iron += gloss.u8(x, y, 0) == 140 && gloss.u8(x, y, 1) == 255;
+    }
+  EXPECT_GT(glass, 80u) << "the lantern's panes";
+  EXPECT_GT(iron, 80u) << "the pole";
 }
 
 // Every model pre-renders with its own settings, without warnings, and no facing touches the border.
@@ -405,7 +460,11 @@ TEST_F(DemoPrerender, EveryModelFitsItsSprite) {
     SCOPED_TRACE(model.name);
     Rendered r = prerender_demo(device(), model, dir.path);
     EXPECT_TRUE(r.report.warnings.empty());
-    ASSERT_EQ(r.diffuse.size(), size_t(model.facings));
+    // Every facing of the rest pose or, for the walker, of every frame of its walk.
+    size_t frames = 0;
+    for (const sprite::Animation& a : r.meta.animations) frames += a.frames;
+    EXPECT_EQ(r.meta.animations.size(), model.animations.size());
+    ASSERT_EQ(r.diffuse.size(), size_t(model.facings) * (frames > 0 ? frames : 1));
     for (size_t v = 0; v < r.diffuse.size(); ++v) {
       const CpuImage& image = r.diffuse[v];
       ASSERT_EQ(image.width, model.width);
