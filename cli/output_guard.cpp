@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "relume/error.h"
+#include "engine/core/json_reader.h"
 #include "engine/core/text_file.h"
 #include "engine/image/cpu_image.h"
 #include "engine/sprite/sprite_meta.h"
@@ -35,8 +36,12 @@ bool within(const fs::path& inner, const fs::path& outer) {
 bool is_sprite_meta(const fs::path& file) {
   const std::optional<std::string> text = try_read_text_file(file);
   if (!text) return false;
-  nlohmann::json j = nlohmann::json::parse(*text, nullptr, /*allow_exceptions=*/false);
-  return j.is_object() && j.contains("format") && j["format"] == sprite::kFormatName;
+  try {  // the same depth and duplicate-key limits as the reader: a hostile file is simply not ours
+    const nlohmann::ordered_json j = parse_json_document<sprite::SpriteFormatError>(*text, file);
+    return j.is_object() && j.contains("format") && j["format"] == sprite::kFormatName;
+  } catch (const Error&) {
+    return false;
+  }
 }
 
 bool folder_is_empty(const fs::path& folder) {

@@ -69,5 +69,47 @@ TEST(SpriteMeta, ErrorsNameTheFileAndTheField) {
   expect_error(replaced("\"views\": [", "\"weeds\": ["), "views");
 }
 
+// Hostile or careless files: each refused with the file and the place named, never with the JSON
+// library's own text, and never by crashing.
+TEST(SpriteMeta, HostileDocumentsAreRefusedNamingThePlace) {
+  std::string good = sprite::to_json(example());
+  auto replaced = [&](const std::string& from, const std::string& to) {
+    std::string text = good;
+    size_t at = text.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    return text.replace(at, from.size(), to);
+  };
+  auto message = [](const std::string& text) {
+    try {
+      sprite::parse_sprite_json(text, "bad/sprite.json");
+    } catch (const sprite::SpriteFormatError& e) {
+      return std::string(e.what());
+    }
+    return std::string("(accepted)");
+  };
+  // 100,000 nested arrays inside a key that other keys follow: refused at the nesting limit.
+  std::string deep = replaced("\"generator\": \"relume test\"",
+                              "\"deep\": " + std::string(100000, '[') + std::string(100000, ']') +
+                                  ", \"generator\": \"relume test\"");
+  EXPECT_EQ(message(deep), "bad/sprite.json: (document): nested deeper than 64 levels");
+  // A key twice: the library would keep the second silently.
+  EXPECT_EQ(message(replaced("\"version\": 1,", "\"version\": 1, \"version\": 1,")),
+            "bad/sprite.json: version: appears twice in this object");
+  EXPECT_EQ(message(replaced("\"facing_deg\": 45", "\"facing_deg\": 45, \"facing_deg\": 90")),
+            "bad/sprite.json: views[0].facing_deg: appears twice in this object");
+  // Numbers: out of double range, a non-integer or huge version, a negative size.
+  EXPECT_EQ(message(replaced("\"angle_deg\": 30.0", "\"angle_deg\": 1e999")),
+            "bad/sprite.json: (document): not JSON: a number is outside the range of a double");
+  for (const char* version : {"true", "1.9", "4294967297", "-1"})
+    EXPECT_EQ(message(replaced("\"version\": 1", std::string("\"version\": ") + version)).rfind("bad/sprite.json: version: ", 0),
+              0u)
+        << version;
+  EXPECT_EQ(message(replaced("\"size\": [\n    128", "\"size\": [\n    -128")).rfind("bad/sprite.json: size[0]: ", 0),
+            0u);
+  EXPECT_EQ(message("{\"format\": \"relume-sprite\",").rfind("bad/sprite.json: (document): not JSON: syntax error at byte ", 0),
+            0u);
+  EXPECT_EQ(message(good).find("[json.exception"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace relume::test

@@ -11,7 +11,9 @@
 #include <filesystem>
 #include <initializer_list>
 #include <limits>
+#include <set>
 #include <string>
+#include <vector>
 
 #include <glm/vec3.hpp>
 #include <nlohmann/json.hpp>
@@ -147,5 +149,78 @@ struct JsonReader {
     return string(at(j, key, path), join(path, key));
   }
 };
+
+// Nesting no Relume format needs (the deepest, a scene's light keys, is 6 levels): refused before the
+// parser builds anything deeper, so a hostile file of 100,000 nested arrays cannot exhaust the stack.
+inline constexpr int kMaxJsonDepth = 64;
+
+// Parses a whole document for a format's reader. Everything wrong is the format's error, naming the file
+// and where: a syntax error or a number out of double range by its byte offset ("(document): not JSON:
+// syntax error at byte 118"), nesting deeper than kMaxJsonDepth, and a key that appears twice in one
+// object by its JSON path ("objects[2].sprite: appears twice in this object"); the library itself would
+// keep the last of two silently, so a file could say two things and mean one.
+template <typename FormatError>
+nlohmann::ordered_json parse_json_document(const std::string& text, const std::filesystem::path& file) {
+  using Json = nlohmann::ordered_json;
+  struct Level {
+    bool object = false;
+    std::string key;  // the member being read (objects)
+    size_t count = 0;  // elements started so far (arrays)
+    std::set<std::string> keys;
+  };
+  std::vector<Level> levels;
+  auto path_of = [&levels]() {
+    std::string path;
+    for (size_t i = 0; i + 1 < levels.size() || (i < levels.size() && !levels[i].object); ++i) {
+      const Level& l = levels[i];
+      if (l.object)
+        path += (path.empty() ? "" : ".") + l.key;
+      else if (l.count > 0)
+        path += "[" + std::to_string(l.count - 1) + "]";
+    }
+    return path;
+  };
+  // An element of an array is about to start: count it, so the path names it.
+  auto element = [&levels]() {
+    if (!levels.empty() && !levels.back().object) ++levels.back().count;
+  };
+  Json::parser_callback_t check = [&](int depth, Json::parse_event_t event, Json& parsed) {
+    switch (event) {
+      case Json::parse_event_t::object_start:
+      case Json::parse_event_t::array_start:
+        if (depth > kMaxJsonDepth)
+          throw FormatError(file, "(document)", "nested deeper than " + std::to_string(kMaxJsonDepth) + " levels");
+        element();
+        levels.push_back({event == Json::parse_event_t::object_start, {}, 0, {}});
+        break;
+      case Json::parse_event_t::key: {
+        Level& l = levels.back();
+        l.key = parsed.get<std::string>();
+        if (!l.keys.insert(l.key).second) {
+          std::string where = path_of();
+          throw FormatError(file, where.empty() ? l.key : where + "." + l.key, "appears twice in this object");
+        }
+        break;
+      }
+      case Json::parse_event_t::object_end:
+      case Json::parse_event_t::array_end:
+        if (!levels.empty()) levels.pop_back();
+        break;
+      case Json::parse_event_t::value:
+        element();
+        break;
+    }
+    return true;
+  };
+  try {
+    return Json::parse(text, check);
+  } catch (const nlohmann::json::parse_error& e) {
+    throw FormatError(file, "(document)", "not JSON: syntax error at byte " + std::to_string(e.byte));
+  } catch (const nlohmann::json::out_of_range&) {  // a number like 1e999
+    throw FormatError(file, "(document)", "not JSON: a number is outside the range of a double");
+  } catch (const nlohmann::json::exception& e) {
+    throw FormatError(file, "(document)", std::string("not JSON (") + e.what() + ")");
+  }
+}
 
 }  // namespace relume

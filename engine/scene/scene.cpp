@@ -436,12 +436,7 @@ std::optional<SceneShadow> read_shadow(const Reader& r, const Json& j, const std
 }  // namespace
 
 Scene parse_scene_json(const std::string& text, const std::filesystem::path& file) {
-  Json j;
-  try {
-    j = Json::parse(text);
-  } catch (const nlohmann::json::exception& e) {  // parse_error, and out_of_range for a number like 1e999
-    throw SceneFormatError(file, "(document)", std::string("not JSON: ") + e.what());
-  }
+  const Json j = parse_json_document<SceneFormatError>(text, file);
   Reader r{file};
   r.object(j, "(document)", {"format", "version", "view", "output", "sprites", "objects", "lights", "lighting"});
   if (r.at(j, "format", "") != kSceneFormatName) r.fail("format", std::string("expected \"") + kSceneFormatName + "\"");

@@ -60,12 +60,7 @@ std::string to_json(const SpriteMeta& meta) {
 }
 
 SpriteMeta parse_sprite_json(const std::string& text, const std::filesystem::path& file) {
-  Json j;
-  try {
-    j = Json::parse(text);
-  } catch (const nlohmann::json::exception& e) {  // parse_error, and out_of_range for a number like 1e999
-    throw SpriteFormatError(file, "(document)", std::string("not valid JSON: ") + e.what());
-  }
+  const Json j = parse_json_document<SpriteFormatError>(text, file);
   const JsonReader<SpriteFormatError> r{file};
   if (r.string(j, "format", "") != kFormatName)
     throw SpriteFormatError(file, "format", std::string("expected \"") + kFormatName + "\"");

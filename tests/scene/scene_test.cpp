@@ -918,3 +918,18 @@ TEST(SceneJson, PathTimelineAndFlickerErrorsNameTheJsonPath) {
   EXPECT_EQ(broken("\"directional\": [\n      {", "\"directional\": [\n      {\"direction\": [0, 0, 1],"),
             f + "lights.directional[0].direction: not allowed with direction keys (the timeline turns the light)");
 }
+
+TEST(SceneJson, HostileDocumentsAreRefusedNamingThePlace) {
+  const std::string base = to_json(sample_scene());
+  auto message = [](const std::string& text) { return error_of([&] { parse_scene_json(text, "dir/scene.json"); }); };
+  const std::string deep = edited(base, "\"view\":", "\"deep\": " + std::string(100000, '[') + std::string(100000, ']') + ", \"view\":");
+  EXPECT_EQ(message(deep), "dir/scene.json: (document): nested deeper than 64 levels");
+  EXPECT_EQ(message(edited(base, "\"sprite\": \"player\",", "\"sprite\": \"player\", \"sprite\": \"tile\",")),
+            "dir/scene.json: objects[1].sprite: appears twice in this object");
+  EXPECT_EQ(message(edited(base, "\"ambient\":", "\"point\": [], \"ambient\":")),
+            "dir/scene.json: lights.point: appears twice in this object");
+  EXPECT_EQ(message(edited(base, "\"format\": \"relume-scene\",", "\"format\": \"relume-scene\", \"format\": \"x\",")),
+            "dir/scene.json: format: appears twice in this object");
+  EXPECT_EQ(message(edited(base, "\"zoom\": 1.25", "\"zoom\": 1e999")),
+            "dir/scene.json: (document): not JSON: a number is outside the range of a double");
+}
