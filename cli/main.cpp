@@ -1,4 +1,5 @@
 #include <cstdio>
+#include <cstdlib>
 #include <exception>
 #include <filesystem>
 #include <new>
@@ -6,6 +7,7 @@
 #include <CLI/CLI.hpp>
 
 #include "cli/commands.h"
+#include "engine/gpu/abandon.h"
 #include "relume/error.h"
 
 namespace {
@@ -95,6 +97,13 @@ int main(int argc, char** argv) {
   } catch (const relume::Error& e) {
     const bool gpu = e.kind() == relume::ErrorKind::gpu;
     std::fprintf(stderr, "%s: %s%s\n", command_prefix().c_str(), gpu ? "GPU or driver error: " : "", e.what());
+    // After a timeout or a lost device the driver may still be running our work on its own threads:
+    // end the process here, without the library teardown of a normal exit pulling the driver from
+    // under them (engine/gpu/abandon.h).
+    if (relume::gpu::gpu_abandoned()) {
+      std::fflush(nullptr);
+      std::_Exit(exit_code(e.kind()));
+    }
     return exit_code(e.kind());
   } catch (const std::filesystem::filesystem_error& e) {
     std::fprintf(stderr, "%s: %s\n", command_prefix().c_str(), e.what());

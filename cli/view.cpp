@@ -521,7 +521,9 @@ int run_view(const GlobalOptions& global, const ViewOptions& options) {
   // loop must not free what frames in flight still read.
   struct IdleOnExit {
     VkDevice device;
-    ~IdleOnExit() { vkDeviceWaitIdle(device); }
+    ~IdleOnExit() {
+      if (!gpu::gpu_abandoned()) vkDeviceWaitIdle(device);  // after a timeout it would never return
+    }
   } idle_on_exit{device.get()};
   InputQueue input;
   InputHook hook(window.handle(), input);

@@ -148,6 +148,19 @@ elseif(CASE STREQUAL "quiet_keeps_warnings")
   endif()
   run(0 "${RELUME}" prerender "${WORK}/warn.gltf" --out "${WORK}/w" --facings 1)
   expect_stderr("relume prerender: rendering 1/1 views, .* s\nrelume prerender: encoding and writing 1/1 views")
+elseif(CASE STREQUAL "gpu_timeout_ends_cleanly")
+  # A GPU that does not finish in time: exit 3 with the timeout named, every time, never a crash inside
+  # the driver (which still runs the abandoned work); early (a page upload) and late (a frame) timeouts.
+  foreach(seconds 0.002 0.002 0.002 0.05 0.05 0.05)
+    run(3 "${CMAKE_COMMAND}" -E env RELUME_GPU_TIMEOUT_S=${seconds} "${RELUME}" render "${SCENE}"
+        --out "${WORK}/t.png" --frames 3 --width 2048 --height 1536)
+    expect_stderr("relume render: GPU or driver error: [^\n]*VK_TIMEOUT")
+  endforeach()
+  # Values that are not a timeout are refused up front, naming the variable.
+  foreach(seconds 0 -1 abc 1e30 nan 5s)
+    run(2 "${CMAKE_COMMAND}" -E env RELUME_GPU_TIMEOUT_S=${seconds} "${RELUME}" render "${SCENE}" --out "${WORK}/t.png")
+    expect_stderr("^relume render: RELUME_GPU_TIMEOUT_S=\"${seconds}\": expected seconds, a number > 0")
+  endforeach()
 else()
   message(FATAL_ERROR "unknown CASE '${CASE}'")
 endif()

@@ -187,7 +187,7 @@ struct Runtime::Impl {
 
   ~Impl() {
     // Owned: nothing may be freed while the device still runs a frame (a lost device returns at once).
-    if (device && !embedded) vkDeviceWaitIdle(device->get());
+    if (device && !embedded && !gpu::gpu_abandoned()) vkDeviceWaitIdle(device->get());
   }
 
   const runtime::PagedSprite& paged(SpriteHandle s) const {

@@ -14,6 +14,7 @@ inline constexpr uint32_t kRequiredApiVersion = VK_API_VERSION_1_3;
 // A fence wait longer than this is treated as a hung GPU: lavapipe renders a 4K frame in well under a
 // second, so a minute means something is wrong. RELUME_GPU_TIMEOUT_S overrides it.
 inline constexpr uint64_t kDefaultFenceTimeoutNs = 60ull * 1000 * 1000 * 1000;
+inline constexpr double kMaxGpuTimeoutS = 365.0 * 24 * 3600;  // RELUME_GPU_TIMEOUT_S's upper bound
 
 // Two frames in flight: the CPU records frame N+1 while the GPU renders frame N, no more latency.
 inline constexpr uint32_t kFramesInFlight = 2;

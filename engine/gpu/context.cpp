@@ -1,5 +1,7 @@
 #include "engine/gpu/context.h"
 
+#include <algorithm>
+#include <cerrno>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -118,6 +120,7 @@ Instance::Instance(const InstanceDesc& desc) {
 }
 
 Instance::~Instance() {
+  if (gpu_abandoned()) return;  // the driver may still run work of one of its devices (abandon.h)
   if (messenger_) {
     auto destroy = reinterpret_cast<PFN_vkDestroyDebugUtilsMessengerEXT>(
         vkGetInstanceProcAddr(instance_, "vkDestroyDebugUtilsMessengerEXT"));
@@ -236,7 +239,9 @@ DeviceReport survey_devices(VkInstance instance, const DeviceDesc& desc) {
   return report;
 }
 
-Device::Device(const Instance& instance, const DeviceDesc& desc) {
+// The timeout is read first, so a bad RELUME_GPU_TIMEOUT_S is refused before any device exists.
+Device::Device(const Instance& instance, const DeviceDesc& desc)
+    : fence_timeout_ns_(gpu_timeout_ns(std::getenv("RELUME_GPU_TIMEOUT_S"))) {
   std::vector<VkPhysicalDevice> devices = physical_devices(instance.get());
   std::vector<uint32_t> families;
   for (uint32_t i = 0; i < devices.size(); ++i) {
@@ -278,7 +283,8 @@ Device::Device(const Instance& instance, const DeviceDesc& desc) {
   finish_setup();
 }
 
-Device::Device(const ExternalDevice& external) : owns_device_(false) {
+Device::Device(const ExternalDevice& external)
+    : fence_timeout_ns_(gpu_timeout_ns(std::getenv("RELUME_GPU_TIMEOUT_S"))), owns_device_(false) {
   if (!external.physical || !external.device || !external.queue)
     throw Error(ErrorKind::usage, "embedding Relume: the physical device, device and queue must all be given");
   physical_ = external.physical;
@@ -303,9 +309,6 @@ Device::Device(const ExternalDevice& external) : owns_device_(false) {
 }
 
 void Device::finish_setup() {
-  fence_timeout_ns_ = kDefaultFenceTimeoutNs;
-  if (const char* env = std::getenv("RELUME_GPU_TIMEOUT_S"); env && std::atof(env) > 0)
-    fence_timeout_ns_ = uint64_t(std::atof(env) * 1e9);
 
   VkCommandPoolCreateInfo pool_info{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
   pool_info.flags = VK_COMMAND_POOL_CREATE_TRANSIENT_BIT;
@@ -315,8 +318,22 @@ void Device::finish_setup() {
   one_shot_pool_ = UniqueCommandPool(device_, pool);
 }
 
+uint64_t gpu_timeout_ns(const char* seconds) {
+  if (!seconds) return kDefaultFenceTimeoutNs;
+  char* end = nullptr;
+  errno = 0;
+  const double s = std::strtod(seconds, &end);
+  // Whole text a number, finite, > 0 and at most a year (more would overflow nanoseconds in 64 bits).
+  if (end == seconds || *end != '\0' || errno == ERANGE || !(s > 0.0) || !(s <= kMaxGpuTimeoutS))
+    throw Error(ErrorKind::usage, std::string("RELUME_GPU_TIMEOUT_S=\"") + seconds +
+                                      "\": expected seconds, a number > 0 and at most " +
+                                      std::to_string(uint64_t(kMaxGpuTimeoutS)));
+  return std::max<uint64_t>(1, uint64_t(s * 1e9));
+}
+
 Device::~Device() {
   if (!device_) return;
+  if (gpu_abandoned()) return;  // the GPU may still run what it was given: leave it all to the exit
   if (!owns_device_) {
     one_shot_pool_.reset();  // every one-shot submit waited for its fence
     return;
@@ -343,7 +360,9 @@ void Device::submit_once(const std::function<void(VkCommandBuffer)>& record, con
     VkDevice device;
     VkCommandPool pool;
     VkCommandBuffer cmd;
-    ~FreeOnExit() { vkFreeCommandBuffers(device, pool, 1, &cmd); }
+    ~FreeOnExit() {
+      if (!gpu_abandoned()) vkFreeCommandBuffers(device, pool, 1, &cmd);
+    }
   } free_on_exit{device_, one_shot_pool_.get(), cmd};
 
   VkCommandBufferBeginInfo begin{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};

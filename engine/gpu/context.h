@@ -79,6 +79,10 @@ struct ExternalDevice {
   uint32_t queue_family = 0;
 };
 
+// The fence timeout RELUME_GPU_TIMEOUT_S asks for (seconds; null: the default 60 s), in nanoseconds.
+// Anything but a number in (0, kMaxGpuTimeoutS] is refused as a usage error naming the variable.
+uint64_t gpu_timeout_ns(const char* seconds);
+
 class Device {
  public:
   Device(const Instance& instance, const DeviceDesc& desc);

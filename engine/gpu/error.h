@@ -8,6 +8,7 @@
 #include <vulkan/vulkan_core.h>
 
 #include "relume/error.h"
+#include "engine/gpu/abandon.h"
 
 namespace relume::gpu {
 
@@ -23,9 +24,12 @@ class VulkanError : public Error {
 };
 
 // For calls that must succeed: anything but VK_SUCCESS throws, naming `doing`
-// ("creating the logical device", "waiting for the one-shot fence").
+// ("creating the logical device", "waiting for the one-shot fence"). A timeout or a lost device also
+// abandons the GPU (abandon.h): nothing it may still run is freed afterwards.
 inline void check(VkResult result, std::string_view doing) {
-  if (result != VK_SUCCESS) throw VulkanError(result, doing);
+  if (result == VK_SUCCESS) return;
+  if (result == VK_TIMEOUT || result == VK_ERROR_DEVICE_LOST) abandon_gpu();
+  throw VulkanError(result, doing);
 }
 
 // For swapchain calls: suboptimal and out-of-date are not errors, they ask for a new swapchain.

@@ -1,9 +1,12 @@
-// Move-only owners for Vulkan objects: one owner per object, destroyed exactly once.
+// Move-only owners for Vulkan objects: one owner per object, destroyed exactly once (or, once the GPU is
+// abandoned after a timeout or a lost device, left to the process's exit: abandon.h).
 #pragma once
 
 #include <utility>
 
 #include <vulkan/vulkan_core.h>
+
+#include "engine/gpu/abandon.h"
 
 namespace relume::gpu {
 
@@ -28,7 +31,7 @@ class DeviceHandle {
   ~DeviceHandle() { reset(); }
 
   void reset() {
-    if (handle_ != VK_NULL_HANDLE) Destroy(device_, handle_, nullptr);
+    if (handle_ != VK_NULL_HANDLE && !gpu_abandoned()) Destroy(device_, handle_, nullptr);
     handle_ = VK_NULL_HANDLE;
   }
   T get() const { return handle_; }

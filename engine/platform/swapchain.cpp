@@ -62,7 +62,9 @@ Swapchain::Swapchain(const gpu::Device& device, VkSurfaceKHR surface, Window& wi
   rebuild();
 }
 
-Swapchain::~Swapchain() { vkDeviceWaitIdle(device_.get()); }
+Swapchain::~Swapchain() {
+  if (!gpu::gpu_abandoned()) vkDeviceWaitIdle(device_.get());  // after a timeout it would never return
+}
 
 bool Swapchain::rebuild() {
   VkExtent2D framebuffer = window_.framebuffer_extent();
