@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
+
+#include "relume/error.h"
 
 #include "engine/view/dimetric.h"
 
@@ -14,8 +17,35 @@ struct Disc {
   double radius;  // screen px; may be +infinity
 };
 
-// Two passes over each disc's bounding rectangle of tiles: count, then fill. Filling in light order
-// makes every list ascending and the result independent of anything but the input.
+// Visits every tile whose closed rectangle [tx*ts, (tx+1)*ts] x [...] the disc touches, a row at a time:
+// f(first tile index of the row, x0, x1). Huge or infinite radii are clamped in double before
+// converting, so they cannot overflow an int.
+template <typename F>
+void visit_rows(const Disc& d, const TileLists& grid, F&& f) {
+  if (!(d.radius >= 0.0)) return;  // NaN or negative: reaches nothing
+  if (!std::isfinite(d.centre.x) || !std::isfinite(d.centre.y)) return;
+  const int ts = grid.tile_size;
+  double r = d.radius, cx = d.centre.x, cy = d.centre.y;
+  auto clamp_tile = [](double t, int count) { return int(std::clamp(t, -1.0, double(count))); };
+  int y0 = std::max(0, clamp_tile(std::floor((cy - r) / ts), grid.tiles_y));
+  int y1 = std::min(grid.tiles_y - 1, clamp_tile(std::floor((cy + r) / ts), grid.tiles_y));
+  double r2 = r * r;
+  for (int ty = y0; ty <= y1; ++ty) {
+    // The disc's chord at the row's nearest y gives the row's tile span directly: no per-tile test.
+    double ny = std::clamp(cy, double(ty * ts), double((ty + 1) * ts)) - cy;
+    double rest = r2 - ny * ny;
+    if (rest < 0.0) continue;
+    double w = std::sqrt(rest);
+    // Closed rectangles: tile tx touches [cx - w, cx + w] iff tx*ts <= cx + w and (tx+1)*ts >= cx - w.
+    int x0 = std::max(0, clamp_tile(std::ceil((cx - w) / ts) - 1.0, grid.tiles_x));
+    int x1 = std::min(grid.tiles_x - 1, clamp_tile(std::floor((cx + w) / ts), grid.tiles_x));
+    if (x0 <= x1) f(size_t(ty) * size_t(grid.tiles_x), x0, x1);
+  }
+}
+
+// Three passes over each disc's rows of tiles: the total (in 64 bits, refused past the limit before
+// anything is allocated), the counts, then the fill. Filling in light order makes every list ascending
+// and the result independent of anything but the input.
 void bin_discs(const std::vector<Disc>& discs, const View& view, int tile_size, TileLists& out) {
   out.tile_size = std::max(1, tile_size);
   const int ts = out.tile_size;
@@ -25,38 +55,31 @@ void bin_discs(const std::vector<Disc>& discs, const View& view, int tile_size, 
   out.offsets.assign(tiles + 1, 0);  // assign/resize keep the capacity of a reused TileLists
   out.indices.clear();
   if (tiles == 0) return;
+  if (discs.size() > kMaxTileListEntries)
+    throw Error(ErrorKind::input, "light lists: " + std::to_string(discs.size()) + " lights of one kind; at most " +
+                                      std::to_string(kMaxTileListEntries) + " are binned");
 
-  // Visit every tile whose closed rectangle [tx*ts, (tx+1)*ts] x [...] the disc touches. Huge or
-  // infinite radii are clamped in double before converting, so they cannot overflow an int.
-  auto visit = [&](const Disc& d, auto&& f) {
-    if (!(d.radius >= 0.0)) return;  // NaN or negative: reaches nothing
-    if (!std::isfinite(d.centre.x) || !std::isfinite(d.centre.y)) return;
-    double r = d.radius, cx = d.centre.x, cy = d.centre.y;
-    auto clamp_tile = [](double t, int count) { return int(std::clamp(t, -1.0, double(count))); };
-    int y0 = std::max(0, clamp_tile(std::floor((cy - r) / ts), out.tiles_y));
-    int y1 = std::min(out.tiles_y - 1, clamp_tile(std::floor((cy + r) / ts), out.tiles_y));
-    double r2 = r * r;
-    for (int ty = y0; ty <= y1; ++ty) {
-      // The disc's chord at the row's nearest y gives the row's tile span directly: no per-tile test.
-      double ny = std::clamp(cy, double(ty * ts), double((ty + 1) * ts)) - cy;
-      double rest = r2 - ny * ny;
-      if (rest < 0.0) continue;
-      double w = std::sqrt(rest);
-      // Closed rectangles: tile tx touches [cx - w, cx + w] iff tx*ts <= cx + w and (tx+1)*ts >= cx - w.
-      int x0 = std::max(0, clamp_tile(std::ceil((cx - w) / ts) - 1.0, out.tiles_x));
-      int x1 = std::min(out.tiles_x - 1, clamp_tile(std::floor((cx + w) / ts), out.tiles_x));
-      size_t row = size_t(ty) * size_t(out.tiles_x);
-      for (int tx = x0; tx <= x1; ++tx) f(row + size_t(tx));
-    }
-  };
+  uint64_t total = 0;
+  for (const Disc& d : discs) visit_rows(d, out, [&](size_t, int x0, int x1) { total += uint64_t(x1 - x0 + 1); });
+  if (total > kMaxTileListEntries)
+    throw Error(ErrorKind::input,
+                "light lists: " + std::to_string(discs.size()) + " lights reach " + std::to_string(total) +
+                    " (light, tile) pairs of a " + std::to_string(view.width) + "x" + std::to_string(view.height) +
+                    " frame, more than the " + std::to_string(kMaxTileListEntries) +
+                    " the lists hold; give the lights a range (or fewer lights, a smaller frame)");
 
-  for (const Disc& d : discs) visit(d, [&](size_t t) { ++out.offsets[t + 1]; });
+  for (const Disc& d : discs)
+    visit_rows(d, out, [&](size_t row, int x0, int x1) {
+      for (int tx = x0; tx <= x1; ++tx) ++out.offsets[row + size_t(tx) + 1];
+    });
   for (size_t t = 0; t < tiles; ++t) out.offsets[t + 1] += out.offsets[t];
   out.indices.resize(out.offsets[tiles]);
   // offsets[t] serves as tile t's write cursor; afterwards it has advanced to the next tile's start,
   // so shifting the array down by one restores it.
   for (size_t i = 0; i < discs.size(); ++i)
-    visit(discs[i], [&](size_t t) { out.indices[out.offsets[t]++] = uint32_t(i); });
+    visit_rows(discs[i], out, [&](size_t row, int x0, int x1) {
+      for (int tx = x0; tx <= x1; ++tx) out.indices[out.offsets[row + size_t(tx)]++] = uint32_t(i);
+    });
   for (size_t t = tiles; t > 0; --t) out.offsets[t] = out.offsets[t - 1];
   out.offsets[0] = 0;
 }

@@ -31,6 +31,11 @@ glm::dvec2 to_screen(const View& view, const glm::dvec3& world);
 // side view (angle 0), where the ground is edge-on.
 std::optional<glm::dvec3> from_screen(const View& view, const glm::dvec2& screen, double z);
 
+// The most (light, tile) pairs one frame's lists may hold (1 GiB of indices): offsets stay 32-bit and
+// the GPU buffer bounded. Binning more throws relume::Error (kind input) naming the counts, before
+// allocating; so do more lights than that of one kind.
+inline constexpr uint64_t kMaxTileListEntries = uint64_t(1) << 28;
+
 // Compressed lists: tile t = ty*tiles_x + tx holds indices[offsets[t] .. offsets[t+1]), ascending.
 struct TileLists {
   int tile_size = 16;

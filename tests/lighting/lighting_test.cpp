@@ -3,11 +3,13 @@
 #include <cmath>
 #include <cstdio>
 #include <random>
+#include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
 #include <glm/geometric.hpp>
 
+#include "relume/error.h"
 #include "engine/lighting/light_binning.h"
 #include "engine/lighting/lights.h"
 #include "engine/lighting/reference.h"
@@ -451,6 +453,29 @@ TEST(Binning, PaperLinearFalloffReachesEveryTile) {
   BinStats st = stats(bin_point_lights(lights, v));
   EXPECT_EQ(st.max_per_tile, 8u);
   EXPECT_DOUBLE_EQ(st.mean_per_tile, 8.0);
+}
+
+// 65,537 unbounded lights (k = 0: they never fade) over the 65,536 tiles of a 4096 x 4096 frame are
+// 4.3e9 list entries: past 32-bit offsets (this once wrapped them and wrote past the index buffer).
+// Refused, naming the counts, before anything is allocated; one light fewer of a smaller frame is fine.
+TEST(Binning, ListsPastTheirLimitAreRefusedNotOverflowed) {
+  View v;
+  v.width = 4096;
+  v.height = 4096;
+  std::vector<PointLight> lights(65537, point({0.0, 0.0, 50.0}, Falloff::paper_linear, 0.0f));
+  try {
+    bin_point_lights(lights, v);
+    ADD_FAILURE() << "4.3e9 list entries were accepted";
+  } catch (const relume::Error& e) {
+    EXPECT_EQ(e.kind(), relume::ErrorKind::input);
+    EXPECT_NE(std::string(e.what()).find("65537 lights reach 4295032832 (light, tile) pairs of a 4096x4096 frame"),
+              std::string::npos)
+        << e.what();
+  }
+  v.width = v.height = 256;  // 256 tiles: 16.8 million entries, within the limit
+  BinStats st = stats(bin_point_lights(lights, v));
+  EXPECT_EQ(st.max_per_tile, 65537u);
+  EXPECT_EQ(st.total, 65537u * 256u);
 }
 
 TEST(Binning, SpotLightsBinnedByTheirSphere) {
