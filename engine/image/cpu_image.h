@@ -61,10 +61,28 @@ inline constexpr const char* kWriterTag = "Relume";
 // files included (never throws).
 bool is_png_written_by_relume(const std::filesystem::path& path);
 
-// Reads a PNG after checking its signature and size, with OpenImageIO's PNG reader only (no fallback
-// to other readers, see docs/MEASURED.md).
+// Reads a PNG after checking that it is a regular file (a FIFO or device would block or never end),
+// its signature and its size, with OpenImageIO's PNG reader only (no fallback to other readers, see
+// docs/MEASURED.md).
+// The header states a size beyond ReadLimits' max_width/max_height (nothing was decoded).
+class ImageTooLargeError : public ImageFileError {
+ public:
+  ImageTooLargeError(const std::filesystem::path& path, uint32_t stated_width, uint32_t stated_height,
+                     uint32_t max_width, uint32_t max_height)
+      : ImageFileError(path, "image size " + std::to_string(stated_width) + "x" + std::to_string(stated_height) +
+                                 " is larger than the " + std::to_string(max_width) + "x" +
+                                 std::to_string(max_height) + " expected (refused before decoding)"),
+        width(stated_width),
+        height(stated_height) {}
+  uint32_t width, height;  // what the header states
+};
+
 struct ReadLimits {
   uint32_t max_dimension = 16384;
+  // When not 0, the size the header states may not exceed these: checked before any pixel is decoded,
+  // so a small file that inflates to gigabytes (a deflate bomb) costs nothing. A sprite layer's reader
+  // sets them from the size its sprite.json states.
+  uint32_t max_width = 0, max_height = 0;
 };
 CpuImage read_png_file(const std::filesystem::path& path, const ReadLimits& limits = {});
 

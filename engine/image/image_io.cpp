@@ -127,6 +127,9 @@ bool is_png_written_by_relume(const std::filesystem::path& path) {
 }
 
 CpuImage read_png_file(const std::filesystem::path& path, const ReadLimits& limits) {
+  std::error_code ec;
+  if (std::filesystem::exists(path, ec) && !std::filesystem::is_regular_file(path, ec))
+    throw ImageFileError(path, "is not a regular file (a folder, FIFO or device)");
   switch (png_signature(path)) {
     case PngSignature::unopenable: throw ImageFileError(path, "cannot open");
     case PngSignature::wrong: throw ImageFileError(path, "not a PNG file (bad signature)");
@@ -143,6 +146,9 @@ CpuImage read_png_file(const std::filesystem::path& path, const ReadLimits& limi
       uint32_t(spec.height) > limits.max_dimension)
     throw ImageFileError(path, "image size " + std::to_string(spec.width) + "x" + std::to_string(spec.height) +
                                    " is outside 1.." + std::to_string(limits.max_dimension));
+  if ((limits.max_width && uint32_t(spec.width) > limits.max_width) ||
+      (limits.max_height && uint32_t(spec.height) > limits.max_height))
+    throw ImageTooLargeError(path, uint32_t(spec.width), uint32_t(spec.height), limits.max_width, limits.max_height);
   if (spec.nchannels < 1 || spec.nchannels > 4)
     throw ImageFileError(path, std::to_string(spec.nchannels) + " channels (1 to 4 are supported)");
   PixelType type = spec.format.size() > 1 ? PixelType::u16 : PixelType::u8;

@@ -37,9 +37,10 @@ double channel(const CpuImage& image, uint32_t x, uint32_t y, uint32_t c) {
 class LayerFiles {
  public:
   explicit LayerFiles(std::filesystem::path folder) : folder_(std::move(folder)) {}
-  const CpuImage& get(const std::string& file) {
+  // `limits`: the largest size the sprite's description allows this file (checked before decoding).
+  const CpuImage& get(const std::string& file, const ReadLimits& limits) {
     auto it = images_.find(file);
-    if (it == images_.end()) it = images_.emplace(file, read_png_file(folder_ / file)).first;
+    if (it == images_.end()) it = images_.emplace(file, read_png_file(folder_ / file, limits)).first;
     return it->second;
   }
 
@@ -61,11 +62,35 @@ Layer find_layer(const sprite::SpriteMeta& meta, const sprite::View& view, const
     if (required) throw SpriteFormatError(meta_file, field, "missing (the runtime needs diffuse, normal and offset)");
     return {};
   }
-  const CpuImage& image = files.get(it->second.file);
   const sprite::PixelRect& r = it->second.rect;
   // Without an atlas each view has its own file, which must be exactly the sprite's size (a larger image
-  // would otherwise be silently cropped to the stated size).
+  // would otherwise be silently cropped to the stated size). A sheet holds every view's rect; padded to
+  // powers of two it is at most twice their extent each way. Either bound is checked before decoding.
   const bool own_file = !meta.texturepacker.has_value();
+  ReadLimits limits;
+  if (own_file) {
+    limits.max_width = meta.width, limits.max_height = meta.height;
+  } else {
+    uint64_t right = 0, bottom = 0;
+    for (const sprite::View& v : meta.views)
+      for (const auto& [layer, placed] : v.layers)
+        if (placed.file == it->second.file) {
+          right = std::max(right, uint64_t(placed.rect.x) + placed.rect.w);
+          bottom = std::max(bottom, uint64_t(placed.rect.y) + placed.rect.h);
+        }
+    limits.max_width = uint32_t(std::min<uint64_t>(2 * right, limits.max_dimension));
+    limits.max_height = uint32_t(std::min<uint64_t>(2 * bottom, limits.max_dimension));
+  }
+  const CpuImage* read = nullptr;
+  try {
+    read = &files.get(it->second.file, limits);
+  } catch (const ImageTooLargeError& e) {
+    throw SpriteFormatError(meta_file, field + ".rect",
+                            "does not hold a " + std::to_string(meta.width) + "x" + std::to_string(meta.height) +
+                                " image inside " + it->second.file + " (" + std::to_string(e.width) + "x" +
+                                std::to_string(e.height) + ", refused before decoding)");
+  }
+  const CpuImage& image = *read;
   if (r.w != meta.width || r.h != meta.height || uint64_t(r.x) + r.w > image.width ||
       uint64_t(r.y) + r.h > image.height || (own_file && (image.width != meta.width || image.height != meta.height)))
     throw SpriteFormatError(meta_file, field + ".rect",

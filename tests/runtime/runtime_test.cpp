@@ -2,6 +2,7 @@
 // reference (engine/lighting/reference.h) evaluated in double precision on the very texels the pages
 // hold, occlusion from reconstructed depth, sprite pages, both object-data paths.
 #include <algorithm>
+#include <chrono>
 #include <cctype>
 #include <cmath>
 #include <cstdio>
@@ -10,6 +11,8 @@
 #include <fstream>
 #include <iterator>
 #include <map>
+
+#include <sys/stat.h>
 
 #include <gtest/gtest.h>
 #include <glm/common.hpp>
@@ -742,6 +745,41 @@ TEST_F(BadSpriteFolder, EmptyBoxIsRefused) {
 TEST_F(BadSpriteFolder, NotAPngIsRefused) {
   std::ofstream(dir_ / "flat_diffuse_0.png", std::ios::binary | std::ios::trunc) << "GIF89a not a png at all";
   EXPECT_NE(error().find("flat_diffuse_0.png"), std::string::npos) << error();
+}
+
+// A FIFO in place of a layer would block the reader forever: refused as not a regular file.
+TEST_F(BadSpriteFolder, FifoLayerIsRefusedWithoutBlocking) {
+  std::filesystem::remove(dir_ / "flat_diffuse_0.png");
+  ASSERT_EQ(::mkfifo((dir_ / "flat_diffuse_0.png").c_str(), 0600), 0);
+  EXPECT_NE(error().find("flat_diffuse_0.png: is not a regular file"), std::string::npos) << error();
+}
+
+// A layer whose header claims 16000 x 16000 (a few hundred bytes that would inflate to a gigabyte):
+// refused from the header against the sprite's stated 128 x 96, before a pixel is decoded.
+TEST_F(BadSpriteFolder, OversizedPngHeaderIsRefusedBeforeDecoding) {
+  auto crc32 = [](const std::string& bytes) {
+    uint32_t c = 0xFFFFFFFFu;
+    for (unsigned char b : bytes) {
+      c ^= b;
+      for (int k = 0; k < 8; ++k) c = (c >> 1) ^ (0xEDB88320u & (0u - (c & 1u)));
+    }
+    return c ^ 0xFFFFFFFFu;
+  };
+  auto be32 = [](uint32_t v) { return std::string{char(v >> 24), char(v >> 16), char(v >> 8), char(v)}; };
+  auto chunk = [&](const std::string& type, const std::string& data) {
+    return be32(uint32_t(data.size())) + type + data + be32(crc32(type + data));
+  };
+  const std::string ihdr = be32(16000) + be32(16000) + std::string{8, 6, 0, 0, 0};  // 8-bit RGBA
+  const std::string idat{'\x78', '\x9c', '\x03', '\x00', '\x00', '\x00', '\x00', '\x01'};  // an empty zlib stream
+  std::ofstream(dir_ / "flat_diffuse_0.png", std::ios::binary | std::ios::trunc)
+      << "\x89PNG\r\n\x1a\n" + chunk("IHDR", ihdr) + chunk("IDAT", idat) + chunk("IEND", "");
+  const auto start = std::chrono::steady_clock::now();
+  const std::string e = error();
+  EXPECT_NE(e.find("views[0].layers.diffuse.rect: does not hold a 128x96 image inside flat_diffuse_0.png "
+                   "(16000x16000, refused before decoding)"),
+            std::string::npos)
+      << e;
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 2.0);
 }
 
 TEST_F(RuntimeTest, NegativeFalloffAndIntensityMatchReference) {
