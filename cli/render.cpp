@@ -1,6 +1,7 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
 
 #include <CLI/CLI.hpp>
 
@@ -93,6 +94,11 @@ std::vector<std::filesystem::path> render_frames(const gpu::Device& device, runt
 }
 
 int run_render(const GlobalOptions& global, const RenderOptions& options) {
+  // Frame numbers are 32-bit: the last one must be representable, not wrap round to frame 0.
+  if (uint64_t(options.first_frame) + options.frames - 1 > std::numeric_limits<uint32_t>::max())
+    throw Error(ErrorKind::usage, "--first-frame " + std::to_string(options.first_frame) + " --frames " +
+                                      std::to_string(options.frames) + ": the last frame would be past " +
+                                      std::to_string(std::numeric_limits<uint32_t>::max()));
   std::vector<std::filesystem::path> files;
   for (uint32_t i = 0; i < options.frames; ++i)
     files.push_back(frame_file(options.out, options.first_frame + i, options.frames));
