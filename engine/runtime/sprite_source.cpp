@@ -55,7 +55,8 @@ struct Layer {
 };
 
 Layer find_layer(const sprite::SpriteMeta& meta, const sprite::View& view, const std::string& name, size_t view_index,
-                 LayerFiles& files, const std::filesystem::path& meta_file, uint32_t channels, bool required) {
+                 LayerFiles& files, const std::filesystem::path& meta_file, uint32_t channels, PixelType type,
+                 bool required) {
   auto it = view.layers.find(name);
   std::string field = "views[" + std::to_string(view_index) + "].layers." + name;
   if (it == view.layers.end()) {
@@ -101,6 +102,12 @@ Layer find_layer(const sprite::SpriteMeta& meta, const sprite::View& view, const
     throw SpriteFormatError(meta_file, field,
                             it->second.file + " has " + std::to_string(image.channels) +
                                 " channels, the encoding has " + std::to_string(channels));
+  if (image.type != type) {
+    auto bits = [](PixelType t) { return std::to_string(8 * pixel_type_size(t)); };
+    throw SpriteFormatError(meta_file, field,
+                            it->second.file + " has " + bits(image.type) + "-bit samples, the encoding has " +
+                                bits(type));
+  }
   return {&image, r};
 }
 
@@ -156,10 +163,13 @@ SpriteTexels load_sprite_texels(const std::filesystem::path& folder) {
   auto decode_view = [&](size_t vi) {
     const sprite::View& view = meta.views[vi];
     const uint32_t offset_channels = *offset_encoding == sprite::OffsetEncoding::depth16 ? 1 : 3;
-    Layer diffuse = find_layer(meta, view, "diffuse", vi, files, meta_file, 4, true);
-    Layer normal = find_layer(meta, view, "normal", vi, files, meta_file, 3, true);
-    Layer offset = find_layer(meta, view, "offset", vi, files, meta_file, offset_channels, true);
-    Layer gloss = has_gloss ? find_layer(meta, view, "gloss", vi, files, meta_file, 3, false) : Layer{};
+    Layer diffuse = find_layer(meta, view, "diffuse", vi, files, meta_file, 4, PixelType::u8, true);
+    Layer normal = find_layer(meta, view, "normal", vi, files, meta_file, 3,
+                              sprite::layer_pixel_type(*normal_encoding), true);
+    Layer offset = find_layer(meta, view, "offset", vi, files, meta_file, offset_channels,
+                              sprite::layer_pixel_type(*offset_encoding), true);
+    Layer gloss =
+        has_gloss ? find_layer(meta, view, "gloss", vi, files, meta_file, 3, PixelType::u8, false) : Layer{};
 
     // Sub-images as their own CpuImages, so the encoding's decoders see plain (x, y).
     auto crop = [&](const Layer& l) {
@@ -172,8 +182,6 @@ SpriteTexels load_sprite_texels(const std::filesystem::path& folder) {
     std::optional<CpuImage> g;
     if (gloss.image) g = crop(gloss);
 
-    if (d.type != PixelType::u8)
-      throw SpriteFormatError(meta_file, "views[" + std::to_string(vi) + "].layers.diffuse", "must be 8-bit RGBA");
     // Covered: diffuse alpha > 0 and an offset that is not the background code.
     std::vector<std::optional<glm::dvec3>> positions(size_t(meta.width) * meta.height);
     uint32_t x0 = meta.width, y0 = meta.height, x1 = 0, y1 = 0;

@@ -212,7 +212,7 @@ CpuImage encode_normals(const FloatImage& normal, NormalEncoding encoding) {
 }
 
 glm::vec3 decode_normal(NormalEncoding encoding, const CpuImage& image, uint32_t x, uint32_t y) {
-  require_layout(image, 3, pixel_type_for_bits(normal_bits(encoding)), "decode_normal");
+  require_layout(image, 3, layer_pixel_type(encoding), "decode_normal");
   glm::u16vec3 code(uint16_t(get(image, x, y, 0)), uint16_t(get(image, x, y, 1)), uint16_t(get(image, x, y, 2)));
   return glm::vec3(decode_normal_code(encoding, code));
 }
@@ -333,7 +333,7 @@ std::optional<glm::dvec3> decode_offset(OffsetEncoding encoding, const CpuImage&
     // R is orthonormal, so its inverse is its transpose.
     return glm::transpose(view::dimetric_rotation(space.view_angle_deg)) * screen;
   }
-  require_layout(image, 3, encoding == OffsetEncoding::rgb8_box ? PixelType::u8 : PixelType::u16, "decode_offset");
+  require_layout(image, 3, layer_pixel_type(encoding), "decode_offset");
   glm::dvec3 code(get(image, x, y, 0), get(image, x, y, 1), get(image, x, y, 2));
   if (code == glm::dvec3(0.0)) return std::nullopt;
   return space.box.min + (space.box.max - space.box.min) * code / double(box_max_code(encoding));
@@ -387,6 +387,11 @@ glm::vec2 decode_gloss(const CpuImage& image, uint32_t x, uint32_t y) {
 }
 
 // ---- names ---------------------------------------------------------------------------------------
+
+PixelType layer_pixel_type(NormalEncoding encoding) { return pixel_type_for_bits(normal_bits(encoding)); }
+PixelType layer_pixel_type(OffsetEncoding encoding) {
+  return encoding == OffsetEncoding::rgb8_box ? PixelType::u8 : PixelType::u16;
+}
 
 std::string_view to_string(NormalEncoding encoding) {
   switch (encoding) {

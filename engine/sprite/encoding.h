@@ -131,6 +131,12 @@ std::optional<double> decode_depth(const CpuImage& image, const OffsetSpace& spa
 CpuImage encode_gloss(const FloatImage& material);
 glm::vec2 decode_gloss(const CpuImage& image, uint32_t x, uint32_t y);  // (gloss, metallic)
 
+// ---- the layer images each encoding reads and writes -----------------------------------------------
+// Sample type of a normal or offset layer image (channels: normal 3; offset 3, depth16 1); the diffuse
+// and gloss layers are always 8-bit.
+PixelType layer_pixel_type(NormalEncoding encoding);
+PixelType layer_pixel_type(OffsetEncoding encoding);
+
 // ---- names, as the sprite metadata and the CLI spell them ---------------------------------------------
 std::string_view to_string(NormalEncoding encoding);
 std::string_view to_string(OffsetEncoding encoding);

@@ -747,6 +747,15 @@ TEST_F(BadSpriteFolder, NotAPngIsRefused) {
   EXPECT_NE(error().find("flat_diffuse_0.png"), std::string::npos) << error();
 }
 
+// A layer of the wrong bit depth (16-bit normals where the paper's encoding stores 8) names the layer
+// and both depths, not a decoder's internals.
+TEST_F(BadSpriteFolder, LayerOfTheWrongBitDepthIsRefused) {
+  write_image_file(dir_ / "flat_normal_0.png", CpuImage::make(128, 96, 3, PixelType::u16));
+  EXPECT_NE(error().find("views[0].layers.normal: flat_normal_0.png has 16-bit samples, the encoding has 8"),
+            std::string::npos)
+      << error();
+}
+
 // A FIFO in place of a layer would block the reader forever: refused as not a regular file.
 TEST_F(BadSpriteFolder, FifoLayerIsRefusedWithoutBlocking) {
   std::filesystem::remove(dir_ / "flat_diffuse_0.png");
