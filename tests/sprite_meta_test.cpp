@@ -67,6 +67,15 @@ TEST(SpriteMeta, ErrorsNameTheFileAndTheField) {
   expect_error(replaced("\"file\": \"diffuse.png\"", "\"file\": \"../../etc/passwd\""), "views[0].layers.diffuse.file");
   expect_error(replaced("\"file\": \"diffuse.png\"", "\"file\": \"/etc/passwd\""), "views[0].layers.diffuse.file");
   expect_error(replaced("\"views\": [", "\"weeds\": ["), "views");
+  // A NUL would cut the name short where the file is opened: diffuse.png would be read instead.
+  expect_error(replaced("\"file\": \"diffuse.png\"", "\"file\": \"diffuse.png\\u0000.evil\""),
+               "views[0].layers.diffuse.file");
+  expect_error(replaced("\"file\": \"diffuse.png\"", "\"file\": \"sub/../../diffuse.png\""),
+               "views[0].layers.diffuse.file");
+  EXPECT_TRUE(sprite::is_file_inside_folder("sheets/../diffuse.png"));
+  EXPECT_TRUE(sprite::is_file_inside_folder("a/b/c.png"));
+  EXPECT_FALSE(sprite::is_file_inside_folder(std::string("a.png\0b", 7)));
+  EXPECT_FALSE(sprite::is_file_inside_folder("."));
 }
 
 // Hostile or careless files: each refused with the file and the place named, never with the JSON

@@ -111,6 +111,8 @@ SpriteMeta parse_paper_sprite_yaml(const std::string& text, const std::filesyste
     YAML::Node layers = r.at(image, "layers", path);
     for (const char* layer : {"diffuse", "normal", "offset"}) {
       std::string name = r.text(r.at(layers, layer, path + ".layers"), path + ".layers." + layer);
+      if (!is_file_inside_folder(name))
+        throw SpriteFormatError(file, path + ".layers." + layer, "must be a file inside the sprite folder");
       view.layers[layer] = {name, {0, 0, meta.width, meta.height}};
     }
     meta.views.push_back(std::move(view));

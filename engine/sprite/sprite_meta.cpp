@@ -59,6 +59,16 @@ std::string to_json(const SpriteMeta& meta) {
   return j.dump(2) + "\n";
 }
 
+bool is_file_inside_folder(std::string_view name) {
+  if (name.empty()) return false;
+  for (char c : name)
+    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) return false;
+  const std::filesystem::path relative{std::string(name)};
+  if (relative.is_absolute() || relative.has_root_name() || relative.has_root_directory()) return false;
+  const std::string normal = relative.lexically_normal().generic_string();
+  return normal != "." && normal != ".." && !normal.starts_with("../");
+}
+
 SpriteMeta parse_sprite_json(const std::string& text, const std::filesystem::path& file) {
   const Json j = parse_json_document<SpriteFormatError>(text, file);
   const JsonReader<SpriteFormatError> r{file};
@@ -128,8 +138,7 @@ SpriteMeta parse_sprite_json(const std::string& text, const std::filesystem::pat
             file, image_path + ".rect",
             "must be " + std::to_string(meta.width) + "x" + std::to_string(meta.height) + " (the sprite size)");
       std::string file_name = r.string(image, "file", image_path);
-      std::filesystem::path relative(file_name);
-      if (file_name.empty() || relative.is_absolute() || relative.lexically_normal().string().starts_with(".."))
+      if (!is_file_inside_folder(file_name))
         throw SpriteFormatError(file, image_path + ".file", "must be a path inside the sprite folder");
       out.layers[layer] = {file_name, {rect[0], rect[1], rect[2], rect[3]}};
     }

@@ -9,6 +9,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "relume/error.h"
@@ -80,6 +81,12 @@ struct SpriteMeta {
 std::string to_json(const SpriteMeta& meta);
 // Parses and validates (version, required fields, rectangles inside their images' sizes where known).
 SpriteMeta parse_sprite_json(const std::string& text, const std::filesystem::path& file_for_errors);
+
+// Whether a layer's file name, as a sprite description states it, names a file inside the sprite's
+// folder: not empty, relative, never climbing out with "..", no NUL or other control character (a NUL
+// would cut the name short where the file is opened). Both sprite.json and the paper's sprite.yaml hold
+// their names to it.
+bool is_file_inside_folder(std::string_view name);
 SpriteMeta read_sprite_json(const std::filesystem::path& file);
 
 }  // namespace relume::sprite

@@ -210,6 +210,11 @@ TEST(PaperSprite, ErrorsNameTheFileAndTheField) {
   EXPECT_NE(not_yaml.find("not YAML"), std::string::npos) << not_yaml;
   EXPECT_EQ(error_of([&] { read_paper_sprite_yaml(tmp.path / "none.yaml"); }),
             (tmp.path / "none.yaml").string() + ": (file): cannot be opened");
+  // Layer files stay inside the sprite's folder, as sprite.json's do.
+  for (const char* outside : {"../../etc/passwd", "/etc/passwd", "sub/../../x.png", ".."})
+    EXPECT_EQ(broken("    normal: flat_normal_0.png\n", std::string("    normal: ") + outside + "\n"),
+              file + ": images[0].layers.normal: must be a file inside the sprite folder")
+        << outside;
 }
 
 // ---- the paper's map --------------------------------------------------------------------------------
