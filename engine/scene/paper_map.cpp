@@ -54,6 +54,9 @@ PaperMap parse_paper_map_yaml(const std::string& text, const std::filesystem::pa
   PaperMap map;
   map.width = whole(meta["width"], file, "meta.width", 1u << 16);
   map.height = whole(meta["height"], file, "meta.height", 1u << 16);
+  if (uint64_t(map.width) * map.height > kMaxPaperMapCells)
+    throw SpriteFormatError(file, "meta", std::to_string(map.width) + " x " + std::to_string(map.height) +
+                                              " cells; at most " + std::to_string(kMaxPaperMapCells) + " are read");
 
   YAML::Node tiles = root["tiles"];
   if (!tiles || !tiles.IsSequence()) throw SpriteFormatError(file, "tiles", "expected a list of sprite folders");
@@ -69,6 +72,7 @@ PaperMap parse_paper_map_yaml(const std::string& text, const std::filesystem::pa
     throw SpriteFormatError(
         file, "rows", "has " + std::to_string(rows.size()) + " rows, meta.height says " + std::to_string(map.height));
   uint32_t max_tile = map.tiles.empty() ? 0 : uint32_t(map.tiles.size() - 1);
+  uint64_t placed = 0;
   for (uint32_t r = 0; r < map.height; ++r) {
     std::string rpath = "rows[" + std::to_string(r) + "]";
     YAML::Node row = rows[r];
@@ -80,6 +84,10 @@ PaperMap parse_paper_map_yaml(const std::string& text, const std::filesystem::pa
       YAML::Node cell = row[c];
       if (!cell.IsSequence()) throw SpriteFormatError(file, cpath, "expected a list of tile indices");
       std::vector<uint32_t> stack;
+      placed += cell.size();
+      if (placed > kMaxPaperMapTiles)
+        throw SpriteFormatError(file, cpath, "more than " + std::to_string(kMaxPaperMapTiles) +
+                                                 " tiles are placed by here (aliases repeat what they name)");
       for (std::size_t l = 0; l < cell.size(); ++l) {
         std::string lpath = cpath + "[" + std::to_string(l) + "]";
         if (map.tiles.empty()) throw SpriteFormatError(file, lpath, "no tiles are listed");

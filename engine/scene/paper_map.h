@@ -59,6 +59,11 @@ struct PaperMap {
 // z = l * level_world. Projected at 30 degrees: screen (128 c + 64 (r mod 2), 32 r + 31.48 l).
 glm::dvec3 paper_cell_position(uint32_t column, uint32_t row, uint32_t level, const PaperMapGeometry& geometry = {});
 
+// YAML aliases let a small file repeat a row or a stack any number of times, so the map is bounded by
+// what it expands to, not by its bytes: at most this many cells (width x height) and placed tiles.
+inline constexpr uint64_t kMaxPaperMapCells = uint64_t(1) << 22;
+inline constexpr uint64_t kMaxPaperMapTiles = uint64_t(1) << 22;
+
 // Errors: sprite::SpriteFormatError naming the file and the YAML field (e.g. "rows[3][2][1]").
 PaperMap parse_paper_map_yaml(const std::string& text, const std::filesystem::path& file_for_errors,
                               const PaperMapGeometry& geometry = {});

@@ -32,6 +32,9 @@ namespace relume::sprite {
 //   origin = image centre (w/2, h/2), box = offsetScale * posExtents (world px),
 //   one View per images[] entry (facing_deg = zRotation, whole-image rects),
 //   layers: diffuse "srgb8", normal "rgb8", offset "rgb8-box".
+// At most kMaxPaperSpriteFacings images[] (the paper's sprites have 1 to 8; YAML aliases could repeat one
+// facing thousands of times in a few bytes).
+inline constexpr size_t kMaxPaperSpriteFacings = 1024;
 SpriteMeta parse_paper_sprite_yaml(const std::string& text, const std::filesystem::path& file_for_errors);
 SpriteMeta read_paper_sprite_yaml(const std::filesystem::path& file);
 

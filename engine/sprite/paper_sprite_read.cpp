@@ -103,6 +103,9 @@ SpriteMeta parse_paper_sprite_yaml(const std::string& text, const std::filesyste
 
   YAML::Node images = r.at(root, "images", "");
   if (!images.IsSequence() || images.size() == 0) throw SpriteFormatError(file, "images", "expected a list of facings");
+  if (images.size() > kMaxPaperSpriteFacings)
+    throw SpriteFormatError(file, "images", std::to_string(images.size()) + " facings; at most " +
+                                                std::to_string(kMaxPaperSpriteFacings) + " are read");
   for (std::size_t i = 0; i < images.size(); ++i) {
     std::string path = "images[" + std::to_string(i) + "]";
     const YAML::Node& image = images[i];

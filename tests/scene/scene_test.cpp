@@ -3,6 +3,7 @@
 // scene format's round trip, determinism, errors and precision.
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cmath>
 #include <fstream>
 #include <map>
@@ -316,6 +317,31 @@ TEST(PaperMap, ErrorsNameTheFileAndTheField) {
   EXPECT_EQ(error_of([&] { parse_paper_map_yaml("meta: {width: 1, height: 1}\nrows: []\n", "m.yaml"); }),
             "m.yaml: tiles: expected a list of sprite folders");
   EXPECT_NE(error_of([&] { parse_paper_map_yaml("meta: [\n", "m.yaml"); }).find("m.yaml: line "), std::string::npos);
+}
+
+// YAML aliases repeat what they name: a few kilobytes can describe billions of cells or facings. What
+// the file expands to is bounded, and refused quickly, naming the place.
+TEST(PaperMap, AliasesCannotExpandPastTheLimits) {
+  EXPECT_EQ(error_of([&] { parse_paper_map_yaml("meta: {width: 65536, height: 65536}\ntiles: [a]\nrows: []\n", "m.yaml"); }),
+            "m.yaml: meta: 65536 x 65536 cells; at most 4194304 are read");
+  // 4096 x 1024 cells (the most there may be), each an alias of a stack of two: 8.4 million tiles.
+  std::string row = "&r [&c [0, 0]";
+  for (int c = 1; c < 4096; ++c) row += ", *c";
+  row += "]";
+  std::string rows = "[" + row;
+  for (int r = 1; r < 1024; ++r) rows += ", *r";
+  rows += "]";
+  const std::string map = "meta: {width: 4096, height: 1024}\ntiles: [a]\nrows: " + rows + "\n";
+  ASSERT_LT(map.size(), 40000u);
+  const auto start = std::chrono::steady_clock::now();
+  EXPECT_EQ(error_of([&] { parse_paper_map_yaml(map, "m.yaml"); }),
+            "m.yaml: rows[512][0]: more than 4194304 tiles are placed by here (aliases repeat what they name)");
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 20.0);
+
+  // One facing, anchored, then 1024 aliases of it.
+  std::string facings = edited(kFlatYaml, "images:\n- zRotation", "images:\n- &f\n  zRotation");
+  for (int i = 0; i < 1024; ++i) facings += "- *f\n";
+  EXPECT_EQ(error_of([&] { parse_paper_sprite_yaml(facings, "s.yaml"); }), "s.yaml: images: 1025 facings; at most 1024 are read");
 }
 
 // ---- the JSON scene format ----------------------------------------------------------------------------
