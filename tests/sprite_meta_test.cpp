@@ -52,14 +52,15 @@ void expect_error(const std::string& text, const std::string& field) {
   }
 }
 
+// The example's sprite.json with its first `from` replaced by `to` (the edit must find its target).
+std::string replaced(const std::string& from, const std::string& to) {
+  std::string text = sprite::to_json(example());
+  size_t at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  return text.replace(at, from.size(), to);
+}
+
 TEST(SpriteMeta, ErrorsNameTheFileAndTheField) {
-  std::string good = sprite::to_json(example());
-  auto replaced = [&](const std::string& from, const std::string& to) {
-    std::string text = good;
-    size_t at = text.find(from);
-    EXPECT_NE(at, std::string::npos) << from;
-    return text.replace(at, from.size(), to);
-  };
   expect_error("{", "(document)");
   expect_error(replaced("\"version\": 1", "\"version\": 99"), "version");
   expect_error(replaced("\"angle_deg\": 30.0", "\"angle_deg\": 120.0"), "view.angle_deg");
@@ -81,13 +82,7 @@ TEST(SpriteMeta, ErrorsNameTheFileAndTheField) {
 // Hostile or careless files: each refused with the file and the place named, never with the JSON
 // library's own text, and never by crashing.
 TEST(SpriteMeta, HostileDocumentsAreRefusedNamingThePlace) {
-  std::string good = sprite::to_json(example());
-  auto replaced = [&](const std::string& from, const std::string& to) {
-    std::string text = good;
-    size_t at = text.find(from);
-    EXPECT_NE(at, std::string::npos) << from;
-    return text.replace(at, from.size(), to);
-  };
+  const std::string good = sprite::to_json(example());
   auto message = [](const std::string& text) {
     try {
       sprite::parse_sprite_json(text, "bad/sprite.json");

@@ -17,6 +17,7 @@
 #include "prerender/model/model.h"
 #include "prerender/prerender.h"
 #include "prerender/procedural/demo_character.h"
+#include "temp_dir.h"
 #include "prerender/procedural/demo_models.h"
 
 namespace relume::test {
@@ -25,18 +26,6 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 using prerender::PosedModel;
-
-struct TempDir {
-  fs::path path;
-  TempDir() {
-    std::string pattern = (fs::temp_directory_path() / "relume-character-XXXXXX").string();
-    path = ::mkdtemp(pattern.data());
-  }
-  ~TempDir() {
-    std::error_code ignored;
-    fs::remove_all(path, ignored);
-  }
-};
 
 // The character written to a file and loaded the way the demo loads it.
 struct Loaded {

@@ -19,6 +19,7 @@
 #include "engine/image/cpu_image.h"
 #include "engine/sprite/sprite_meta.h"
 #include "gpu_fixture.h"
+#include "temp_dir.h"
 #include "prerender/model/model.h"
 #include "prerender/prerender.h"
 #include "prerender/procedural/demo_models.h"
@@ -38,18 +39,6 @@ using prerender::DemoModel;
 using prerender::UpAxis;
 
 const fs::path kSeed = RELUME_SHARED_DIR "/seed-assets";
-
-struct TempDir {
-  fs::path path;
-  TempDir() {
-    std::string pattern = (fs::temp_directory_path() / "relume-procedural-XXXXXX").string();
-    path = ::mkdtemp(pattern.data());
-  }
-  ~TempDir() {
-    std::error_code ignored;
-    fs::remove_all(path, ignored);
-  }
-};
 
 std::string read_bytes(const fs::path& file) {
   std::ifstream in(file, std::ios::binary);

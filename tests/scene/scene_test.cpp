@@ -394,6 +394,14 @@ Scene sample_scene() {
   return s;
 }
 
+// The reader's error for `scene` changed by `change`: bad values are written through to_json (which does
+// not validate) and refused by the reader.
+template <typename Change>
+std::string refused_after(Scene scene, Change change) {
+  change(scene);
+  return error_of([&] { parse_scene_json(to_json(scene), "dir/scene.json"); });
+}
+
 }  // namespace
 
 TEST(SceneJson, RoundTripIsExactAndDeterministic) {
@@ -510,11 +518,7 @@ TEST(SceneJson, ErrorsNameTheFileAndTheJsonPath) {
 
 TEST(SceneJson, MotionIntensityOutputAndSpecularErrorsNameTheFileAndTheJsonPath) {
   // Bad values: written through to_json (which does not validate) and refused by the reader.
-  auto refused = [](auto change) {
-    Scene s = sample_scene();
-    change(s);
-    return error_of([&] { parse_scene_json(to_json(s), "dir/scene.json"); });
-  };
+  auto refused = [](auto change) { return refused_after(sample_scene(), change); };
   const std::string f = "dir/scene.json: ";
   EXPECT_EQ(refused([](Scene& s) { s.lights.point[2].orbit->period_s = 0.0; }),
             f + "lights.point[2].motion.orbit.period_s: expected a number > 0");
@@ -909,11 +913,7 @@ TEST(SceneJson, PathsTimelinesAndFlickerRoundTripAndDriveTheLights) {
 }
 
 TEST(SceneJson, PathTimelineAndFlickerErrorsNameTheJsonPath) {
-  auto refused = [](auto change) {
-    Scene s = animated_scene();
-    change(s);
-    return error_of([&] { parse_scene_json(to_json(s), "dir/scene.json"); });
-  };
+  auto refused = [](auto change) { return refused_after(animated_scene(), change); };
   const std::string f = "dir/scene.json: ";
   EXPECT_EQ(refused([](Scene& s) { s.objects[0].path->points.resize(1); }),
             f + "objects[0].path.points: expected at least two points");
