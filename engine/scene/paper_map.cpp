@@ -8,6 +8,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "engine/core/text_file.h"
+#include "engine/core/yaml_member.h"
 #include "engine/sprite/sprite_meta.h"
 
 namespace relume::scene {
@@ -47,18 +48,19 @@ PaperMap parse_paper_map_yaml(const std::string& text, const std::filesystem::pa
     throw SpriteFormatError(file, "line " + std::to_string(e.mark.line + 1), "not YAML: " + e.msg);
   }
   if (!root.IsMap()) throw SpriteFormatError(file, "(document)", "expected a mapping with 'meta', 'tiles' and 'rows'");
-  YAML::Node meta = root["meta"];
+  YAML::Node meta = yaml_member<SpriteFormatError>(root, "meta", file, "");
   if (!meta || !meta.IsMap()) throw SpriteFormatError(file, "meta", "missing");
-  if (meta["formatVersion"] && whole(meta["formatVersion"], file, "meta.formatVersion", 1u << 30) != 0)
+  if (YAML::Node v = yaml_member<SpriteFormatError>(meta, "formatVersion", file, "meta");
+      v && whole(v, file, "meta.formatVersion", 1u << 30) != 0)
     throw SpriteFormatError(file, "meta.formatVersion", "only version 0 (the paper's) is known");
   PaperMap map;
-  map.width = whole(meta["width"], file, "meta.width", 1u << 16);
-  map.height = whole(meta["height"], file, "meta.height", 1u << 16);
+  map.width = whole(yaml_member<SpriteFormatError>(meta, "width", file, "meta"), file, "meta.width", 1u << 16);
+  map.height = whole(yaml_member<SpriteFormatError>(meta, "height", file, "meta"), file, "meta.height", 1u << 16);
   if (uint64_t(map.width) * map.height > kMaxPaperMapCells)
     throw SpriteFormatError(file, "meta", std::to_string(map.width) + " x " + std::to_string(map.height) +
                                               " cells; at most " + std::to_string(kMaxPaperMapCells) + " are read");
 
-  YAML::Node tiles = root["tiles"];
+  YAML::Node tiles = yaml_member<SpriteFormatError>(root, "tiles", file, "");
   if (!tiles || !tiles.IsSequence()) throw SpriteFormatError(file, "tiles", "expected a list of sprite folders");
   for (std::size_t i = 0; i < tiles.size(); ++i) {
     if (!tiles[i].IsScalar() || tiles[i].Scalar().empty())
@@ -66,7 +68,7 @@ PaperMap parse_paper_map_yaml(const std::string& text, const std::filesystem::pa
     map.tiles.push_back(tiles[i].Scalar());
   }
 
-  YAML::Node rows = root["rows"];
+  YAML::Node rows = yaml_member<SpriteFormatError>(root, "rows", file, "");
   if (!rows || !rows.IsSequence()) throw SpriteFormatError(file, "rows", "expected a list of rows");
   if (rows.size() != map.height)
     throw SpriteFormatError(

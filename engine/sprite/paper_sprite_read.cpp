@@ -7,6 +7,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "engine/core/text_file.h"
+#include "engine/core/yaml_member.h"
 
 namespace relume::sprite {
 
@@ -18,7 +19,7 @@ struct YamlReader {
 
   YAML::Node at(const YAML::Node& node, const std::string& key, const std::string& path) const {
     if (!node.IsMap()) throw SpriteFormatError(file, path, "expected a mapping");
-    YAML::Node value = node[key];
+    YAML::Node value = yaml_member<SpriteFormatError>(node, key, file, path);
     if (!value) throw SpriteFormatError(file, path + "." + key, "missing");
     return value;
   }

@@ -211,6 +211,11 @@ TEST(PaperSprite, ErrorsNameTheFileAndTheField) {
   EXPECT_NE(not_yaml.find("not YAML"), std::string::npos) << not_yaml;
   EXPECT_EQ(error_of([&] { read_paper_sprite_yaml(tmp.path / "none.yaml"); }),
             (tmp.path / "none.yaml").string() + ": (file): cannot be opened");
+  // A key twice: yaml-cpp would keep the first silently.
+  EXPECT_EQ(broken("    normal: flat_normal_0.png\n", "    normal: flat_normal_0.png\n    normal: other.png\n"),
+            file + ": images[0].layers.normal: appears twice in this mapping");
+  EXPECT_EQ(broken("  offsetScale: 45.439999\n", "  offsetScale: 45.439999\n  offsetScale: 1\n"),
+            file + ": sprite.offsetScale: appears twice in this mapping");
   // Layer files stay inside the sprite's folder, as sprite.json's do.
   for (const char* outside : {"../../etc/passwd", "/etc/passwd", "sub/../../x.png", ".."})
     EXPECT_EQ(broken("    normal: flat_normal_0.png\n", std::string("    normal: ") + outside + "\n"),
@@ -317,6 +322,10 @@ TEST(PaperMap, ErrorsNameTheFileAndTheField) {
   EXPECT_EQ(error_of([&] { parse_paper_map_yaml("meta: {width: 1, height: 1}\nrows: []\n", "m.yaml"); }),
             "m.yaml: tiles: expected a list of sprite folders");
   EXPECT_NE(error_of([&] { parse_paper_map_yaml("meta: [\n", "m.yaml"); }).find("m.yaml: line "), std::string::npos);
+  EXPECT_EQ(error_of([&] { parse_paper_map_yaml("meta: {width: 1, height: 1, width: 9}\ntiles: [a]\nrows: [[[0]]]\n", "m.yaml"); }),
+            "m.yaml: meta.width: appears twice in this mapping");
+  EXPECT_EQ(error_of([&] { parse_paper_map_yaml("meta: {width: 1, height: 1}\ntiles: [a]\nrows: [[[0]]]\nrows: []\n", "m.yaml"); }),
+            "m.yaml: rows: appears twice in this mapping");
 }
 
 // YAML aliases repeat what they name: a few kilobytes can describe billions of cells or facings. What
