@@ -17,7 +17,7 @@ namespace relume {
 
 inline constexpr size_t kMaxTextFileBytes = size_t(64) << 20;  // far beyond any scene or sprite description
 
-enum class TextFileStatus { ok, missing, too_large, unreadable };
+enum class TextFileStatus { ok, missing, not_a_file, too_large, unreadable };
 
 struct TextFile {
   TextFileStatus status = TextFileStatus::missing;
@@ -26,7 +26,9 @@ struct TextFile {
 
 inline TextFile load_text_file(const std::filesystem::path& file, size_t max_bytes = kMaxTextFileBytes) {
   std::error_code ec;
-  if (!std::filesystem::is_regular_file(file, ec)) return {TextFileStatus::missing, {}};
+  // Only regular files: a folder has no text, and a FIFO or device would block or never end.
+  if (!std::filesystem::exists(file, ec)) return {TextFileStatus::missing, {}};
+  if (!std::filesystem::is_regular_file(file, ec)) return {TextFileStatus::not_a_file, {}};
   if (std::filesystem::file_size(file, ec) > max_bytes) return {TextFileStatus::too_large, {}};
   std::ifstream in(file, std::ios::binary);
   if (!in) return {TextFileStatus::unreadable, {}};
@@ -49,6 +51,8 @@ std::string read_text_file(const std::filesystem::path& file, size_t max_bytes =
   switch (f.status) {
     case TextFileStatus::ok: return std::move(f.text);
     case TextFileStatus::missing: throw FormatError(file, "(file)", "cannot be opened");
+    case TextFileStatus::not_a_file:
+      throw FormatError(file, "(file)", "is not a regular file (a folder, FIFO or device)");
     case TextFileStatus::too_large:
       throw FormatError(file, "(file)", "is larger than " + std::to_string(max_bytes >> 20) + " MiB");
     case TextFileStatus::unreadable: break;

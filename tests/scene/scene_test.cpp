@@ -9,6 +9,7 @@
 #include <map>
 #include <set>
 
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <glm/geometric.hpp>
@@ -957,6 +958,20 @@ TEST(SceneJson, PathTimelineAndFlickerErrorsNameTheJsonPath) {
             f + "objects[0].position: not allowed with \"path\" (the path places the object)");
   EXPECT_EQ(broken("\"directional\": [\n      {", "\"directional\": [\n      {\"direction\": [0, 0, 1],"),
             f + "lights.directional[0].direction: not allowed with direction keys (the timeline turns the light)");
+}
+
+// A folder, FIFO or device given as the scene: refused without reading (a FIFO would block forever).
+TEST(SceneJson, ANonRegularFileIsRefusedWithoutReading) {
+  TempDir tmp;
+  fs::create_directories(tmp.path / "folder.json");
+  ASSERT_EQ(::mkfifo((tmp.path / "fifo.json").c_str(), 0600), 0);
+  for (const char* name : {"folder.json", "fifo.json"})
+    EXPECT_EQ(error_of([&] { read_scene_json(tmp.path / name); }),
+              (tmp.path / name).string() + ": (file): is not a regular file (a folder, FIFO or device)");
+  EXPECT_EQ(error_of([&] { read_scene_json("/dev/zero"); }),
+            "/dev/zero: (file): is not a regular file (a folder, FIFO or device)");
+  EXPECT_EQ(error_of([&] { read_scene_json(tmp.path / "none.json"); }),
+            (tmp.path / "none.json").string() + ": (file): cannot be opened");
 }
 
 TEST(SceneJson, HostileDocumentsAreRefusedNamingThePlace) {
