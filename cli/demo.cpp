@@ -1,6 +1,7 @@
-// `relume demo`: everything from nothing. Generates glTF tiles and props in code, pre-renders them with
-// the same code as `relume prerender`, lays out an isometric map with props and moving lights, renders
-// it headless to out/demo.png plus a short frame sequence, and opens the viewer when a display exists.
+// `relume demo`: everything from nothing. Generates the village's glTF models and textures in code
+// (prerender/procedural/), pre-renders them with the same code as `relume prerender`, lays out and
+// lights the village (a walking villager, a day's light, flickering flames, shadows), renders it headless
+// to out/demo.png (dusk) plus a day of frames, and opens the viewer when a display exists.
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -204,7 +205,7 @@ bool display_present() { return std::getenv("DISPLAY") || std::getenv("WAYLAND_D
 void add_demo_command(CLI::App& app, DemoOptions& demo) {
   CLI::App* cmd = app.add_subcommand(
       "demo",
-      "Generate models, pre-render them, light an isometric scene: PNG + frames, and the viewer if there is a display");
+      "Generate a village's models, pre-render them, light it through a day: PNG + frames, and the viewer if there is a display");
   cmd->add_option("--out", demo.out, "PNG file to write; the models, sprites, scene and frames go to demo/ beside it")
       ->capture_default_str();
   cmd->add_option("--width", demo.width, "Image width in pixels")->capture_default_str()->check(CLI::Range(1, 16384));
