@@ -169,9 +169,10 @@ nlohmann::ordered_json parse_json_document(const std::string& text, const std::f
     std::set<std::string> keys;
   };
   std::vector<Level> levels;
+  // The path of the object whose key is being read: every level above the innermost one.
   auto path_of = [&levels]() {
     std::string path;
-    for (size_t i = 0; i + 1 < levels.size() || (i < levels.size() && !levels[i].object); ++i) {
+    for (size_t i = 0; i + 1 < levels.size(); ++i) {
       const Level& l = levels[i];
       if (l.object)
         path += (path.empty() ? "" : ".") + l.key;

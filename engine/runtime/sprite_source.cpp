@@ -33,19 +33,36 @@ double channel(const CpuImage& image, uint32_t x, uint32_t y, uint32_t c) {
   return double(uint8_t(p[c])) / 255.0;
 }
 
-// The layer images of one sprite folder, each file read once (atlas sheets are shared by every view).
+// The layer images of one sprite folder, each file read once (atlas sheets are shared by every view),
+// each held to the largest size the sprite's description allows it, checked before decoding. Without
+// an atlas each view has its own file of exactly the sprite's size; a sheet holds every view's rect and,
+// padded to powers of two, is at most twice their extent each way. The bounds are found once, here.
 class LayerFiles {
  public:
-  explicit LayerFiles(std::filesystem::path folder) : folder_(std::move(folder)) {}
-  // `limits`: the largest size the sprite's description allows this file (checked before decoding).
-  const CpuImage& get(const std::string& file, const ReadLimits& limits) {
+  LayerFiles(std::filesystem::path folder, const sprite::SpriteMeta& meta) : folder_(std::move(folder)) {
+    const bool own_files = !meta.texturepacker.has_value();
+    std::map<std::string, std::pair<uint64_t, uint64_t>> extent;  // file -> (right, bottom) of its rects
+    for (const sprite::View& v : meta.views)
+      for (const auto& [layer, placed] : v.layers) {
+        auto& [right, bottom] = extent[placed.file];
+        right = std::max(right, uint64_t(placed.rect.x) + placed.rect.w);
+        bottom = std::max(bottom, uint64_t(placed.rect.y) + placed.rect.h);
+      }
+    for (const auto& [file, e] : extent) {
+      ReadLimits& l = limits_[file];
+      l.max_width = own_files ? meta.width : uint32_t(std::min<uint64_t>(2 * e.first, l.max_dimension));
+      l.max_height = own_files ? meta.height : uint32_t(std::min<uint64_t>(2 * e.second, l.max_dimension));
+    }
+  }
+  const CpuImage& get(const std::string& file) {
     auto it = images_.find(file);
-    if (it == images_.end()) it = images_.emplace(file, read_png_file(folder_ / file, limits)).first;
+    if (it == images_.end()) it = images_.emplace(file, read_png_file(folder_ / file, limits_.at(file))).first;
     return it->second;
   }
 
  private:
   std::filesystem::path folder_;
+  std::map<std::string, ReadLimits> limits_;
   std::map<std::string, CpuImage> images_;
 };
 
@@ -64,27 +81,12 @@ Layer find_layer(const sprite::SpriteMeta& meta, const sprite::View& view, const
     return {};
   }
   const sprite::PixelRect& r = it->second.rect;
-  // Without an atlas each view has its own file, which must be exactly the sprite's size (a larger image
-  // would otherwise be silently cropped to the stated size). A sheet holds every view's rect; padded to
-  // powers of two it is at most twice their extent each way. Either bound is checked before decoding.
+  // Without an atlas each view's file must be exactly the sprite's size (a larger image would otherwise
+  // be silently cropped to the stated size).
   const bool own_file = !meta.texturepacker.has_value();
-  ReadLimits limits;
-  if (own_file) {
-    limits.max_width = meta.width, limits.max_height = meta.height;
-  } else {
-    uint64_t right = 0, bottom = 0;
-    for (const sprite::View& v : meta.views)
-      for (const auto& [layer, placed] : v.layers)
-        if (placed.file == it->second.file) {
-          right = std::max(right, uint64_t(placed.rect.x) + placed.rect.w);
-          bottom = std::max(bottom, uint64_t(placed.rect.y) + placed.rect.h);
-        }
-    limits.max_width = uint32_t(std::min<uint64_t>(2 * right, limits.max_dimension));
-    limits.max_height = uint32_t(std::min<uint64_t>(2 * bottom, limits.max_dimension));
-  }
   const CpuImage* read = nullptr;
   try {
-    read = &files.get(it->second.file, limits);
+    read = &files.get(it->second.file);
   } catch (const ImageTooLargeError& e) {
     throw SpriteFormatError(meta_file, field + ".rect",
                             "does not hold a " + std::to_string(meta.width) + "x" + std::to_string(meta.height) +
@@ -159,7 +161,7 @@ SpriteTexels load_sprite_texels(const std::filesystem::path& folder) {
   space.origin_x = meta.origin[0];
   space.origin_y = meta.origin[1];
 
-  LayerFiles files(folder);
+  LayerFiles files(folder, meta);
   auto decode_view = [&](size_t vi) {
     const sprite::View& view = meta.views[vi];
     const uint32_t offset_channels = *offset_encoding == sprite::OffsetEncoding::depth16 ? 1 : 3;

@@ -1,6 +1,7 @@
 #include "prerender/procedural/demo_textures.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include <glm/common.hpp>
@@ -197,7 +198,16 @@ const char* to_string(DemoTexture texture) {
   return "?";
 }
 
-CpuImage demo_texture(DemoTexture texture) {
+const CpuImage& demo_texture(DemoTexture texture) {
+  static const std::array<CpuImage, kDemoTextureCount> all = [] {  // thread-safe: a function-local static
+    std::array<CpuImage, kDemoTextureCount> made;
+    for (size_t i = 0; i < kDemoTextureCount; ++i) made[i] = make_demo_texture(DemoTexture(i));
+    return made;
+  }();
+  return all.at(size_t(texture));
+}
+
+CpuImage make_demo_texture(DemoTexture texture) {
   glm::dvec3 (*colour)(double, double) = nullptr;
   switch (texture) {
     case DemoTexture::grass: colour = grass; break;

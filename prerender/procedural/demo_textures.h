@@ -4,6 +4,7 @@
 // every run.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 
 #include "engine/image/cpu_image.h"
@@ -25,7 +26,12 @@ enum class DemoTexture : uint8_t {
 
 inline constexpr uint32_t kDemoTextureSize = 128;
 
+inline constexpr size_t kDemoTextureCount = 10;  // every DemoTexture, leaves the last
+
 const char* to_string(DemoTexture texture);
-CpuImage demo_texture(DemoTexture texture);
+// Computes the texture (a few milliseconds each).
+CpuImage make_demo_texture(DemoTexture texture);
+// The texture, computed once per process: the demo's models share them (grass alone is on five tiles).
+const CpuImage& demo_texture(DemoTexture texture);
 
 }  // namespace relume::prerender

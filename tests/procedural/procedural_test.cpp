@@ -202,7 +202,7 @@ TEST_P(EveryDemoModel, LoadsWithUnitNormalsThatAgreeWithTheWindingInsideItsBound
     EXPECT_GE(posed.bounds_max.z, 0.4f - 0.013f) << "paving stones stand within 0.012 of the top";
   } else {
     EXPECT_NEAR(posed.bounds_min.z, 0.0f, 0.02f) << "structures and props stand on z = 0";
-    const float half = model.name == "house" ? 2.25f : model.name == "wall" ? 1.0f : 1.0f;
+    const float half = model.name == "house" ? 2.25f : 1.0f;  // the house spans two cells, the rest one
     for (int c = 0; c < 2; ++c) {
       EXPECT_GE(posed.bounds_min[c], -half);
       EXPECT_LE(posed.bounds_max[c], half);
@@ -340,9 +340,9 @@ TEST(DemoTextures, TileSeamlessly) {
                        prerender::DemoTexture::plaster, prerender::DemoTexture::wood, prerender::DemoTexture::bark,
                        prerender::DemoTexture::leaves}) {
     SCOPED_TRACE(prerender::to_string(texture));
-    CpuImage image = prerender::demo_texture(texture);
+    const CpuImage& image = prerender::demo_texture(texture);
     ASSERT_EQ(image.width, prerender::kDemoTextureSize);
-    EXPECT_EQ(image.pixels, prerender::demo_texture(texture).pixels) << "the same bytes every time";
+    EXPECT_EQ(image.pixels, prerender::make_demo_texture(texture).pixels) << "the same bytes every time";
     const uint32_t n = image.width;
     auto column_step = [&](uint32_t a, uint32_t b) {
       double sum = 0.0;
