@@ -5,7 +5,8 @@ project(relume VERSION 0.1.0 LANGUAGES CXX)
 option(RELUME_WERROR "Treat compiler warnings as errors (CI turns this on)" OFF)
 option(RELUME_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(RELUME_BUILD_BENCH "Build the Google Benchmark programs in bench/" ON)
-option(RELUME_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
+option(RELUME_SANITIZE "Build with AddressSanitizer and UBSan (float-cast-overflow included; any report aborts)" OFF)
+option(RELUME_FUZZ "Build the libFuzzer harnesses in tests/fuzz/ (needs clang)" OFF)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -43,9 +44,20 @@ find_package(Threads REQUIRED)
 add_library(relume_warnings INTERFACE)
 target_compile_options(relume_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
                        -Wno-sign-conversion -Wno-missing-field-initializers $<$<BOOL:${RELUME_WERROR}>:-Werror>)
+# float-cast-overflow is named because GCC's -fsanitize=undefined leaves it out (a 1e30 s timeout once
+# slipped through that way); no recovery, so a report fails the test that caused it.
+set(relume_sanitizers address,undefined,float-cast-overflow)
 if(RELUME_SANITIZE)
-  target_compile_options(relume_warnings INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer)
-  target_link_options(relume_warnings INTERFACE -fsanitize=address,undefined)
+  target_compile_options(relume_warnings INTERFACE -fsanitize=${relume_sanitizers} -fno-sanitize-recover=all
+                         -fno-omit-frame-pointer)
+  target_link_options(relume_warnings INTERFACE -fsanitize=${relume_sanitizers})
+endif()
+if(RELUME_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "RELUME_FUZZ needs clang (libFuzzer): configure with -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  # Coverage for the fuzzer in every library; the harnesses alone link libFuzzer's main.
+  target_compile_options(relume_warnings INTERFACE -fsanitize=fuzzer-no-link)
 endif()
 
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
@@ -69,7 +81,7 @@ install(TARGETS relume RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(TARGETS relume_api EXPORT RelumeTargets
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
         INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(FILES include/relume/relume.h include/relume/error.h ${PROJECT_BINARY_DIR}/include/relume/version.h
+install(FILES include/relume/relume.h include/relume/error.h include/relume/limits.h ${PROJECT_BINARY_DIR}/include/relume/version.h
         DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/relume)
 include(CMakePackageConfigHelpers)
 set(relume_cmake_dir ${CMAKE_INSTALL_LIBDIR}/cmake/Relume)

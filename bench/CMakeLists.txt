@@ -7,6 +7,13 @@ add_executable(relume_bench_prerender prerender_bench.cpp)
 target_link_libraries(relume_bench_prerender PRIVATE relume_prerender benchmark::benchmark relume_warnings)
 target_compile_definitions(relume_bench_prerender PRIVATE RELUME_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
 
+# The pre-renderer's peak memory against its view count, views kept vs rendered twice (issue 12).
+add_executable(relume_bench_prerender_memory prerender_memory_bench.cpp)
+target_compile_definitions(relume_bench_prerender_memory PRIVATE RELUME_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"
+                           RELUME_CLI="$<TARGET_FILE:relume>")
+target_link_libraries(relume_bench_prerender_memory PRIVATE relume_warnings)
+add_dependencies(relume_bench_prerender_memory relume)
+
 # Per-object push constants vs. the instance buffer on the runtime's frame (docs/PERFORMANCE.md).
 add_executable(relume_bench_runtime runtime_bench.cpp)
 target_link_libraries(relume_bench_runtime PRIVATE relume_runtime relume_engine benchmark::benchmark relume_warnings)

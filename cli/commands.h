@@ -41,7 +41,8 @@ void add_output_flags(CLI::App& command, OutputFlags& flags);
 
 struct GlobalOptions {
   bool validation = false;
-  std::string device;  // index or part of the name
+  std::string device;               // index or part of the name
+  std::vector<std::string> limits;  // --limit NAME=VALUE, applied over RELUME_LIMITS
 };
 
 int run_info(const GlobalOptions& global);
@@ -74,6 +75,9 @@ struct ViewOptions {
 };
 void add_view_command(CLI::App& app, ViewOptions& options);
 int run_view(const GlobalOptions& global, const ViewOptions& options);
+
+// Headless frames are drawn into an 8-bit RGBA target (runtime::check_frame_extent's texel size).
+inline constexpr uint32_t kTargetTexelBytes = 4;
 
 // Headless frames of a loaded scene: frame i is written to `out` when frames == 1, else to
 // <stem>-<NNNN><ext> beside it. Returns the files written.
@@ -120,6 +124,7 @@ struct PrerenderCommand {
   std::string normal_encoding = "octahedral16";
   std::string offset_encoding = "rgb16-box";
   std::string compat;
+  uint64_t resident_mib = 1024;  // --resident-mib: PrerenderOptions::max_resident_view_bytes
   OutputFlags flags;
 };
 void add_prerender_command(CLI::App& app, PrerenderCommand& command);

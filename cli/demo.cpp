@@ -239,6 +239,8 @@ int run_demo(const GlobalOptions& global, const DemoOptions& options) {
   gpu::Instance instance({.validation = global.validation, .message_prefix = command_prefix()});
   gpu::Device device(instance, {.request = global.device});
   platform::tune_allocator_for(device);
+  runtime::check_frame_extent(gpu::image_limits(device.info()), {options.width, options.height},
+                              kTargetTexelBytes, true, "--width/--height");
   ProgressReporter progress(command_prefix(), !options.flags.quiet);
 
   // 1. The folder's marker first, so a run that stops half way can be repeated; then the scene, as a JSON

@@ -7,6 +7,7 @@
 #include <CLI/CLI.hpp>
 
 #include "cli/commands.h"
+#include "engine/core/limits.h"
 #include "engine/gpu/abandon.h"
 #include "relume/error.h"
 
@@ -55,6 +56,11 @@ int main(int argc, char** argv) {
   app.add_option("--device", global.device,
                  "Vulkan device to use: its index in `relume info` or part of its name (also RELUME_DEVICE)");
 
+  app.add_option("--limit", global.limits,
+                 "Raise or lower a limit on inputs, NAME=VALUE (K, M, G suffixes; repeatable; also RELUME_LIMITS=\"NAME=VALUE,...\"): " +
+                     relume::to_string(relume::Limits{}))
+      ->type_name("NAME=VALUE");
+
   app.add_subcommand("info", "List the Vulkan devices, the one chosen and why, its driver and limits");
 
   DemoOptions demo;
@@ -89,6 +95,11 @@ int main(int argc, char** argv) {
   }
 
   try {
+    // Before anything is read: every reader checks its input against these.
+    relume::Limits limits;
+    if (const char* env = std::getenv("RELUME_LIMITS")) limits = relume::parse_limits(env, limits, "RELUME_LIMITS");
+    for (const std::string& entry : global.limits) limits = relume::parse_limits(entry, limits, "--limit");
+    relume::set_current_limits(limits);
     if (app.got_subcommand("info")) return run_info(global);
     if (app.got_subcommand("demo")) return run_demo(global, demo);
     if (app.got_subcommand("prerender")) return run_prerender(global, prerender);

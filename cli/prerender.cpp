@@ -61,6 +61,10 @@ void add_prerender_command(CLI::App& app, PrerenderCommand& command) {
   sub->add_option("--atlas-max-size", o.atlas_max_size, "Largest sheet side in pixels")->capture_default_str();
   sub->add_option("--compat", command.compat, "Also write the paper's own format: paper (seed is an alias)")
       ->check(CLI::IsMember({"paper", "seed"}));
+  sub->add_option("--resident-mib", command.resident_mib,
+                  "Memory for resolved views awaiting encoding, in MiB; a larger job renders each view twice "
+                  "instead, holding one view at a time (the same output)")
+      ->capture_default_str();
   add_output_flags(*sub, command.flags);
 }
 
@@ -75,7 +79,7 @@ int run_prerender(const GlobalOptions& global, PrerenderCommand& command) {
   }
   o.width = w;
   o.height = h;
-  if (command.pixels_per_unit) o.pixels_per_unit = command.pixels_per_unit;
+  if (command.pixels_per_unit != 0.0) o.pixels_per_unit = command.pixels_per_unit;
   o.fit = !o.pixels_per_unit;
   o.animations = command.animations;
   for (const std::string& value : command.fps) {
@@ -97,6 +101,9 @@ int run_prerender(const GlobalOptions& global, PrerenderCommand& command) {
   if (!offset) throw Error(ErrorKind::usage, "--offset-encoding: unknown '" + command.offset_encoding + "'");
   o.offset_encoding = *offset;
   if (command.compat == "paper" || command.compat == "seed") o.compat = prerender::Compat::paper;
+  if (command.resident_mib > (uint64_t(1) << 40))
+    throw Error(ErrorKind::usage, "--resident-mib: at most 2^40 MiB");
+  o.max_resident_view_bytes = command.resident_mib << 20;
   if (o.out.empty()) o.out = std::filesystem::path("out") / o.model.stem();
   if (!o.out.has_filename()) o.out = o.out.parent_path();  // "dir/" names the folder dir
   std::vector<std::filesystem::path> inputs = {o.model};
@@ -112,8 +119,10 @@ int run_prerender(const GlobalOptions& global, PrerenderCommand& command) {
   for (const std::string& warning : report.warnings) warn(command.flags.no_warnings, warning);
   std::printf("%s\n", o.out.string().c_str());
   if (!command.flags.quiet)
-    std::fprintf(stderr, "%s: %zu views, %zu images, %.4g px per unit, origin (%.1f, %.1f)\n", command_prefix().c_str(),
-                 report.views, report.images_written, report.pixels_per_unit, report.origin_x, report.origin_y);
+    std::fprintf(stderr, "%s: %zu views%s, %zu images, %.4g px per unit, origin (%.1f, %.1f)\n",
+                 command_prefix().c_str(), report.views,
+                 report.rendered_twice ? " (each rendered twice: more than --resident-mib)" : "", report.images_written,
+                 report.pixels_per_unit, report.origin_x, report.origin_y);
   const gpu::ValidationCounts& counts = instance.validation_counts();
   return counts.total() ? kGpuError : kOk;
 }

@@ -109,6 +109,11 @@ int run_render(const GlobalOptions& global, const RenderOptions& options) {
   runtime::SceneRuntime scene(device, options.scene);
   if (options.width) scene.scene().output.width = options.width;
   if (options.height) scene.scene().output.height = options.height;
+  // Before any frame image exists: a size the device cannot hold is the user's to change (exit 1).
+  runtime::check_frame_extent(gpu::image_limits(device.info()),
+                              {scene.scene().output.width, scene.scene().output.height}, kTargetTexelBytes, true,
+                              options.width || options.height ? std::string("--width/--height")
+                                                              : options.scene.string() + ": output");
   RenderJob job;
   job.out = options.out;
   job.frames = options.frames;

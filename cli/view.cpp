@@ -12,6 +12,7 @@
 #include <optional>
 #include <span>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <vulkan/vulkan_core.h>
@@ -48,6 +49,7 @@ constexpr double kMinZoom = 0.05, kMaxZoom = 32.0;
 constexpr double kGrabRadiusPx = 24.0;  // a left press this close to a light's projection grabs it
 constexpr double kDoubleClickS = 0.35, kDoubleClickPx = 6.0;
 constexpr double kNewLightHeight = 64.0;  // world px above the scene's ground for an added light
+constexpr uint32_t kSwapchainTexelBytes = 4;  // every format the swapchain picks (8-bit BGRA/RGBA)
 
 const char* const kHelp[] = {"arrows/WASD/right-drag: pan",
                              "wheel/+-: zoom",
@@ -97,6 +99,23 @@ void on_button(GLFWwindow* window, int button, int action, int) {
 }
 void on_scroll(GLFWwindow*, double, double y) {
   if (g_input) g_input->scroll += y;
+}
+
+// ---- The window's size: never past what the device can draw.
+
+// A window resized past the device's limits (an image side, or a G-buffer beyond its memory) is shrunk
+// back to the largest size of its shape that fits, and not drawn until it is: true while it waits.
+bool fit_window_to_device(platform::Window& window, const runtime::FrameLimits& limits) {
+  static bool told = false;
+  const VkExtent2D size = window.framebuffer_extent();
+  const VkExtent2D fit = runtime::clamp_frame_extent(limits, size, kSwapchainTexelBytes, false);
+  if (fit.width == size.width && fit.height == size.height) return false;
+  if (!std::exchange(told, true))
+    std::fprintf(stderr, "%s: note: the window was made %ux%u, larger than %s can draw: shrinking it to %ux%u\n",
+                 command_prefix().c_str(), size.width, size.height, limits.device_name.c_str(), fit.width, fit.height);
+  window.set_size(fit.width, fit.height);
+  window.wait_events(0.05);
+  return true;
 }
 
 // ---- The view: lighting::to_screen and its inverse at a given height.
@@ -496,16 +515,27 @@ int run_view(const GlobalOptions& global, const ViewOptions& options) {
   gpu::Instance instance({.validation = global.validation,
                           .extensions = platform::Window::required_instance_extensions(),
                           .message_prefix = command_prefix()});
+  platform::set_display_lost_handler([] {
+    std::fprintf(stderr, "%s: GPU or driver error: the connection to the display was lost (the X server quit)\n", command_prefix().c_str());
+  });
   platform::Window window({.title = "relume view: " + options.scene.filename().string(),
                            .width = parsed.output.width,
                            .height = parsed.output.height});
   platform::Surface surface(instance.get(), window);
   gpu::Device device(instance, {.request = global.device, .present_surface = surface.get()});
   platform::tune_allocator_for(device);
+  if (window.opened_size().width != window.requested_size().width)
+    std::fprintf(stderr, "%s: note: the window opened at %ux%u: %ux%u is larger than the screen\n",
+                 command_prefix().c_str(), window.opened_size().width, window.opened_size().height,
+                 window.requested_size().width, window.requested_size().height);
+  // The window may never grow past what the device can draw (a larger one is shrunk back below).
+  const runtime::FrameLimits frame_limits = gpu::image_limits(device.info());
+  window.set_max_size(frame_limits.max_dimension, frame_limits.max_dimension);
   runtime::SceneRuntime scene_runtime(device, std::move(parsed), options.scene);
   scene::Scene& scene = scene_runtime.scene();
   // UNORM where offered: the renderer writes display values itself, so the window shows (and the
   // screenshot holds) the bytes `relume render` writes, translucent edges blended the same way too.
+  fit_window_to_device(window, frame_limits);  // before the swapchain's images are made at its size
   platform::Swapchain swapchain(device, surface.get(), window, {.prefer_unorm = true});
 
   ViewState state;
@@ -534,6 +564,7 @@ int run_view(const GlobalOptions& global, const ViewOptions& options) {
   Clock::time_point last = start;
   while (!window.should_close() && (options.frames == 0 || times.frames < options.frames)) {
     window.poll_events();
+    if (fit_window_to_device(window, frame_limits)) continue;  // not drawn at a size the device cannot hold
     const Clock::time_point now = Clock::now();
     const double dt = std::chrono::duration<double>(now - last).count();
     last = now;

@@ -361,11 +361,12 @@ PrerenderReport prerender_sprite(const gpu::Device& device, const PrerenderOptio
   if (progress) progress({"rendering", 0, plan.views.size(), "views"});
   Framing framing = choose_framing(plan, options);
 
-  // Render and resolve every view; the box needs all of them before anything is encoded.
+  // Render and resolve every view; the box needs all of them before anything is encoded. Views are
+  // kept for encoding while they fit max_resident_view_bytes; past that each is rendered again when
+  // its turn to be encoded comes (the same commands: the same texels), so memory holds one view.
   LayerRenderer renderer(device, *model,
                          {.width = options.width, .height = options.height, .supersample = options.supersample});
-  std::vector<ViewLayers> resolved;
-  for (const ViewPlan& view : plan.views) {
+  auto render_view = [&](const ViewPlan& view) {
     SpriteCamera camera{.angle_deg = options.angle_deg,
                         .facing_deg = view.facing_deg,
                         .pixels_per_unit = framing.pixels_per_unit,
@@ -373,12 +374,20 @@ PrerenderReport prerender_sprite(const gpu::Device& device, const PrerenderOptio
                         .height = options.height,
                         .origin_x = framing.origin_x,
                         .origin_y = framing.origin_y};
-    ViewLayers samples = renderer.render(plan.poses[view.pose], camera);
-    resolved.push_back(resolve_supersampled(samples, options.supersample, options.angle_deg));
-    if (progress) progress({"rendering", resolved.size(), plan.views.size(), "views"});
+    return resolve_supersampled(renderer.render(plan.poses[view.pose], camera), options.supersample, options.angle_deg);
+  };
+  const uint64_t view_bytes = uint64_t(options.width) * options.height * sizeof(glm::vec4) * 4;  // ViewLayers
+  const bool render_twice = view_bytes * plan.views.size() > options.max_resident_view_bytes;
+  std::vector<ViewLayers> resolved;
+  TightBox tight_box;
+  for (size_t i = 0; i < plan.views.size(); ++i) {
+    ViewLayers view = render_view(plan.views[i]);
+    tight_box.add(view);
+    if (!render_twice) resolved.push_back(std::move(view));
+    if (progress) progress({"rendering", i + 1, plan.views.size(), "views"});
   }
 
-  OffsetSpace space{compute_tight_box(resolved), options.angle_deg, framing.origin_x, framing.origin_y};
+  OffsetSpace space{tight_box.box(), options.angle_deg, framing.origin_x, framing.origin_y};
 
   sprite::SpriteMeta meta;
   meta.generator = std::string("relume ") + RELUME_VERSION;
@@ -399,6 +408,7 @@ PrerenderReport prerender_sprite(const gpu::Device& device, const PrerenderOptio
   StagingFolder staging(options.out, options.replace_file);
   PrerenderReport report;
   report.views = plan.views.size();
+  report.rendered_twice = render_twice;
   report.pixels_per_unit = framing.pixels_per_unit;
   report.origin_x = framing.origin_x;
   report.origin_y = framing.origin_y;
@@ -416,8 +426,10 @@ PrerenderReport prerender_sprite(const gpu::Device& device, const PrerenderOptio
     if (plan_view.animation) view.animation = model->animations()[*plan_view.animation].name;
     view.frame = plan_view.frame;
     view.time_s = plan_view.time_s;
+    const ViewLayers again = render_twice ? render_view(plan_view) : ViewLayers{};
+    const ViewLayers& layers = render_twice ? again : resolved[i];
     for (const std::string& layer : options.layers) {
-      CpuImage image = encode_layer(layer, resolved[i], options, space);
+      CpuImage image = encode_layer(layer, layers, options, space);
       if (options.atlas) {
         const atlas::PagePlacement& place = layout.placements[i];
         std::vector<CpuImage>& pages = sheets[layer];
@@ -440,6 +452,7 @@ PrerenderReport prerender_sprite(const gpu::Device& device, const PrerenderOptio
       view.layers[layer] = {file, {0, 0, options.width, options.height}};
     }
     meta.views.push_back(std::move(view));
+    if (!render_twice) resolved[i] = {};  // encoded: its memory goes back
     if (progress) progress({"encoding and writing", i + 1, plan.views.size(), "views"});
   }
 

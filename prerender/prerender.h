@@ -53,10 +53,15 @@ struct PrerenderOptions {
   uint32_t atlas_max_size = 4096;  // sheets are the smallest power of two up to this
   Compat compat = Compat::none;
   bool replace_file = false;  // an existing file (not a folder) at `out` is replaced too (the CLI's --force)
+  // The offset encoding's box spans every view, so every view is resolved before any is encoded. Up
+  // to this many bytes of resolved views are kept until then; a larger job renders each view twice
+  // (once for the box, once to encode it), so its memory stays at one view whatever the view count.
+  uint64_t max_resident_view_bytes = 1ull << 30;
 };
 
 struct PrerenderReport {
   size_t views = 0;
+  bool rendered_twice = false;  // the views did not fit max_resident_view_bytes
   size_t images_written = 0;
   double pixels_per_unit = 0.0;
   double origin_x = 0.0, origin_y = 0.0;

@@ -6,10 +6,25 @@ find_program(XVFB_RUN xvfb-run REQUIRED)
 # Every test runs on lavapipe (pinned, so results do not depend on the machine's GPU) with the
 # validation layers on; any validation message fails the test that caused it.
 set(LAVAPIPE_ICD /usr/share/vulkan/icd.d/lvp_icd.x86_64.json)
+set(SHARED_DIR ${PROJECT_SOURCE_DIR}/../shared)
 set(RELUME_TEST_ENV
   VK_ICD_FILENAMES=${LAVAPIPE_ICD}
   VK_DRIVER_FILES=${LAVAPIPE_ICD}
   RELUME_VALIDATION=1)
+if(RELUME_SANITIZE)
+  # Drivers and layers stay loaded to the end, so their own allocations show under their names when
+  # LeakSanitizer looks (sanitize/keep_libraries_loaded.cpp); the suppressions name them.
+  add_library(relume_keep_libraries_loaded SHARED sanitize/keep_libraries_loaded.cpp)
+  set_target_properties(relume_keep_libraries_loaded PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/sanitize)
+  list(APPEND RELUME_TEST_ENV "LD_PRELOAD=${CMAKE_CURRENT_BINARY_DIR}/sanitize/librelume_keep_libraries_loaded.so")
+endif()
+
+# A test binary on the GPU: gtest_discover_tests (CMake 3.25) keeps only the first entry of a list-valued
+# ENVIRONMENT property, so the environment comes through `cmake -E env` as the binary's launcher.
+function(relume_gpu_gtests target)
+  set_target_properties(${target} PROPERTIES CROSSCOMPILING_EMULATOR "${CMAKE_COMMAND};-E;env;${RELUME_TEST_ENV}")
+  gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 ${ARGN})
+endfunction()
 
 add_executable(relume_tests
   unit_test.cpp
@@ -19,7 +34,7 @@ add_executable(relume_tests
   sprite_meta_test.cpp)
 target_link_libraries(relume_tests PRIVATE relume_engine relume_prerender relume_test_support GTest::gtest_main relume_warnings)
 target_compile_definitions(relume_tests PRIVATE RELUME_SPIRV_VAL="${SPIRV_VAL}")
-gtest_discover_tests(relume_tests PROPERTIES ENVIRONMENT "${RELUME_TEST_ENV}" DISCOVERY_TIMEOUT 60)
+relume_gpu_gtests(relume_tests)
 
 # The CLI's frame writer thread (no GPU).
 add_executable(relume_frame_writer_tests frame_writer_test.cpp ${PROJECT_SOURCE_DIR}/cli/frame_writer.cpp)
@@ -85,6 +100,7 @@ set_tests_properties(Cli.DemoWritesPng PROPERTIES ENVIRONMENT "${RELUME_TEST_ENV
 
 add_subdirectory(shaderc)
 add_subdirectory(atlas)
+add_subdirectory(core)
 add_subdirectory(layers)
 add_subdirectory(model)
 add_subdirectory(lighting)
@@ -95,9 +111,12 @@ add_subdirectory(procedural)
 add_subdirectory(overlay)
 add_subdirectory(gl2)
 add_subdirectory(api)
+if(RELUME_FUZZ)
+  add_subdirectory(fuzz)
+endif()
 
 # `relume prerender` as a user runs it: exit codes 0 ok, 1 bad input, 2 usage.
-set(SHARED_DIR ${PROJECT_SOURCE_DIR}/../shared)
+
 function(relume_cli_test name)
   cmake_parse_arguments(PARSE_ARGV 1 arg "" "RC;STDERR;STDOUT;FILE;REMOVE" "COMMAND")
   set(defines -DEXPECT_RC=${arg_RC})
@@ -150,11 +169,6 @@ relume_cli_test(Cli.RenderMissingSceneIsBadInput RC 1
   COMMAND $<TARGET_FILE:relume> render ${CLI_OUT}/no-such-scene.json --out ${CLI_OUT}/bad.png
   STDERR "no-such-scene.json")
 
-# Every malformed model refused under AddressSanitizer + UBSan (a separate build tree; minutes).
-add_test(NAME Sanitizers.MalformedModelsRefusedUnderAsan
-         COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DBINARY_DIR=${CMAKE_BINARY_DIR}
-                 -DCXX=${CMAKE_CXX_COMPILER} -P ${CMAKE_CURRENT_SOURCE_DIR}/sanitize/malformed_under_asan.cmake)
-set_tests_properties(Sanitizers.MalformedModelsRefusedUnderAsan PROPERTIES TIMEOUT 1500)
 
 # `relume view` under Xvfb: the screenshot of frame 5 must show the scene `relume render` draws at
 # frame 0 (paused: the same lights, strict; moving: loose) with the overlay's text in the corner.
@@ -175,6 +189,57 @@ relume_cli_test(View.NoDisplayIsAGpuError RC 3
   COMMAND ${CMAKE_COMMAND} -E env --unset=DISPLAY --unset=WAYLAND_DISPLAY
           $<TARGET_FILE:relume> view ${SHARED_DIR}/seed-assets/maps/testMap.yaml --frames 1
   STDERR "display")
+# A window never larger than the device can draw, nor than the screen: one asked larger (here past an
+# image_side limit of 600, as a resize past the device's limits would be) is shrunk to the largest size
+# of its shape before a frame is drawn; a 65536 x 65536 scene (an Xlib error once) opens at the screen's.
+relume_cli_test(View.WindowPastTheDeviceLimitShrinksToFit RC 0
+  COMMAND ${XVFB_RUN} -a -s "-screen 0 1024x768x24" $<TARGET_FILE:relume> --validation --limit image_side=600
+          view ${SHARED_DIR}/seed-assets/maps/testMap.yaml --frames 3
+  STDERR "the window was made 1024x768, larger than .* can draw: shrinking it to 600x450.*presented 3 frames of 600x450")
+file(RELATIVE_PATH huge_scene_tile ${CLI_OUT} ${SHARED_DIR}/seed-assets/sprites/tiles/grass01/flat)
+file(WRITE ${CLI_OUT}/huge-window.json "{\"format\": \"relume-scene\", \"version\": 1, \"output\": {\"width\": 65536, \"height\": 65536}, \"sprites\": [{\"name\": \"t\", \"path\": \"${huge_scene_tile}\"}], \"objects\": [{\"sprite\": \"t\", \"position\": [0, 0, 0]}]}")
+relume_cli_test(View.SceneLargerThanTheScreenOpensAtTheScreensSize RC 0
+  COMMAND ${XVFB_RUN} -a -s "-screen 0 1024x768x24" $<TARGET_FILE:relume> --validation view ${CLI_OUT}/huge-window.json --frames 2
+  STDERR "the window opened at 768x768: 65536x65536 is larger than the screen.*presented 2 frames of 768x768")
+# The same sizes headless are refused up front, naming the limit (exit 1), not failed in allocation.
+relume_cli_test(Cli.RenderPastTheDeviceMemoryIsRefusedUpFront RC 1
+  COMMAND $<TARGET_FILE:relume> render ${SHARED_DIR}/seed-assets/maps/testMap.yaml --width 9000 --height 9000 --out ${CLI_OUT}/huge.png
+  STDERR "--width/--height: a 9000x9000 frame needs [0-9]+ MiB of images .* the largest frame of this shape is [0-9]+x[0-9]+")
+relume_cli_test(Cli.PrerenderPastTheDeviceIsRefusedUpFront RC 1
+  COMMAND $<TARGET_FILE:relume> prerender ${SHARED_DIR}/models/Box/glTF-Binary/Box.glb --size 8192x8192 --supersample 4 --out ${CLI_OUT}/huge-box
+  STDERR "--size 8192x8192 --supersample 4: 32768x32768 samples a view, a side above 16384 px")
+relume_cli_test(Cli.PrerenderPastTheDeviceMemoryIsRefusedUpFront RC 1
+  COMMAND $<TARGET_FILE:relume> prerender ${SHARED_DIR}/models/Box/glTF-Binary/Box.glb --size 4096x4096 --supersample 2 --out ${CLI_OUT}/huge-box
+  STDERR "--size 4096x4096 --supersample 2: a 8192x8192 frame needs 5376 MiB of images \\(the layer targets, depth and readback of one view\\), more than the 2048 MiB")
+relume_cli_test(Cli.RenderPastTheImageSideLimitIsRefused RC 1
+  COMMAND $<TARGET_FILE:relume> --limit image_side=300 render ${SHARED_DIR}/seed-assets/maps/testMap.yaml --out ${CLI_OUT}/huge.png
+  STDERR "testMap.yaml: output: 1024x768 has a side above 300 px, the image_side limit \\(300; raise it with --limit image_side=N")
+relume_cli_test(Cli.UnknownLimitIsAUsageError RC 2
+  COMMAND $<TARGET_FILE:relume> --limit pixels=4 info
+  STDERR "--limit: \"pixels=4\": no such limit \\(names: image_side, file_bytes, text_file_bytes, triangles, lights, objects, sprite_pages\\)")
+relume_cli_test(Cli.BadLimitsInTheEnvironmentAreAUsageError RC 2
+  COMMAND ${CMAKE_COMMAND} -E env RELUME_LIMITS=objects=0 $<TARGET_FILE:relume> info
+  STDERR "RELUME_LIMITS: \"objects=0\": a limit must be at least 1")
+relume_cli_test(Cli.LimitsApplyToScenes RC 1
+  COMMAND ${CMAKE_COMMAND} -E env RELUME_LIMITS=objects=10 $<TARGET_FILE:relume> render ${SHARED_DIR}/seed-assets/maps/testMap.yaml --out ${CLI_OUT}/huge.png
+  STDERR "testMap.yaml: rows.*objects limit \\(10;")
+# Vulkan faults injected at every allocation, submission and fence wait of a render in turn.
+foreach(fault "device-memory;VK_ERROR_OUT_OF_DEVICE_MEMORY" "device-lost;VK_ERROR_DEVICE_LOST" "timeout;VK_TIMEOUT")
+  list(GET fault 0 kind)
+  list(GET fault 1 result)
+  add_test(NAME Faults.EveryCallSiteFailsCleanly.${kind}
+           COMMAND ${CMAKE_COMMAND} -DRELUME=$<TARGET_FILE:relume> -DSCENE=${SHARED_DIR}/seed-assets/maps/testMap.yaml
+                   -DOUT=${CLI_OUT}/faults-${kind} -DKIND=${kind} -DRESULT=${result}
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/fault_injection_test.cmake)
+  set_tests_properties(Faults.EveryCallSiteFailsCleanly.${kind} PROPERTIES ENVIRONMENT "${RELUME_TEST_ENV}" TIMEOUT 900)
+endforeach()
+relume_cli_test(Faults.BadSettingIsAUsageError RC 2
+  COMMAND ${CMAKE_COMMAND} -E env RELUME_FAULT_INJECTION=device-memory:0 $<TARGET_FILE:relume> render ${SHARED_DIR}/seed-assets/maps/testMap.yaml --out ${CLI_OUT}/never.png
+  STDERR "RELUME_FAULT_INJECTION=\"device-memory:0\": expected device-memory:N, device-lost:N or timeout:N")
+add_test(NAME View.LosingTheDisplayIsAnOrderlyGpuError
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/view_display_lost_test.sh $<TARGET_FILE:relume>
+                 ${SHARED_DIR}/seed-assets/maps/testMap.yaml)
+set_tests_properties(View.LosingTheDisplayIsAnOrderlyGpuError PROPERTIES ENVIRONMENT "${RELUME_TEST_ENV}" TIMEOUT 60)
 relume_cli_test(View.ScreenshotWithoutFramesIsAUsageError RC 2
   COMMAND $<TARGET_FILE:relume> view ${SHARED_DIR}/seed-assets/maps/testMap.yaml --screenshot ${CLI_OUT}/x.png
   STDERR "--screenshot needs --frames")

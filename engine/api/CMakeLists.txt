@@ -16,4 +16,9 @@ target_include_directories(relume_api PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_features(relume_api PUBLIC cxx_std_17)
 target_link_libraries(relume_api PUBLIC Vulkan::Headers PRIVATE relume_runtime relume_engine glfw relume_warnings)
-target_link_options(relume_api PRIVATE "LINKER:--exclude-libs,ALL" "LINKER:--no-undefined")
+target_link_options(relume_api PRIVATE "LINKER:--exclude-libs,ALL")
+# Every symbol resolved at link time; except in sanitizer and fuzzing builds, whose runtimes clang
+# links into the executable only.
+if(NOT RELUME_SANITIZE AND NOT RELUME_FUZZ)
+  target_link_options(relume_api PRIVATE "LINKER:--no-undefined")
+endif()

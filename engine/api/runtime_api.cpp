@@ -13,6 +13,7 @@
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
 
+#include "engine/core/limits.h"
 #include "engine/gpu/context.h"
 #include "engine/gpu/target.h"
 #include "engine/lighting/light_binning.h"
@@ -158,13 +159,15 @@ struct Runtime::Impl {
   LightingDesc lighting;
   Camera camera;
 
-  // Sprites live as long as the runtime (their texels stay in the pages).
+  // Loaded sprites, until unload_sprite: handles in a slot map whose entry's `dense` is the sprite's
+  // SpriteId in the pages (which reuse unloaded sprites' ids, as the map reuses slots).
   struct SpriteRecord {
-    runtime::SpriteId id;
-    std::filesystem::path folder;
+    uint64_t handle = 0;
+    std::filesystem::path key;  // in sprite_by_folder
     glm::dvec3 texel_min{0.0}, texel_max{0.0};
   };
-  std::vector<SpriteRecord> sprites;
+  SlotMap sprites_map;
+  std::vector<SpriteRecord> sprites;  // by SpriteId
   std::map<std::filesystem::path, uint64_t> sprite_by_folder;
 
   // An object's animation clock; dense beside `objects` (same index).
@@ -190,10 +193,12 @@ struct Runtime::Impl {
     if (device && !embedded && !gpu::gpu_abandoned()) vkDeviceWaitIdle(device->get());
   }
 
-  const runtime::PagedSprite& paged(SpriteHandle s) const {
-    if (s.id == 0 || s.id > sprites.size()) throw usage("sprite handle " + std::to_string(s.id) + ": no such sprite");
-    return pages->sprite(sprites[s.id - 1].id);
+  runtime::SpriteId sprite_id(SpriteHandle s) const {
+    const SlotMap::Entry* e = sprites_map.find(s.id);
+    if (!e) throw usage("sprite handle " + std::to_string(s.id) + ": no such sprite (unloaded, or never loaded)");
+    return runtime::SpriteId{e->dense};
   }
+  const runtime::PagedSprite& paged(SpriteHandle s) const { return pages->sprite(sprite_id(s)); }
   uint32_t object_index(ObjectHandle o) const {
     const SlotMap::Entry* e = objects_map.find(o.id);
     if (!e) throw usage("object handle " + std::to_string(o.id) + ": no such object (destroyed, or never created)");
@@ -230,6 +235,10 @@ struct Runtime::Impl {
   }
   template <class T>
   LightHandle add_light(std::vector<T>& items, uint8_t kind, T light) {
+    const size_t alive = lights.point.size() + lights.spot.size() + lights.directional.size();
+    if (alive >= current_limits().lights)
+      throw usage("create_light: " + std::to_string(alive) + " lights are alive, " +
+                  limit_hint("lights", current_limits().lights));
     items.push_back(std::move(light));
     const uint64_t id = lights_map.insert(kind, uint32_t(items.size() - 1));
     light_slots[kind].push_back(SlotMap::slot_of(id));
@@ -317,6 +326,8 @@ Runtime::Runtime(const RuntimeDesc& desc) : impl_(std::make_unique<Impl>()) {
   if (desc.headless) {
     m.device = std::make_unique<gpu::Device>(*m.instance, gpu::DeviceDesc{.request = desc.device});
     m.headless_extent = {desc.width, desc.height};
+    runtime::check_frame_extent(gpu::image_limits(m.device->info()), m.headless_extent,
+                                gpu::format_texel_size(VK_FORMAT_R8G8B8A8_UNORM), true, "RuntimeDesc.width/height");
     m.offscreen = std::make_unique<gpu::OffscreenTarget>(
         *m.device, gpu::OffscreenDesc{.width = desc.width, .height = desc.height, .color_format = VK_FORMAT_R8G8B8A8_UNORM});
     m.frames_in_flight = 1;  // the offscreen frame is waited for before draw() returns
@@ -373,7 +384,7 @@ SpriteHandle Runtime::load_sprite(const std::filesystem::path& folder) {
     throw Error(ErrorKind::input, folder.string() + ": view_angle_deg: the sprite was pre-rendered at " +
                                       std::to_string(texels.view_angle_deg) + " degrees, this Runtime draws at " +
                                       std::to_string(m.view_angle_deg) + " (re-render it with --angle)");
-  runtime::SpriteId id = m.pages->add(folder.filename().string(), texels);
+  const runtime::SpriteId id = m.pages->add(folder.filename().string(), texels);
   glm::dvec3 lo(std::numeric_limits<double>::infinity()), hi(-lo);
   for (const runtime::FacingTexels& f : texels.facings)
     for (uint32_t y = 0; y < f.height; ++y)
@@ -382,11 +393,29 @@ SpriteHandle Runtime::load_sprite(const std::filesystem::path& folder) {
         if (t.covered) lo = glm::min(lo, t.offset), hi = glm::max(hi, t.offset);
       }
   if (!(hi.x >= lo.x)) lo = hi = glm::dvec3(0.0);
-  m.sprites.push_back({id, folder, lo, hi});
-  const uint64_t handle = m.sprites.size();
+  const uint64_t handle = m.sprites_map.insert(0, id.index);
+  if (m.sprites.size() <= id.index) m.sprites.resize(id.index + 1);
+  m.sprites[id.index] = {handle, key, lo, hi};
   m.sprite_by_folder[key] = handle;
   return {handle};
 }
+
+void Runtime::unload_sprite(SpriteHandle sprite) {
+  Impl& m = *impl_;
+  const runtime::SpriteId id = m.sprite_id(sprite);
+  size_t users = 0;
+  for (const runtime::DrawObject& d : m.objects) users += d.sprite == id;
+  if (users)
+    throw usage("unload_sprite: " + std::to_string(users) + " object(s) still show sprite \"" +
+                m.pages->sprite(id).name + "\": destroy them first");
+  m.pages->remove(id);
+  m.sprite_by_folder.erase(m.sprites[id.index].key);
+  m.sprites[id.index] = {};
+  m.sprites_map.erase(sprite.id);
+}
+
+size_t Runtime::sprite_count() const { return impl_->pages->sprite_count(); }
+uint32_t Runtime::sprite_page_count() const { return impl_->pages->page_count(); }
 
 SpriteInfo Runtime::sprite_info(SpriteHandle sprite) const {
   const runtime::PagedSprite& s = impl_->paged(sprite);
@@ -399,7 +428,7 @@ SpriteInfo Runtime::sprite_info(SpriteHandle sprite) const {
   for (const runtime::AnimationClip& clip : s.animations)
     i.animations.push_back({clip.name, clip.fps, clip.frames, clip.duration_s});
   i.box_min = from_glm(s.box_min), i.box_max = from_glm(s.box_max);
-  const Impl::SpriteRecord& record = impl_->sprites[sprite.id - 1];
+  const Impl::SpriteRecord& record = impl_->sprites[impl_->sprite_id(sprite).index];
   i.texel_min = from_glm(record.texel_min), i.texel_max = from_glm(record.texel_max);
   i.view_angle_deg = s.view_angle_deg;
   return i;
@@ -407,11 +436,13 @@ SpriteInfo Runtime::sprite_info(SpriteHandle sprite) const {
 
 ObjectHandle Runtime::create_object(const ObjectDesc& desc) {
   Impl& m = *impl_;
-  const runtime::PagedSprite& sprite = m.paged(desc.sprite);
-  (void)sprite;
+  const runtime::SpriteId sprite = m.sprite_id(desc.sprite);
+  if (m.objects.size() >= current_limits().objects)
+    throw usage("create_object: " + std::to_string(m.objects.size()) + " objects are alive, " +
+                limit_hint("objects", current_limits().objects));
   if (!finite(desc.position)) throw usage("ObjectDesc.position: must be finite");
   if (!std::isfinite(desc.rotation_deg)) throw usage("ObjectDesc.rotation_deg: must be finite");
-  runtime::DrawObject d{m.sprites[desc.sprite.id - 1].id, to_glm(desc.position), desc.rotation_deg, {}};
+  runtime::DrawObject d{sprite, to_glm(desc.position), desc.rotation_deg, {}};
   if (desc.clipped) {
     if (!finite(desc.clip.min) || !finite(desc.clip.max)) throw usage("ObjectDesc.clip: must be finite");
     d.clip = runtime::ClipBox{to_glm(desc.clip.min), to_glm(desc.clip.max)};
@@ -491,7 +522,7 @@ ObjectDesc Runtime::object(ObjectHandle object) const {
   Impl& m = *impl_;
   const runtime::DrawObject& d = m.object(object);
   ObjectDesc o;
-  o.sprite = {uint64_t(d.sprite.index) + 1};  // load_sprite is the pages' only writer: handle = index + 1
+  o.sprite = {m.sprites[d.sprite.index].handle};
   o.position = from_glm(d.position);
   o.rotation_deg = d.rotation_deg;
   if (d.clip) o.clipped = true, o.clip = {from_glm(d.clip->min), from_glm(d.clip->max)};
@@ -784,5 +815,14 @@ void write_png(const std::filesystem::path& file, const Image& image) {
   std::transform(image.rgba.begin(), image.rgba.end(), c.pixels.begin(), [](uint8_t v) { return std::byte(v); });
   write_image_file(file, c);
 }
+
+void set_limits(const Limits& limits) {
+  if (!limits.image_side || !limits.file_bytes || !limits.text_file_bytes || !limits.triangles || !limits.lights ||
+      !limits.objects || !limits.sprite_pages)
+    throw usage("set_limits: every limit must be at least 1 (" + to_string(limits) + ")");
+  set_current_limits(limits);
+}
+
+Limits limits() { return current_limits(); }
 
 }  // namespace relume

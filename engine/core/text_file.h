@@ -11,11 +11,10 @@
 #include <optional>
 #include <string>
 
+#include "engine/core/limits.h"
 #include "relume/error.h"
 
 namespace relume {
-
-inline constexpr size_t kMaxTextFileBytes = size_t(64) << 20;  // far beyond any scene or sprite description
 
 enum class TextFileStatus { ok, missing, not_a_file, too_large, unreadable };
 
@@ -24,7 +23,7 @@ struct TextFile {
   std::string text;
 };
 
-inline TextFile load_text_file(const std::filesystem::path& file, size_t max_bytes = kMaxTextFileBytes) {
+inline TextFile load_text_file(const std::filesystem::path& file, uint64_t max_bytes = current_limits().text_file_bytes) {
   std::error_code ec;
   // Only regular files: a folder has no text, and a FIFO or device would block or never end.
   if (!std::filesystem::exists(file, ec)) return {TextFileStatus::missing, {}};
@@ -46,7 +45,7 @@ inline std::optional<std::string> try_read_text_file(const std::filesystem::path
 // For a format's reader: a missing or oversized file is the user's input, reported as the format's
 // error (built from file, field "(file)", problem); one that exists but cannot be read is I/O.
 template <typename FormatError>
-std::string read_text_file(const std::filesystem::path& file, size_t max_bytes = kMaxTextFileBytes) {
+std::string read_text_file(const std::filesystem::path& file, uint64_t max_bytes = current_limits().text_file_bytes) {
   TextFile f = load_text_file(file, max_bytes);
   switch (f.status) {
     case TextFileStatus::ok: return std::move(f.text);
@@ -54,7 +53,8 @@ std::string read_text_file(const std::filesystem::path& file, size_t max_bytes =
     case TextFileStatus::not_a_file:
       throw FormatError(file, "(file)", "is not a regular file (a folder, FIFO or device)");
     case TextFileStatus::too_large:
-      throw FormatError(file, "(file)", "is larger than " + std::to_string(max_bytes >> 20) + " MiB");
+      throw FormatError(file, "(file)", "is larger than " + std::to_string(max_bytes) + " bytes, " +
+                                            limit_hint("text_file_bytes", max_bytes));
     case TextFileStatus::unreadable: break;
   }
   throw Error(ErrorKind::io, file.string() + ": cannot be read: " + std::strerror(errno));

@@ -9,6 +9,7 @@
 
 #include "engine/gpu/constants.h"
 #include "engine/gpu/error.h"
+#include "engine/gpu/fault_injection.h"
 
 namespace relume::gpu {
 
@@ -242,6 +243,7 @@ DeviceReport survey_devices(VkInstance instance, const DeviceDesc& desc) {
 // The timeout is read first, so a bad RELUME_GPU_TIMEOUT_S is refused before any device exists.
 Device::Device(const Instance& instance, const DeviceDesc& desc)
     : fence_timeout_ns_(gpu_timeout_ns(std::getenv("RELUME_GPU_TIMEOUT_S"))) {
+  check_fault_injection_setting();
   std::vector<VkPhysicalDevice> devices = physical_devices(instance.get());
   std::vector<uint32_t> families;
   for (uint32_t i = 0; i < devices.size(); ++i) {
@@ -285,6 +287,7 @@ Device::Device(const Instance& instance, const DeviceDesc& desc)
 
 Device::Device(const ExternalDevice& external)
     : fence_timeout_ns_(gpu_timeout_ns(std::getenv("RELUME_GPU_TIMEOUT_S"))), owns_device_(false) {
+  check_fault_injection_setting();
   if (!external.physical || !external.device || !external.queue)
     throw Error(ErrorKind::usage, "embedding Relume: the physical device, device and queue must all be given");
   physical_ = external.physical;
@@ -344,7 +347,9 @@ Device::~Device() {
 }
 
 void Device::wait(VkFence fence, const char* doing) const {
-  check(vkWaitForFences(device_, 1, &fence, VK_TRUE, fence_timeout_ns_), doing);
+  VkResult result = injected_fault(FaultSite::fence_wait);
+  if (result == VK_SUCCESS) result = vkWaitForFences(device_, 1, &fence, VK_TRUE, fence_timeout_ns_);
+  check(result, doing);
 }
 
 void Device::wait_idle() const { check(vkDeviceWaitIdle(device_), "waiting for the device to go idle"); }
@@ -381,7 +386,9 @@ void Device::submit_once(const std::function<void(VkCommandBuffer)>& record, con
   VkSubmitInfo2 submit{VK_STRUCTURE_TYPE_SUBMIT_INFO_2};
   submit.commandBufferInfoCount = 1;
   submit.pCommandBufferInfos = &cmd_info;
-  check(vkQueueSubmit2(queue_, 1, &submit, fence.get()), doing);
+  VkResult result = injected_fault(FaultSite::submit);
+  if (result == VK_SUCCESS) result = vkQueueSubmit2(queue_, 1, &submit, fence.get());
+  check(result, doing);
   wait(fence.get(), doing);
 }
 

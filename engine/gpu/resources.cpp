@@ -5,6 +5,7 @@
 
 #include "engine/gpu/context.h"
 #include "engine/gpu/error.h"
+#include "engine/gpu/fault_injection.h"
 
 namespace relume::gpu {
 
@@ -48,8 +49,9 @@ UniqueMemory allocate(const Device& device, const VkMemoryRequirements& requirem
   info.allocationSize = requirements.size;
   info.memoryTypeIndex = *type;
   VkDeviceMemory memory = VK_NULL_HANDLE;
-  check(vkAllocateMemory(device.get(), &info, nullptr, &memory),
-        std::string("allocating ") + std::to_string(requirements.size) + " bytes for " + name);
+  VkResult result = injected_fault(FaultSite::device_memory);
+  if (result == VK_SUCCESS) result = vkAllocateMemory(device.get(), &info, nullptr, &memory);
+  check(result, std::string("allocating ") + std::to_string(requirements.size) + " bytes for " + name);
   return UniqueMemory(device.get(), memory);
 }
 
@@ -125,6 +127,7 @@ uint32_t format_texel_size(VkFormat format) {
     case VK_FORMAT_R32_SFLOAT:
     case VK_FORMAT_D32_SFLOAT: return 4;
     case VK_FORMAT_R16G16B16A16_UNORM:
+    case VK_FORMAT_R16G16B16A16_SNORM:
     case VK_FORMAT_R16G16B16A16_SFLOAT: return 8;
     case VK_FORMAT_R32G32B32A32_SFLOAT: return 16;
     default: return 0;

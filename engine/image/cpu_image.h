@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/core/limits.h"
 #include "relume/error.h"
 
 namespace relume {
@@ -78,7 +79,7 @@ class ImageTooLargeError : public ImageFileError {
 };
 
 struct ReadLimits {
-  uint32_t max_dimension = 16384;
+  uint32_t max_dimension = current_limits().image_side;  // each side
   // When not 0, the size the header states may not exceed these: checked before any pixel is decoded,
   // so a small file that inflates to gigabytes (a deflate bomb) costs nothing. A sprite layer's reader
   // sets them from the size its sprite.json states.

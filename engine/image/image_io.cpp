@@ -118,6 +118,14 @@ PngSignature png_signature(const std::filesystem::path& path) {
 
 }  // namespace
 
+namespace {
+// Names the limit when the bound is the process's image_side (a caller may have set its own).
+std::string side_hint(const ReadLimits& limits) {
+  return limits.max_dimension == current_limits().image_side ? " (" + limit_hint("image_side", limits.max_dimension) + ")"
+                                                             : std::string();
+}
+}  // namespace
+
 bool is_png_written_by_relume(const std::filesystem::path& path) {
   if (png_signature(path) != PngSignature::right) return false;
   std::unique_ptr<OIIO::ImageInput> in = OIIO::ImageInput::create("png");
@@ -130,6 +138,10 @@ CpuImage read_png_file(const std::filesystem::path& path, const ReadLimits& limi
   std::error_code ec;
   if (std::filesystem::exists(path, ec) && !std::filesystem::is_regular_file(path, ec))
     throw ImageFileError(path, "is not a regular file (a folder, FIFO or device)");
+  const uint64_t bytes = std::filesystem::file_size(path, ec);
+  if (!ec && bytes > current_limits().file_bytes)
+    throw ImageFileError(path, "the file is " + std::to_string(bytes) + " bytes, above " +
+                                   limit_hint("file_bytes", current_limits().file_bytes));
   switch (png_signature(path)) {
     case PngSignature::unopenable: throw ImageFileError(path, "cannot open");
     case PngSignature::wrong: throw ImageFileError(path, "not a PNG file (bad signature)");
@@ -145,7 +157,7 @@ CpuImage read_png_file(const std::filesystem::path& path, const ReadLimits& limi
   if (spec.width <= 0 || spec.height <= 0 || uint32_t(spec.width) > limits.max_dimension ||
       uint32_t(spec.height) > limits.max_dimension)
     throw ImageFileError(path, "image size " + std::to_string(spec.width) + "x" + std::to_string(spec.height) +
-                                   " is outside 1.." + std::to_string(limits.max_dimension));
+                                   " is outside 1.." + std::to_string(limits.max_dimension) + side_hint(limits));
   if ((limits.max_width && uint32_t(spec.width) > limits.max_width) ||
       (limits.max_height && uint32_t(spec.height) > limits.max_height))
     throw ImageTooLargeError(path, uint32_t(spec.width), uint32_t(spec.height), limits.max_width, limits.max_height);
@@ -183,7 +195,7 @@ CpuImage decode_image_memory(std::span<const std::byte> bytes, const std::string
   if (spec.width <= 0 || spec.height <= 0 || spec.depth > 1 || uint32_t(spec.width) > limits.max_dimension ||
       uint32_t(spec.height) > limits.max_dimension)
     throw ImageFileError(label, "image size " + std::to_string(spec.width) + "x" + std::to_string(spec.height) +
-                                    " is outside 1.." + std::to_string(limits.max_dimension));
+                                    " is outside 1.." + std::to_string(limits.max_dimension) + side_hint(limits));
   if (spec.nchannels < 1 || spec.nchannels > 4)
     throw ImageFileError(label, std::to_string(spec.nchannels) + " channels (1 to 4 are supported)");
 

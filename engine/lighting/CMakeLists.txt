@@ -5,4 +5,4 @@ add_library(relume_lighting
   reference.cpp
   light_binning.cpp)
 target_include_directories(relume_lighting PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(relume_lighting PUBLIC glm::glm relume_public_headers PRIVATE relume_gpu_interface relume_warnings)
+target_link_libraries(relume_lighting PUBLIC glm::glm relume_public_headers relume_core PRIVATE relume_gpu_interface relume_warnings)

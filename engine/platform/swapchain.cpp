@@ -6,6 +6,7 @@
 
 #include "engine/gpu/context.h"
 #include "engine/gpu/error.h"
+#include "engine/gpu/fault_injection.h"
 #include "engine/platform/window.h"
 
 namespace relume::platform {
@@ -223,7 +224,9 @@ FrameResult Swapchain::draw(const gpu::RecordFrame& record) {
   submit.pCommandBufferInfos = &cmd_info;
   submit.signalSemaphoreInfoCount = 1;
   submit.pSignalSemaphoreInfos = &signal;
-  check(vkQueueSubmit2(device_.queue(), 1, &submit, slot.in_flight.get()), "submitting a frame");
+  VkResult submitted = gpu::injected_fault(gpu::FaultSite::submit);
+  if (submitted == VK_SUCCESS) submitted = vkQueueSubmit2(device_.queue(), 1, &submit, slot.in_flight.get());
+  check(submitted, "submitting a frame");
 
   VkPresentInfoKHR present{VK_STRUCTURE_TYPE_PRESENT_INFO_KHR};
   present.waitSemaphoreCount = 1;

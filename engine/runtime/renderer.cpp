@@ -1,5 +1,7 @@
 #include "engine/runtime/renderer.h"
 
+#include "engine/core/limits.h"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -321,6 +323,22 @@ std::optional<PreparedObject> prepare_object(const PagedSprite& sprite, const Dr
 
 }  // namespace
 
+uint64_t frame_image_bytes(VkExtent2D extent, uint32_t target_texel_bytes, bool readback) {
+  uint64_t per_pixel = gpu::format_texel_size(kDepthFormat) + target_texel_bytes * (readback ? 2u : 1u);
+  for (VkFormat format : kGBufferFormats) per_pixel += gpu::format_texel_size(format);
+  return uint64_t(extent.width) * extent.height * per_pixel;
+}
+
+void check_frame_extent(const FrameLimits& limits, VkExtent2D extent, uint32_t target_texel_bytes, bool readback,
+                        const std::string& what) {
+  gpu::check_image_extent(limits, extent, frame_image_bytes({1, 1}, target_texel_bytes, readback), what,
+                          readback ? "G-buffer, target, readback" : "G-buffer, target");
+}
+
+VkExtent2D clamp_frame_extent(const FrameLimits& limits, VkExtent2D wanted, uint32_t target_texel_bytes, bool readback) {
+  return gpu::largest_image_extent(limits, wanted, frame_image_bytes({1, 1}, target_texel_bytes, readback));
+}
+
 glm::dvec2 snapped_origin(const lighting::View& view, double origin_x, double origin_y, const glm::dvec3& position) {
   const glm::dvec2 origin = view.zoom * glm::dvec2(origin_x, origin_y);
   return glm::round(lighting::to_screen(view, position) - origin) + origin;
@@ -499,6 +517,10 @@ void Renderer::check_frame(const gpu::FrameTarget& target, const FrameDesc& fram
 
 void Renderer::ensure_gbuffer(VkExtent2D extent) {
   if (gbuffer_ && gbuffer_->extent.width == extent.width && gbuffer_->extent.height == extent.height) return;
+  // A window or a game's image past what the device holds: refused here rather than failing inside
+  // the allocations below (callers that can, clamp first: clamp_frame_extent).
+  check_frame_extent(gpu::image_limits(device_.info()), extent, gpu::format_texel_size(desc_.color_format), false,
+                     "renderer: the target");
   if (gbuffer_) retired_.retire(std::move(gbuffer_));  // frames in flight may still read the old one
   auto g = std::make_unique<GBuffer>();
   g->extent = extent;
@@ -617,6 +639,11 @@ void Renderer::prepare_objects(const lighting::View& view, const FrameDesc& fram
       append_rects(p, d.object, view, out.rects, stats.forward_pixels, span_scratch_);
       d.count = uint32_t(out.rects.size()) - d.first;
     }
+    // Draws index these arrays with 32 bits (firstVertex, firstInstance): a frame past that is refused,
+    // not wrapped into wrong geometry.
+    if (out.vertices.size() > std::numeric_limits<uint32_t>::max() || out.rects.size() > std::numeric_limits<uint32_t>::max())
+      throw Error(ErrorKind::input, "renderer: the frame's geometry passes 2^32 vertices or rects (" +
+                                        std::to_string(out.objects.size()) + " objects drawn): draw fewer at once");
     if (d.count == 0) continue;  // all clipped away
     out.gbuffer_draw_count += d.pass == Pass::gbuffer;
     out.draws[kept++] = d;

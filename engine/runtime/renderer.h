@@ -15,13 +15,16 @@
 #include <memory>
 #include <optional>
 #include <span>
+#include <string>
 #include <vector>
 
 #include <vulkan/vulkan_core.h>
 #include <glm/vec3.hpp>
 
 #include "relume/error.h"
+#include "engine/gpu/context.h"
 #include "engine/gpu/handle.h"
+#include "engine/gpu/image_limits.h"
 #include "engine/gpu/pipeline.h"
 #include "engine/gpu/resources.h"
 #include "engine/gpu/retire_list.h"
@@ -113,6 +116,21 @@ struct FrameStats {
 struct ViewAngleMismatch : Error {
   explicit ViewAngleMismatch(const std::string& message) : Error(ErrorKind::input, message) {}
 };
+
+// Device memory a frame of `extent` takes in images of its own: the G-buffer (three colour layers and
+// depth), the target (`target_texel_bytes` a pixel) and, when the frame is read back, a buffer of the
+// target's size. Sprite pages, light lists and shadow data come on top.
+uint64_t frame_image_bytes(VkExtent2D extent, uint32_t target_texel_bytes, bool readback);
+
+// What one device can draw (engine/gpu/image_limits.h), for the frame's images above.
+using FrameLimits = gpu::ImageLimits;
+// Refuses, before anything is allocated, a frame the device cannot hold: Error kind input naming
+// `what` (e.g. "scene.json: output"), the size asked for, the limit it passes and the device.
+void check_frame_extent(const FrameLimits& limits, VkExtent2D extent, uint32_t target_texel_bytes, bool readback,
+                        const std::string& what);
+// The largest extent of `wanted`'s aspect ratio that check_frame_extent accepts (the viewer shrinks a
+// window grown past the device's limits to it).
+VkExtent2D clamp_frame_extent(const FrameLimits& limits, VkExtent2D wanted, uint32_t target_texel_bytes, bool readback);
 
 class Renderer {
  public:

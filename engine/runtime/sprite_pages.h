@@ -83,10 +83,16 @@ class SpritePages {
   // one-shot submit waits on a fence, which also waits for the frames in flight before it. Throws relume::Error (input) when a facing is larger than a page.
   SpriteId add(const std::string& name, const SpriteTexels& texels);
 
-  bool contains(SpriteId id) const { return id.index < sprites_.size(); }
+  // Frees the sprite's place: a page left with nothing of a loaded sprite is packed anew by later adds
+  // (and cleared first, on the queue like an upload: frames submitted before finish reading it), so
+  // loading and removing over and over stays within the pages the peak needed. The id may later name
+  // another sprite. Nothing is submitted here.
+  void remove(SpriteId id);
+  bool contains(SpriteId id) const { return id.index < sprites_.size() && loaded_[id.index]; }
   const PagedSprite& sprite(SpriteId id) const { return sprites_.at(id.index); }
-  size_t sprite_count() const { return sprites_.size(); }
-  uint32_t page_count() const { return uint32_t(pages_.size()); }
+  size_t sprite_count() const { return sprites_.size() - free_slots_.size(); }
+  uint32_t page_count() const { return uint32_t(pages_.size()); }  // opened so far (GPU memory held)
+  uint32_t live_page_count() const;                                  // holding a loaded sprite's texels
   VkDescriptorSet page_set(PageId page) const;
   double occupancy(PageId page) const;  // content texels / page texels
   uint32_t page_size() const { return size_; }
@@ -96,6 +102,7 @@ class SpritePages {
  private:
   struct Page;
   Page& open_page();
+  void clear_page(Page& page, bool reuse);
 
   const gpu::Device& device_;
   uint32_t size_ = 0;
@@ -104,6 +111,8 @@ class SpritePages {
   gpu::UniqueSampler sampler_;
   std::vector<std::unique_ptr<Page>> pages_;
   std::vector<PagedSprite> sprites_;
+  std::vector<bool> loaded_;           // beside sprites_: false for a removed sprite's slot
+  std::vector<uint32_t> free_slots_;  // removed sprites' slots, reused by add()
 };
 
 }  // namespace relume::runtime

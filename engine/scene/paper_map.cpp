@@ -1,5 +1,8 @@
 #include "engine/scene/paper_map.h"
 
+#include "engine/core/limits.h"
+#include "engine/core/utf8.h"
+
 #include <algorithm>
 #include <fstream>
 #include <sstream>
@@ -65,7 +68,11 @@ PaperMap parse_paper_map_yaml(const std::string& text, const std::filesystem::pa
   for (std::size_t i = 0; i < tiles.size(); ++i) {
     if (!tiles[i].IsScalar() || tiles[i].Scalar().empty())
       throw SpriteFormatError(file, "tiles[" + std::to_string(i) + "]", "expected a sprite folder");
-    map.tiles.push_back(tiles[i].Scalar());
+    const std::string& tile = tiles[i].Scalar();
+    if (!is_valid_utf8(tile) || std::any_of(tile.begin(), tile.end(), [](char c) { return (unsigned char)c < 0x20; }))
+      throw SpriteFormatError(file, "tiles[" + std::to_string(i) + "]",
+                              "is not a sprite folder name (not UTF-8, or holds a control character)");
+    map.tiles.push_back(tile);
   }
 
   YAML::Node rows = yaml_member<SpriteFormatError>(root, "rows", file, "");
@@ -90,6 +97,10 @@ PaperMap parse_paper_map_yaml(const std::string& text, const std::filesystem::pa
       if (placed > kMaxPaperMapTiles)
         throw SpriteFormatError(file, cpath, "more than " + std::to_string(kMaxPaperMapTiles) +
                                                  " tiles are placed by here (aliases repeat what they name)");
+      if (placed > current_limits().objects)  // each placed tile becomes an object
+        throw SpriteFormatError(file, cpath, "more than " + std::to_string(current_limits().objects) +
+                                                 " tiles are placed by here, above " +
+                                                 limit_hint("objects", current_limits().objects));
       for (std::size_t l = 0; l < cell.size(); ++l) {
         std::string lpath = cpath + "[" + std::to_string(l) + "]";
         if (map.tiles.empty()) throw SpriteFormatError(file, lpath, "no tiles are listed");

@@ -1,5 +1,7 @@
 #include "engine/scene/scene.h"
 
+#include "engine/core/limits.h"
+
 #include <algorithm>
 #include <cmath>
 #include <fstream>
@@ -474,10 +476,17 @@ Scene parse_scene_json(const std::string& text, const std::filesystem::path& fil
     SceneSprite sp{r.text(r.at(sprites[i], "name", path), path + ".name"),
                    r.text(r.at(sprites[i], "path", path), path + ".path")};
     if (!names.insert(sp.name).second) r.fail(path + ".name", "\"" + sp.name + "\" is named twice");
+    // Relative to the scene's folder, or absolute; no NUL or other control character (a NUL would cut
+    // the path short where the folder is opened).
+    if (std::any_of(sp.path.begin(), sp.path.end(), [](char c) { return (unsigned char)c < 0x20 || c == 0x7f; }))
+      r.fail(path + ".path", "holds a NUL or other control character");
     s.sprites.push_back(std::move(sp));
   }
 
   const Json& objects = r.array(j, "objects", "");
+  if (objects.size() > current_limits().objects)
+    r.fail("objects", std::to_string(objects.size()) + " objects, above " +
+                          limit_hint("objects", current_limits().objects));
   for (std::size_t i = 0; i < objects.size(); ++i) {
     std::string path = "objects[" + std::to_string(i) + "]";
     const Json& oj = objects[i];
@@ -598,6 +607,9 @@ Scene parse_scene_json(const std::string& text, const std::filesystem::path& fil
       s.lighting.shadows.thickness = r.positive(*t, "lighting.shadow_thickness");
     if (const Json* t = r.optional(*lj, "shadow_reach")) s.lighting.shadows.reach = r.positive(*t, "lighting.shadow_reach");
   }
+  const size_t light_count = s.lights.directional.size() + s.lights.point.size() + s.lights.spot.size();
+  if (light_count > current_limits().lights)
+    r.fail("lights", std::to_string(light_count) + " lights, above " + limit_hint("lights", current_limits().lights));
   size_t casting = 0;
   for (const auto& l : s.lights.directional) casting += l.shadow.has_value();
   for (const auto& l : s.lights.point) casting += l.shadow.has_value();

@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "engine/core/json_reader.h"
+#include "engine/core/utf8.h"
 #include "engine/core/text_file.h"
 
 namespace relume::sprite {
@@ -60,7 +61,7 @@ std::string to_json(const SpriteMeta& meta) {
 }
 
 bool is_file_inside_folder(std::string_view name) {
-  if (name.empty()) return false;
+  if (name.empty() || !is_valid_utf8(name)) return false;
   for (char c : name)
     if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) return false;
   const std::filesystem::path relative{std::string(name)};

@@ -83,9 +83,9 @@ std::string to_json(const SpriteMeta& meta);
 SpriteMeta parse_sprite_json(const std::string& text, const std::filesystem::path& file_for_errors);
 
 // Whether a layer's file name, as a sprite description states it, names a file inside the sprite's
-// folder: not empty, relative, never climbing out with "..", no NUL or other control character (a NUL
-// would cut the name short where the file is opened). Both sprite.json and the paper's sprite.yaml hold
-// their names to it.
+// folder: not empty, relative, never climbing out with "..", well-formed UTF-8 (what sprite.json can
+// hold), no NUL or other control character (a NUL would cut the name short where the file is opened).
+// Both sprite.json and the paper's sprite.yaml hold their names to it.
 bool is_file_inside_folder(std::string_view name);
 SpriteMeta read_sprite_json(const std::filesystem::path& file);
 

@@ -27,6 +27,7 @@
 #include <vulkan/vulkan_core.h>
 
 #include "relume/error.h"
+#include "relume/limits.h"
 #include "relume/version.h"
 
 #define RELUME_API __attribute__((visibility("default")))
@@ -234,6 +235,13 @@ class RELUME_API Runtime {
   // folder again returns the same handle. Errors name the file and the field.
   SpriteHandle load_sprite(const std::filesystem::path& folder);
   SpriteInfo sprite_info(SpriteHandle sprite) const;
+  // Frees the sprite's texels; its handle becomes stale. Refused (Error, usage) while objects show it.
+  // A page left holding no loaded sprite is cleared and reused, so loading and unloading levels over
+  // and over needs no more pages than the most ever loaded at once. Call it between frames (embedded:
+  // after the game submitted the frames it recorded).
+  void unload_sprite(SpriteHandle sprite);
+  size_t sprite_count() const;
+  uint32_t sprite_page_count() const;  // pages opened (GPU memory held): grows to the peak, then reused
 
   // -- Objects. Creating and destroying are O(1); a destroyed slot is reused.
   ObjectHandle create_object(const ObjectDesc& desc);
@@ -308,6 +316,11 @@ class RELUME_API Runtime {
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
+
+// The process's limits (relume/limits.h): set before creating a Runtime or loading anything. Every
+// limit must be at least 1 (Error, usage).
+RELUME_API void set_limits(const Limits& limits);
+RELUME_API Limits limits();
 
 // Writes an image as PNG (atomically: a temporary file renamed into place).
 RELUME_API void write_png(const std::filesystem::path& file, const Image& image);

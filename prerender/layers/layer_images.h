@@ -1,7 +1,10 @@
 // What the GPU layer passes produce for one view (facing x animation frame), before encoding.
 #pragma once
 
+#include <limits>
 #include <span>
+
+#include <glm/vec3.hpp>
 
 #include "engine/image/float_image.h"
 #include "engine/sprite/encoding.h"
@@ -20,5 +23,16 @@ struct ViewLayers {
 // grown by sprite::kBoxPadding on each side so that max > min on every axis (a flat model has zero
 // thickness) and covered points lie strictly inside. No covered position at all: [-0.5, 0.5]^3.
 sprite::Box compute_tight_box(std::span<const ViewLayers> views);
+
+// The same box, one view at a time (a job too large to hold every view).
+class TightBox {
+ public:
+  void add(const ViewLayers& view);
+  sprite::Box box() const;
+
+ private:
+  glm::dvec3 lo_{std::numeric_limits<double>::infinity()}, hi_{-std::numeric_limits<double>::infinity()};
+  bool any_ = false;
+};
 
 }  // namespace relume::prerender

@@ -9,6 +9,7 @@
 
 #include "engine/gpu/context.h"
 #include "engine/gpu/error.h"
+#include "engine/gpu/image_limits.h"
 #include "engine/gpu/target.h"
 #include "engine/view/dimetric.h"
 #include "relume/prerender.h"
@@ -25,6 +26,8 @@ namespace {
 // Float targets: normals and positions keep full precision until the encoder rounds them once.
 constexpr VkFormat kLayerFormat = VK_FORMAT_R32G32B32A32_SFLOAT;
 constexpr VkFormat kDepthFormat = VK_FORMAT_D32_SFLOAT;
+// What one sample of a view takes on the device: the float layer targets, depth and the readback.
+constexpr uint64_t kTargetBytesPerSample = gpu::kLayerOutCount * 16 + 4 + 16;
 constexpr VkFormat kTargetFormats[gpu::kLayerOutCount] = {kLayerFormat, kLayerFormat, kLayerFormat, kLayerFormat};
 
 VkSamplerAddressMode address_mode(Wrap wrap) {
@@ -87,8 +90,22 @@ LayerRenderer::LayerRenderer(const gpu::Device& device, const Model& model, cons
     : device_(device), model_(model), desc_(desc) {
   if (desc.width == 0 || desc.height == 0 || desc.supersample == 0)
     throw gpu::VulkanError(VK_ERROR_INITIALIZATION_FAILED, "creating the layer renderer: empty size or supersampling");
-  target_width_ = desc.width * desc.supersample;
-  target_height_ = desc.height * desc.supersample;
+  // Checked before anything is allocated: the size asked for is the user's to change.
+  const uint64_t target_width = uint64_t(desc.width) * desc.supersample,
+                 target_height = uint64_t(desc.height) * desc.supersample;
+  const gpu::ImageLimits limits = gpu::image_limits(device.info());
+  if (target_width > limits.max_dimension || target_height > limits.max_dimension)
+    throw Error(ErrorKind::input, "--size " + std::to_string(desc.width) + "x" + std::to_string(desc.height) +
+                                      " --supersample " + std::to_string(desc.supersample) + ": " +
+                                      std::to_string(target_width) + "x" + std::to_string(target_height) +
+                                      " samples a view, a side above " + std::to_string(limits.max_dimension) +
+                                      " px, " + limits.dimension_source);
+  target_width_ = uint32_t(target_width);
+  target_height_ = uint32_t(target_height);
+  gpu::check_image_extent(limits, {target_width_, target_height_}, kTargetBytesPerSample,
+                          "--size " + std::to_string(desc.width) + "x" + std::to_string(desc.height) + " --supersample " +
+                              std::to_string(desc.supersample),
+                          "the layer targets, depth and readback of one view");
 
   single_sided_ = make_pipeline(device, VK_CULL_MODE_BACK_BIT, "layer pipeline (single-sided)");
   double_sided_ = make_pipeline(device, VK_CULL_MODE_NONE, "layer pipeline (double-sided)");

@@ -9,19 +9,24 @@ namespace relume::prerender {
 using sprite::Box;
 using sprite::kBoxPadding;
 
-Box compute_tight_box(std::span<const ViewLayers> views) {
-  glm::dvec3 lo(std::numeric_limits<double>::infinity()), hi(-std::numeric_limits<double>::infinity());
-  bool any = false;
-  for (const ViewLayers& view : views) {
-    for (const glm::vec4& p : view.position.texels) {
-      if (!(p.w > 0.0f)) continue;
-      lo = glm::min(lo, glm::dvec3(p));
-      hi = glm::max(hi, glm::dvec3(p));
-      any = true;
-    }
+void TightBox::add(const ViewLayers& view) {
+  for (const glm::vec4& p : view.position.texels) {
+    if (!(p.w > 0.0f)) continue;
+    lo_ = glm::min(lo_, glm::dvec3(p));
+    hi_ = glm::max(hi_, glm::dvec3(p));
+    any_ = true;
   }
-  if (!any) return {glm::dvec3(-kBoxPadding), glm::dvec3(kBoxPadding)};
-  return {lo - kBoxPadding, hi + kBoxPadding};
+}
+
+Box TightBox::box() const {
+  if (!any_) return {glm::dvec3(-kBoxPadding), glm::dvec3(kBoxPadding)};
+  return {lo_ - kBoxPadding, hi_ + kBoxPadding};
+}
+
+Box compute_tight_box(std::span<const ViewLayers> views) {
+  TightBox box;
+  for (const ViewLayers& view : views) box.add(view);
+  return box.box();
 }
 
 }  // namespace relume::prerender

@@ -462,6 +462,9 @@ struct Decoder {
         }
       if (vertices > kMaxSceneVertices)
         ctx.fail("", "the scene has more than " + n(kMaxSceneVertices) + " vertices (mesh instances together)");
+      if (triangles > current_limits().triangles)
+        ctx.fail("", "the scene has more than " + n(current_limits().triangles) + " triangles (mesh instances together), " +
+                         limit_hint("triangles", current_limits().triangles));
       stack.insert(stack.end(), node.children.rbegin(), node.children.rend());
     }
     if (triangles == 0) ctx.fail("", "the scene has no triangles to render");

@@ -22,6 +22,10 @@ using gltf::Context;
 using Json = nlohmann::json;
 
 constexpr int kMaxJsonDepth = 64;  // tinygltf turns extras/extensions into Values recursively
+// Names the process limit when the bound is it (LoadOptions may set its own).
+std::string file_limit_hint(uint64_t max_bytes) {
+  return max_bytes == current_limits().file_bytes ? " (" + limit_hint("file_bytes", max_bytes) + ")" : std::string();
+}
 const std::set<std::string> kSupportedExtensions = {"KHR_texture_transform", "KHR_materials_unlit",
                                                     "KHR_mesh_quantization"};
 
@@ -97,7 +101,8 @@ std::optional<std::filesystem::path> resolve(const ModelFiles& files, const std:
   uint64_t size = std::filesystem::file_size(path, ec);
   if (ec) return *problem = "cannot be sized: " + ec.message(), std::nullopt;
   if (size > files.max_bytes)
-    return *problem = "is " + std::to_string(size) + " bytes, above the limit of " + std::to_string(files.max_bytes),
+    return *problem = "is " + std::to_string(size) + " bytes, above the limit of " + std::to_string(files.max_bytes) +
+                      file_limit_hint(files.max_bytes),
            std::nullopt;
   return path;
 }
@@ -405,7 +410,8 @@ std::unique_ptr<Model> load_gltf(const std::filesystem::path& file, const LoadOp
   uint64_t size = std::filesystem::file_size(canonical, ec);
   if (ec) ctx.fail("", "cannot be sized: " + ec.message());
   if (size > options.max_file_bytes)
-    ctx.fail("", "the file is " + n(size) + " bytes, above the limit of " + n(options.max_file_bytes));
+    ctx.fail("", "the file is " + n(size) + " bytes, above the limit of " + n(options.max_file_bytes) +
+                     file_limit_hint(options.max_file_bytes));
   if (!read_file(canonical, options.max_file_bytes, &bytes, &problem)) ctx.fail("", problem);
 
   Container container = split_container(bytes, ctx);

@@ -90,8 +90,8 @@ struct AnimationInfo {
 
 struct LoadOptions {
   UpAxis up_axis = UpAxis::y;
-  uint64_t max_file_bytes = 512ull << 20;  // any single file the model references
-  uint32_t max_image_dimension = 8192;
+  uint64_t max_file_bytes = current_limits().file_bytes;        // any single file the model references
+  uint32_t max_image_dimension = current_limits().image_side;  // each side of a texture
 };
 
 class Model {

@@ -8,8 +8,7 @@ file(MAKE_DIRECTORY ${api_out})
 target_compile_definitions(relume_api_tests PRIVATE RELUME_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"
                            RELUME_API_TEST_CLI_MAP="${api_out}/cli-map.png"
                            RELUME_API_TEST_ANIMATED="${api_out}/box-animated" RELUME_CLI="$<TARGET_FILE:relume>")
-gtest_discover_tests(relume_api_tests DISCOVERY_TIMEOUT 60
-                     PROPERTIES FIXTURES_REQUIRED api_inputs ENVIRONMENT "${RELUME_TEST_ENV}")
+relume_gpu_gtests(relume_api_tests PROPERTIES FIXTURES_REQUIRED api_inputs)
 add_test(NAME Api.PrerenderAnimatedBox
          COMMAND relume prerender ${PROJECT_SOURCE_DIR}/../shared/models/BoxAnimated/glTF-Binary/BoxAnimated.glb
                  --out ${api_out}/box-animated --facings 2 --size 64x64 --animation all --fps 2 --force --quiet)
@@ -24,9 +23,15 @@ set_tests_properties(Api.RenderMapWithCli PROPERTIES ENVIRONMENT "${RELUME_TEST_
 # and pkg-config), then the examples run: the walker headless and in a window (Xvfb), the embedded
 # example drawing into its own image on its own device.
 set(install_work ${CMAKE_CURRENT_BINARY_DIR}/install-test)
+# An instrumented library needs its sanitizers' runtimes in the program that loads it.
+set(relume_sanitize_flags "")
+if(RELUME_SANITIZE)
+  set(relume_sanitize_flags "-fsanitize=${relume_sanitizers}")
+endif()
 add_test(NAME Examples.BuildAgainstInstalledPackage
          COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DEXAMPLES_DIR=${PROJECT_SOURCE_DIR}/examples
                  -DWORK_DIR=${install_work} -DCXX_COMPILER=${CMAKE_CXX_COMPILER} -DNINJA=${CMAKE_MAKE_PROGRAM}
+                 "-DSANITIZE_FLAGS=${relume_sanitize_flags}"
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/install_test.cmake)
 set_tests_properties(Examples.BuildAgainstInstalledPackage PROPERTIES FIXTURES_SETUP installed_examples TIMEOUT 300)
 set(seed ${PROJECT_SOURCE_DIR}/../shared/seed-assets)

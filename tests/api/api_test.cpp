@@ -158,6 +158,88 @@ TEST_F(ApiTest, BadSpriteFolderIsBadInputNamingTheFile) {
   }
 }
 
+// A game streaming levels: sprites unload and load again over and over. An unload is refused while
+// an object shows the sprite; its handle goes stale; a reload draws exactly what the first load drew
+// (a reused page is cleared, padding included); and the pages never outgrow the most loaded at once.
+TEST_F(ApiTest, SpritesUnloadAndReloadWithinTheirPeakPages) {
+  runtime = std::make_unique<relume::Runtime>(headless(192, 128));
+  relume::LightingDesc lit;
+  lit.ambient = {1, 1, 1};
+  runtime->set_lighting(lit);
+  const std::filesystem::path tiles = kSeed / "sprites/tiles/grass01";
+  const std::vector<std::filesystem::path> level = {tiles / "flat", tiles / "cliff-e", tiles / "slope-ne"};
+  relume::SpriteHandle first = runtime->load_sprite(kTile);
+  relume::ObjectHandle object = runtime->create_object({.sprite = first});
+  runtime->draw();
+  const relume::Image before = runtime->read_image();
+  try {
+    runtime->unload_sprite(first);
+    FAIL() << "a sprite an object shows was unloaded";
+  } catch (const relume::Error& e) {
+    EXPECT_EQ(e.kind(), relume::ErrorKind::usage);
+    EXPECT_NE(std::string(e.what()).find("1 object(s) still show sprite \"flat\""), std::string::npos) << e.what();
+  }
+  runtime->destroy_object(object);
+  runtime->unload_sprite(first);
+  EXPECT_EQ(runtime->sprite_count(), 0u);
+  EXPECT_THROW(runtime->sprite_info(first), relume::Error) << "an unloaded sprite's handle is stale";
+  EXPECT_THROW(runtime->unload_sprite(first), relume::Error);
+  EXPECT_THROW(runtime->create_object({.sprite = first}), relume::Error);
+
+  const uint32_t peak = runtime->sprite_page_count();
+  for (int cycle = 0; cycle < 40; ++cycle) {
+    std::vector<relume::SpriteHandle> loaded;
+    std::vector<relume::ObjectHandle> objects;
+    for (const auto& folder : level) {
+      loaded.push_back(runtime->load_sprite(folder));
+      objects.push_back(runtime->create_object({.sprite = loaded.back(), .position = {double(objects.size()) * 40, 0, 0}}));
+    }
+    EXPECT_NE(loaded.front(), first) << "a reloaded sprite gets a new handle";
+    EXPECT_EQ(runtime->sprite_count(), level.size());
+    EXPECT_EQ(runtime->draw().objects_drawn, level.size());
+    for (relume::ObjectHandle o : objects) runtime->destroy_object(o);
+    for (relume::SpriteHandle h : loaded) runtime->unload_sprite(h);
+    ASSERT_LE(runtime->sprite_page_count(), std::max(peak, 1u)) << "cycle " << cycle;
+  }
+  relume::SpriteHandle again = runtime->load_sprite(kTile);
+  runtime->create_object({.sprite = again});
+  runtime->draw();
+  const relume::Image after = runtime->read_image();
+  EXPECT_EQ(after.rgba, before.rgba) << "the reloaded sprite draws as it did before";
+}
+
+TEST_F(ApiTest, LimitsRefuseWhatPassesThemNamingTheLimit) {
+  runtime = std::make_unique<relume::Runtime>(headless(64, 64));
+  relume::SpriteHandle tile = runtime->load_sprite(kTile);
+  const relume::Limits defaults = relume::limits();
+  relume::Limits small = defaults;
+  small.objects = 2;
+  small.lights = 1;
+  relume::set_limits(small);
+  runtime->create_object({.sprite = tile});
+  runtime->create_object({.sprite = tile});
+  std::string objects, lights;
+  try {
+    runtime->create_object({.sprite = tile});
+  } catch (const relume::Error& e) {
+    objects = e.what();
+  }
+  runtime->create_light(relume::PointLightDesc{});
+  try {
+    runtime->create_light(relume::DirectionalLightDesc{});
+  } catch (const relume::Error& e) {
+    lights = e.what();
+  }
+  relume::set_limits(defaults);
+  EXPECT_NE(objects.find("create_object: 2 objects are alive, the objects limit (2;"), std::string::npos) << objects;
+  EXPECT_NE(lights.find("create_light: 1 lights are alive, the lights limit (1;"), std::string::npos) << lights;
+  relume::Limits zero = defaults;
+  zero.triangles = 0;
+  EXPECT_THROW(relume::set_limits(zero), relume::Error);
+  EXPECT_EQ(relume::limits().triangles, defaults.triangles) << "a refused set changes nothing";
+  runtime->create_object({.sprite = tile});  // the default limit again
+}
+
 TEST_F(ApiTest, ScreenAndWorldRoundTrip) {
   runtime = std::make_unique<relume::Runtime>(headless(320, 200));
   runtime->set_camera({.centre = {100, -50, 0}, .zoom = 1.5});

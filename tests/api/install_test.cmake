@@ -3,7 +3,8 @@
 #      file, and nothing internal: no engine/ headers, no exported symbol outside the public API;
 #   2. examples/ configures with find_package(Relume) from that prefix and builds;
 #   3. a program compiled as C++17 with `pkg-config --cflags --libs relume` alone links and runs.
-# Inputs (-D): BUILD_DIR, EXAMPLES_DIR, WORK_DIR, CXX_COMPILER, NINJA.
+# Inputs (-D): BUILD_DIR, EXAMPLES_DIR, WORK_DIR, CXX_COMPILER, NINJA; SANITIZE_FLAGS (a sanitizer build:
+# the -fsanitize flags the programs that load its library must be built with).
 cmake_minimum_required(VERSION 3.25)
 foreach(var BUILD_DIR EXAMPLES_DIR WORK_DIR CXX_COMPILER NINJA)
   if(NOT DEFINED ${var})
@@ -37,7 +38,7 @@ if(NOT config OR NOT pc OR NOT library)
 endif()
 file(GLOB_RECURSE headers RELATIVE "${prefix}" "${prefix}/include/*")
 list(SORT headers)
-if(NOT headers STREQUAL "include/relume/error.h;include/relume/relume.h;include/relume/version.h")
+if(NOT headers STREQUAL "include/relume/error.h;include/relume/limits.h;include/relume/relume.h;include/relume/version.h")
   message(FATAL_ERROR "the install holds headers beyond the public API: ${headers}")
 endif()
 # Exported symbols: the API's (relume::, relume::Error's typeinfo and vtable) and the C++ library's
@@ -63,7 +64,7 @@ endif()
 # 2. examples/ from the install alone
 run("${CMAKE_COMMAND}" -S "${EXAMPLES_DIR}" -B "${WORK_DIR}/examples-build" -G Ninja
     "-DCMAKE_MAKE_PROGRAM=${NINJA}" "-DCMAKE_CXX_COMPILER=${CXX_COMPILER}" "-DCMAKE_PREFIX_PATH=${prefix}"
-    -DCMAKE_BUILD_TYPE=RelWithDebInfo)
+    -DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS=${SANITIZE_FLAGS}")
 run("${NINJA}" -C "${WORK_DIR}/examples-build")
 
 # 3. pkg-config alone
@@ -90,7 +91,8 @@ int main() {
 }
 ]=])
 # C++17: what the package promises (cxx_std_17), so a game on an older standard can include the header.
-run("${CXX_COMPILER}" -std=c++17 -Wall -Wextra -Werror "${WORK_DIR}/pc/main.cpp" -o "${WORK_DIR}/pc/main" ${flags})
+separate_arguments(sanitize UNIX_COMMAND "${SANITIZE_FLAGS}")
+run("${CXX_COMPILER}" -std=c++17 -Wall -Wextra -Werror ${sanitize} "${WORK_DIR}/pc/main.cpp" -o "${WORK_DIR}/pc/main" ${flags})
 get_filename_component(lib_dir "${library}" DIRECTORY)
 run("${CMAKE_COMMAND}" -E env "LD_LIBRARY_PATH=${lib_dir}" "${WORK_DIR}/pc/main")
 message(STATUS "pkg-config program: ${out}")

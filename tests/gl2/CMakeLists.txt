@@ -7,7 +7,7 @@ endif()
 add_executable(relume_gl2_tests gl2_test.cpp)
 target_link_libraries(relume_gl2_tests PRIVATE relume_gl2 relume_runtime GTest::gtest_main relume_warnings)
 target_compile_definitions(relume_gl2_tests PRIVATE RELUME_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
-gtest_discover_tests(relume_gl2_tests PROPERTIES ENVIRONMENT "${RELUME_TEST_ENV}" LABELS gl2 DISCOVERY_TIMEOUT 60)
+relume_gpu_gtests(relume_gl2_tests PROPERTIES LABELS gl2)
 # Without EGL (no vendor library for glvnd) the suite fails with the Gl2Error's message: never a silent skip.
 add_test(NAME Gl2.MissingEglFailsWithItsMessage
          COMMAND ${CMAKE_COMMAND} -E env __EGL_VENDOR_LIBRARY_FILENAMES=${CMAKE_CURRENT_BINARY_DIR}/no-such-vendor.json

@@ -8,7 +8,4 @@ target_link_libraries(relume_model_tests PRIVATE relume_model GTest::gtest_main 
 target_compile_definitions(relume_model_tests PRIVATE
   RELUME_MODELS_DIR="${PROJECT_SOURCE_DIR}/../shared/models"
   RELUME_TILE_MODELS_DIR="${PROJECT_SOURCE_DIR}/../shared/seed-assets/tile-models-gltf")
-# OpenImageIO 2.4's PNG reader leaks its error string when a PNG is truncated (it longjmps past it);
-# the suppression only matters in -DRELUME_SANITIZE=ON builds.
-gtest_discover_tests(relume_model_tests DISCOVERY_TIMEOUT 60
-                     PROPERTIES ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
+gtest_discover_tests(relume_model_tests DISCOVERY_TIMEOUT 60)

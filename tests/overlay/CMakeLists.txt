@@ -3,4 +3,4 @@
 add_executable(relume_overlay_tests overlay_test.cpp)
 target_include_directories(relume_overlay_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests)  # gpu_fixture.h
 target_link_libraries(relume_overlay_tests PRIVATE relume_engine GTest::gtest_main relume_warnings)
-gtest_discover_tests(relume_overlay_tests PROPERTIES ENVIRONMENT "${RELUME_TEST_ENV}" DISCOVERY_TIMEOUT 60)
+relume_gpu_gtests(relume_overlay_tests)

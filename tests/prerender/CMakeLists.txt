@@ -3,4 +3,4 @@ target_include_directories(relume_prerender_tests PRIVATE ${PROJECT_SOURCE_DIR}/
 target_link_libraries(relume_prerender_tests PRIVATE relume_prerender yaml-cpp GTest::gtest_main relume_warnings)
 # Tests read the shared models and seed assets in place (never copied into the project).
 target_compile_definitions(relume_prerender_tests PRIVATE RELUME_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
-gtest_discover_tests(relume_prerender_tests PROPERTIES ENVIRONMENT "${RELUME_TEST_ENV}" DISCOVERY_TIMEOUT 60)
+relume_gpu_gtests(relume_prerender_tests)

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <iterator>
 #include <map>
 #include <sstream>
 
@@ -344,6 +345,35 @@ TEST_F(PrerenderTest, AnimationFramesShareOneScale) {
     differing += sprite.views[0].pixels[i].covered != sprite.views[2].pixels[i].covered;
   EXPECT_GT(differing, 10);
   EXPECT_GT(check_sprite(meta, sprite), 0u);
+}
+
+// A job too large to keep every resolved view renders each view twice instead (memory: one view):
+// the sprite it writes is the same, byte for byte, as the one written with every view kept.
+TEST_F(PrerenderTest, RenderingViewsTwiceWritesTheSameSprite) {
+  prerender::PrerenderOptions options;
+  options.model = kModels / "CesiumMan/glTF-Binary/CesiumMan.glb";
+  options.rotations = {0, 90, 225};
+  options.fit = true;
+  options.animations = {"all"};
+  options.fps = 3;
+  options.supersample = 2;
+  const fs::path kept_folder = scratch("kept"), twice_folder = scratch("twice");
+  options.out = kept_folder;
+  const prerender::PrerenderReport kept = prerender::prerender_sprite(device(), options);
+  EXPECT_FALSE(kept.rendered_twice);
+  options.out = twice_folder;
+  options.max_resident_view_bytes = 0;
+  const prerender::PrerenderReport twice = prerender::prerender_sprite(device(), options);
+  EXPECT_TRUE(twice.rendered_twice);
+  ASSERT_GT(twice.views, 6u);
+  size_t files = 0;
+  for (const fs::directory_entry& e : fs::directory_iterator(kept_folder)) {
+    std::ifstream a(e.path(), std::ios::binary), b(twice_folder / e.path().filename(), std::ios::binary);
+    const std::string bytes_a{std::istreambuf_iterator<char>(a), {}}, bytes_b{std::istreambuf_iterator<char>(b), {}};
+    EXPECT_EQ(bytes_a, bytes_b) << e.path().filename();
+    ++files;
+  }
+  EXPECT_EQ(files, twice.images_written + 1);  // the layers and sprite.json
 }
 
 TEST_F(PrerenderTest, FailureLeavesNoPartialSprite) {

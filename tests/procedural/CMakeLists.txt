@@ -6,4 +6,4 @@ target_link_libraries(relume_procedural_tests PRIVATE relume_prerender relume_mo
 target_include_directories(relume_procedural_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 # The seed sprites are read in place (never copied into the project).
 target_compile_definitions(relume_procedural_tests PRIVATE RELUME_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
-gtest_discover_tests(relume_procedural_tests PROPERTIES ENVIRONMENT "${RELUME_TEST_ENV}" DISCOVERY_TIMEOUT 60)
+relume_gpu_gtests(relume_procedural_tests)

@@ -19,6 +19,7 @@
 #include <glm/geometric.hpp>
 #include <glm/vector_relational.hpp>
 
+#include "engine/core/limits.h"
 #include "engine/gpu/context.h"
 #include "engine/gpu/resources.h"
 #include "engine/gpu/target.h"
@@ -31,6 +32,7 @@
 #include "relume/runtime.h"
 #include "tests/gpu_fixture.h"
 #include "tests/runtime/synthetic_sprites.h"
+#include "tests/sanitize/slowdown.h"
 
 namespace relume {
 namespace {
@@ -459,6 +461,58 @@ TEST_F(RuntimeTest, ObjectPathsAndPageBindsAgree) {
   EXPECT_LT(instance_stats.draws, push_stats.draws);  // instanced runs per page
 }
 
+// Removing sprites frees their pages for reuse: a page holding nothing loaded is cleared and packed
+// anew, a page still holding a loaded sprite keeps it intact, and the page count stays at the peak.
+TEST_F(RuntimeTest, RemovedSpritesFreeTheirPagesAndTheLimitHolds) {
+  runtime::SpritePages pages(device(), {.size = 128});  // one 76 px dome a page
+  const runtime::SpriteTexels dome = test::make_dome({.radius = 36.0});
+  const runtime::SpriteId keep = pages.add("keep", dome);
+  const CpuImage kept_page = pages.read_texture(runtime::PageId{0}, 0);
+  for (int cycle = 0; cycle < 10; ++cycle) {
+    const runtime::SpriteId a = pages.add("a", dome), b = pages.add("b", dome);
+    EXPECT_EQ(pages.page_count(), 3u) << "cycle " << cycle;
+    EXPECT_EQ(pages.live_page_count(), 3u);
+    EXPECT_TRUE(pages.contains(a));
+    pages.remove(a);
+    pages.remove(b);
+    EXPECT_FALSE(pages.contains(a));
+    EXPECT_EQ(pages.live_page_count(), 1u);
+    EXPECT_EQ(pages.sprite_count(), 1u);
+  }
+  EXPECT_EQ(pages.read_texture(runtime::PageId{0}, 0).pixels, kept_page.pixels) << "a live sprite's page is untouched";
+  EXPECT_EQ(pages.sprite(keep).name, "keep");
+  // An emptied page takes a smaller sprite: everything outside its rect is transparent again (no texel of
+  // the sprites that were there is left for a bilinear tap or a padding ring to find).
+  const runtime::SpriteId small = pages.add("small", test::make_dome({.radius = 30.0}));  // 64 px: not beside "keep"
+  const runtime::PagedFacing& placed = pages.sprite(small).facings[0];
+  ASSERT_EQ(placed.page.index, 1u);
+  const CpuImage reused = pages.read_texture(placed.page, 0);
+  size_t stale = 0;
+  for (uint32_t y = 0; y < reused.height; ++y)
+    for (uint32_t x = 0; x < reused.width; ++x) {
+      const bool inside = x >= placed.rect.x && x < placed.rect.x + placed.rect.w && y >= placed.rect.y &&
+                          y < placed.rect.y + placed.rect.h;
+      if (!inside && reused.u8(x, y, 3) != 0) ++stale;
+    }
+  EXPECT_EQ(stale, 0u) << "texels of removed sprites are left on a reused page";
+  pages.remove(small);
+
+  set_current_limits(parse_limits("sprite_pages=3", {}, "test"));
+  pages.add("c", dome);
+  pages.add("d", dome);  // pages 2 and 3, reused
+  std::string message;
+  try {
+    pages.add("e", dome);
+  } catch (const Error& e) {
+    message = e.what();
+  }
+  set_current_limits({});
+  EXPECT_NE(message.find("its texels need sprite page 4, above the sprite_pages limit (3;"), std::string::npos) << message;
+  EXPECT_EQ(pages.page_count(), 3u);
+  EXPECT_EQ(pages.sprite_count(), 3u) << "a refused add leaves nothing behind";
+  pages.add("f", test::make_dome({.radius = 10.0}));  // nothing leaked: room on the pages is as before
+}
+
 TEST_F(RuntimeTest, ZoomedViewMatchesReference) {
   // Zoom 2: each texel covers 2x2 screen pixels (nearest texel, as the reference maps them).
   expect_matches_reference(test::make_dome({.radius = 28.0}), mixed_lights(), {}, "zoom 2", glm::dvec3(0.0), {}, 2.0);
@@ -788,7 +842,7 @@ TEST_F(BadSpriteFolder, OversizedPngHeaderIsRefusedBeforeDecoding) {
                    "(16000x16000, refused before decoding)"),
             std::string::npos)
       << e;
-  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 2.0);
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 2.0 * test::kSlowdown);
 }
 
 TEST_F(RuntimeTest, NegativeFalloffAndIntensityMatchReference) {

@@ -20,6 +20,7 @@
 #include "engine/scene/scene_lights.h"
 #include "engine/sprite/paper_sprite.h"
 #include "engine/view/dimetric.h"
+#include "tests/sanitize/slowdown.h"
 
 namespace fs = std::filesystem;
 using namespace relume;
@@ -218,7 +219,8 @@ TEST(PaperSprite, ErrorsNameTheFileAndTheField) {
   EXPECT_EQ(broken("  offsetScale: 45.439999\n", "  offsetScale: 45.439999\n  offsetScale: 1\n"),
             file + ": sprite.offsetScale: appears twice in this mapping");
   // Layer files stay inside the sprite's folder, as sprite.json's do.
-  for (const char* outside : {"../../etc/passwd", "/etc/passwd", "sub/../../x.png", ".."})
+  // ... and are UTF-8, as sprite.json must be (a fuzzer found names that could not be written back).
+  for (const char* outside : {"../../etc/passwd", "/etc/passwd", "sub/../../x.png", "..", "flat\xff.png", "\xc0\xaf.png"})
     EXPECT_EQ(broken("    normal: flat_normal_0.png\n", std::string("    normal: ") + outside + "\n"),
               file + ": images[0].layers.normal: must be a file inside the sprite folder")
         << outside;
@@ -327,6 +329,9 @@ TEST(PaperMap, ErrorsNameTheFileAndTheField) {
             "m.yaml: meta.width: appears twice in this mapping");
   EXPECT_EQ(error_of([&] { parse_paper_map_yaml("meta: {width: 1, height: 1}\ntiles: [a]\nrows: [[[0]]]\nrows: []\n", "m.yaml"); }),
             "m.yaml: rows: appears twice in this mapping");
+  // Tile folders end up in scene.json: UTF-8 only, no control characters.
+  EXPECT_EQ(error_of([&] { parse_paper_map_yaml("meta: {width: 1, height: 1}\ntiles: [a\x9b]\nrows: [[[0]]]\n", "m.yaml"); }),
+            "m.yaml: tiles[0]: is not a sprite folder name (not UTF-8, or holds a control character)");
 }
 
 // YAML aliases repeat what they name: a few kilobytes can describe billions of cells or facings. What
@@ -346,7 +351,7 @@ TEST(PaperMap, AliasesCannotExpandPastTheLimits) {
   const auto start = std::chrono::steady_clock::now();
   EXPECT_EQ(error_of([&] { parse_paper_map_yaml(map, "m.yaml"); }),
             "m.yaml: rows[512][0]: more than 4194304 tiles are placed by here (aliases repeat what they name)");
-  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 20.0);
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 20.0 * test::kSlowdown);
 
   // One facing, anchored, then 1024 aliases of it.
   std::string facings = edited(kFlatYaml, "images:\n- zRotation", "images:\n- &f\n  zRotation");
@@ -519,6 +524,15 @@ TEST(SceneJson, ErrorsNameTheFileAndTheJsonPath) {
   EXPECT_EQ(
       error_of([] { parse_scene_json("{\"format\": ", "scene.json"); }).rfind("scene.json: (document): not JSON", 0),
       0u);
+  // A NUL would cut the folder's path short where it is opened (loading "sprites/player" instead).
+  EXPECT_EQ(broken("\"sprites/player\"", "\"sprites/player\\u0000.evil\""),
+            "scene.json: sprites[1].path: holds a NUL or other control character");
+  EXPECT_EQ(broken("\"sprites/player\"", "\"\""), "scene.json: sprites[1].path: expected a non-empty string");
+  // Absolute folders are taken as they are (SCENE_FORMAT.md), relative ones from the scene's folder.
+  Scene absolute = parse_scene_json(edited(base, "\"sprites/player\"", "\"/srv/assets/player\""), "scene.json");
+  EXPECT_EQ(sprite_folder("/games/level/scene.json", absolute.sprites[1]), std::filesystem::path("/srv/assets/player"));
+  EXPECT_EQ(sprite_folder("/games/level/scene.json", absolute.sprites[0]),
+            std::filesystem::path("/games/level/../shared/seed-assets/sprites/tiles/grass01/flat"));
   // inverse-square without a range reaches every pixel: refused.
   Scene no_range = sample_scene();
   no_range.lights.point[1].range.reset();
