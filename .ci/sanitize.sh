@@ -12,7 +12,7 @@ seconds=${RELUME_FUZZ_SECONDS:-30}
 # -O1 with line tables: the sanitizers' usual trade (readable reports, a build a third faster than -O2 -g).
 cmake -S . -B build-sanitize -G Ninja -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=Sanitize \
   "-DCMAKE_CXX_FLAGS_SANITIZE=-O1 -gline-tables-only" -DRELUME_SANITIZE=ON -DRELUME_FUZZ=ON \
-  -DRELUME_BUILD_BENCH=OFF -DRELUME_WERROR=ON "-DRELUME_FUZZ_SECONDS=$seconds"
+  -DRELUME_WERROR=ON "-DRELUME_FUZZ_SECONDS=$seconds"
 cmake --build build-sanitize
 # Leaks count too; the suppressions name the one leak inside a Debian library (OpenImageIO, see the file).
 export ASAN_OPTIONS="detect_leaks=1:halt_on_error=1:abort_on_error=0:detect_stack_use_after_return=0"

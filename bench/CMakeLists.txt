@@ -38,13 +38,12 @@ if(RELUME_BENCH_GL2)
 endif()
 
 # A smoke run so the program cannot rot: every path on one small configuration, 10 frames, into a
-# scratch folder; the three files must exist and results.json must hold the expected keys. On lavapipe with
-# validation on, like the suite (tests/CMakeLists.txt); labelled fast: it takes seconds.
+# scratch folder; the three files must exist and results.json must hold the expected keys. In the suite's
+# environment (tests/CMakeLists.txt: lavapipe, validation on); labelled fast: it takes seconds.
 if(RELUME_BUILD_TESTS)
-  set(BENCH_LAVAPIPE_ICD /usr/share/vulkan/icd.d/lvp_icd.x86_64.json)
   add_test(NAME Bench.QuickRunWritesResults
            COMMAND ${CMAKE_COMMAND} -DBENCH=$<TARGET_FILE:relume-bench> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/smoke-results
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/smoke_test.cmake)
   set_tests_properties(Bench.QuickRunWritesResults PROPERTIES LABELS "bench;fast" TIMEOUT 300
-                       ENVIRONMENT "VK_ICD_FILENAMES=${BENCH_LAVAPIPE_ICD};VK_DRIVER_FILES=${BENCH_LAVAPIPE_ICD};RELUME_VALIDATION=1")
+                       ENVIRONMENT "${RELUME_TEST_ENV}")
 endif()

@@ -18,6 +18,7 @@ if(RELUME_SANITIZE)
   set_target_properties(relume_keep_libraries_loaded PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/sanitize)
   list(APPEND RELUME_TEST_ENV "LD_PRELOAD=${CMAKE_CURRENT_BINARY_DIR}/sanitize/librelume_keep_libraries_loaded.so")
 endif()
+set(RELUME_TEST_ENV "${RELUME_TEST_ENV}" PARENT_SCOPE)  # bench/'s smoke test runs in the same environment
 
 # A test binary on the GPU: gtest_discover_tests (CMake 3.25) keeps only the first entry of a list-valued
 # ENVIRONMENT property, so the environment comes through `cmake -E env` as the binary's launcher.
@@ -44,7 +45,7 @@ gtest_discover_tests(relume_frame_writer_tests DISCOVERY_TIMEOUT 60)
 
 # The windowed path needs an X server: the whole binary runs under Xvfb.
 add_executable(relume_window_tests window_test.cpp)
-target_link_libraries(relume_window_tests PRIVATE relume_engine relume_test_support GTest::gtest_main relume_warnings)
+target_link_libraries(relume_window_tests PRIVATE relume_engine relume_test_support glfw GTest::gtest_main relume_warnings)
 add_test(NAME Window.PresentsResizesAndCaptures
          COMMAND ${XVFB_RUN} -a -s "-screen 0 1024x768x24" $<TARGET_FILE:relume_window_tests>)
 set_tests_properties(Window.PresentsResizesAndCaptures PROPERTIES ENVIRONMENT "${RELUME_TEST_ENV}" TIMEOUT 120)

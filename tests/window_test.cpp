@@ -1,6 +1,10 @@
 // The windowed platform under a real X server (ctest runs this binary under xvfb-run): frames are
-// presented, a resize rebuilds the swapchain, and a screenshot of the presented image shows the pattern.
+// presented, a resize rebuilds the swapchain (a burst of them, against out-of-date swapchains), minimising and
+// restoring keeps it going, and a screenshot of the presented image shows the pattern.
 #include <gtest/gtest.h>
+
+#define GLFW_INCLUDE_NONE
+#include <GLFW/glfw3.h>
 
 #include "engine/gpu/context.h"
 #include "engine/platform/swapchain.h"
@@ -37,6 +41,29 @@ TEST(Window, PresentsResizesAndCaptures) {
     EXPECT_EQ(swapchain.extent().width, 400u);
     EXPECT_EQ(swapchain.extent().height, 240u);
     EXPECT_GT(swapchain.rebuild_count(), builds);
+
+    // A burst of resizes without waiting for the server: acquires and presents may meet swapchains that are
+    // out of date or suboptimal; every frame either presents or is skipped, none fails.
+    for (uint32_t i = 0; i < 24; ++i) {
+      window.set_size(300 + 7 * i, 200 + 3 * (i % 5));
+      EXPECT_NO_THROW(draw()) << "resize " << i;
+    }
+    window.set_size(400, 240);
+    for (int i = 0; i < 200 && swapchain.extent().width != 400; ++i) {
+      draw();
+      window.wait_events(0.01);
+    }
+    EXPECT_EQ(swapchain.extent().width, 400u);
+    // Minimised (without a window manager the window is unmapped) and restored: frames go on.
+    glfwIconifyWindow(window.handle());
+    for (int i = 0; i < 5; ++i) EXPECT_NO_THROW(draw()) << "minimised frame " << i;
+    glfwRestoreWindow(window.handle());
+    int after_restore = 0;
+    for (int i = 0; i < 50 && after_restore < 3; ++i) {
+      after_restore += draw() == platform::FrameResult::presented;
+      window.wait_events(0.01);
+    }
+    EXPECT_EQ(after_restore, 3);
 
     swapchain.request_capture();
     for (int i = 0; i < 20 && draw() != platform::FrameResult::presented; ++i) {

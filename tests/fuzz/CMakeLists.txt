@@ -30,8 +30,13 @@ foreach(target IN LISTS fuzz_targets)
            COMMAND $<TARGET_FILE:relume_fuzz_${target}> -max_total_time=${RELUME_FUZZ_SECONDS} -timeout=20
                    -rss_limit_mb=3072 -max_len=1048576 -print_final_stats=1 -close_fd_mask=1
                    -artifact_prefix=${fuzz_dir}/findings/${target}- ${fuzz_dir}/corpus/${target})
-  # Full stacks for leaks: the suppressions match frames (OpenImageIO's) that the fast unwinder, stopping
-  # in libstdc++ (built without frame pointers), does not reach.
+  # Harnesses that decode PNGs take full stacks for leaks: the suppression names a frame of OpenImageIO's
+  # that the fast unwinder, stopping in libstdc++ (built without frame pointers), does not reach. It
+  # costs executions, so the others keep the fast one.
+  set(unwind "")
+  if(target STREQUAL "png_layer" OR target STREQUAL "gltf")
+    set(unwind ":fast_unwind_on_malloc=0")
+  endif()
   set_tests_properties(Fuzz.${target} PROPERTIES FIXTURES_REQUIRED fuzz_seeds LABELS fuzz TIMEOUT 0
-                       ENVIRONMENT "LSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/tests/sanitize/lsan.supp;ASAN_OPTIONS=detect_leaks=1:fast_unwind_on_malloc=0:halt_on_error=1")
+                       ENVIRONMENT "LSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/tests/sanitize/lsan.supp;ASAN_OPTIONS=detect_leaks=1:halt_on_error=1${unwind}")
 endforeach()

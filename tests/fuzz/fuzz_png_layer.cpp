@@ -16,9 +16,9 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     CpuImage image = read_png_file(file, limits);
     fuzz::expect(image.width >= 1 && image.width <= 512 && image.height >= 1 && image.height <= 512,
                  "a decoded layer keeps within its stated size");
-    fuzz::expect(image.pixels.size() == size_t(image.width) * image.height * image.channels *
-                                            pixel_type_size(image.type),
-                 "a decoded layer holds exactly its pixels");
+    fuzz::expect(
+        image.pixels.size() == size_t(image.width) * image.height * image.channels * pixel_type_size(image.type),
+        "a decoded layer holds exactly its pixels");
   } catch (const Error& error) {
     fuzz::expect_clear_error(error, "fuzz-layer.png");
   }

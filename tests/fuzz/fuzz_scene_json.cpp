@@ -5,22 +5,11 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   using namespace relume;
-  const std::string text(reinterpret_cast<const char*>(data), size);
-  scene::Scene parsed;
-  try {
-    parsed = scene::parse_scene_json(text, "fuzz-scene.json");
-  } catch (const Error& error) {
-    fuzz::expect_clear_error(error, "fuzz-scene.json");
-    return 0;
-  }
-  const std::string written = scene::to_json(parsed);
-  scene::Scene reparsed;
-  try {
-    reparsed = scene::parse_scene_json(written, "fuzz-scene-written.json");
-  } catch (const Error& error) {
-    std::fprintf(stderr, "an accepted scene does not read back: %s\n%s\n", error.what(), written.c_str());
-    std::abort();
-  }
-  fuzz::expect(scene::to_json(reparsed) == written, "a written scene reads back to the same text");
+  const auto parse = [](const std::string& text, const std::string& file) {
+    return scene::parse_scene_json(text, file);
+  };
+  const auto write = [](const scene::Scene& s) { return scene::to_json(s); };
+  if (auto parsed = fuzz::accepted(parse, std::string(reinterpret_cast<const char*>(data), size), "fuzz-scene.json"))
+    fuzz::expect_round_trip(parse, write, *parsed);
   return 0;
 }

@@ -5,22 +5,11 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   using namespace relume;
-  const std::string text(reinterpret_cast<const char*>(data), size);
-  sprite::SpriteMeta parsed;
-  try {
-    parsed = sprite::parse_sprite_json(text, "fuzz-sprite.json");
-  } catch (const Error& error) {
-    fuzz::expect_clear_error(error, "fuzz-sprite.json");
-    return 0;
-  }
-  const std::string written = sprite::to_json(parsed);
-  sprite::SpriteMeta reparsed;
-  try {
-    reparsed = sprite::parse_sprite_json(written, "fuzz-sprite-written.json");
-  } catch (const Error& error) {
-    std::fprintf(stderr, "an accepted sprite.json does not read back: %s\n%s\n", error.what(), written.c_str());
-    std::abort();
-  }
-  fuzz::expect(sprite::to_json(reparsed) == written, "a written sprite.json reads back to the same text");
+  const auto parse = [](const std::string& text, const std::string& file) {
+    return sprite::parse_sprite_json(text, file);
+  };
+  const auto write = [](const sprite::SpriteMeta& m) { return sprite::to_json(m); };
+  if (auto parsed = fuzz::accepted(parse, std::string(reinterpret_cast<const char*>(data), size), "fuzz-sprite.json"))
+    fuzz::expect_round_trip(parse, write, *parsed);
   return 0;
 }

@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <string>
 #include <string_view>
 
@@ -29,6 +30,32 @@ inline void expect_clear_error(const Error& error, std::string_view file_name) {
 inline void expect(bool holds, const char* what) {
   if (!holds) {
     std::fprintf(stderr, "property does not hold: %s\n", what);
+    std::abort();
+  }
+}
+
+// Parses text with `parse(text, file_name)`: what is refused must be refused naming the file
+// (nullopt then); what is accepted is returned.
+template <typename Parse>
+auto accepted(const Parse& parse, const std::string& text, const std::string& file_name)
+    -> std::optional<decltype(parse(text, file_name))> {
+  try {
+    return parse(text, file_name);
+  } catch (const Error& error) {
+    expect_clear_error(error, file_name);
+    return std::nullopt;
+  }
+}
+
+// What a parser accepted, written back by `write`, parses again to the same text: nothing accepted is
+// lost or changed by the format's own writer.
+template <typename Parse, typename Write, typename Value>
+void expect_round_trip(const Parse& parse, const Write& write, const Value& value) {
+  const std::string written = write(value);
+  try {
+    expect(write(parse(written, "written-back")) == written, "a written-back document reads back to the same text");
+  } catch (const Error& error) {
+    std::fprintf(stderr, "an accepted document does not read back: %s\n%s\n", error.what(), written.c_str());
     std::abort();
   }
 }
