@@ -273,17 +273,18 @@ void put(float* out, const glm::dvec3& v) { out[0] = float(v.x), out[1] = float(
 FrameLights pack_lights(const lighting::LightSet* lights, const glm::dvec3& centre, LightLimits limits) {
   FrameLights l;
   if (!lights) return l;
-  l.ambient = {lights->ambient.colour.r, lights->ambient.colour.g, lights->ambient.colour.b};
+  const glm::dvec3 ambient = lighting::clamp_radiance(glm::dvec3(lights->ambient.colour));
+  l.ambient = {float(ambient.r), float(ambient.g), float(ambient.b)};
   uint32_t nd = 0, np = 0;
   for (const lighting::DirectionalLight& d : lights->directional) {
-    const double len = glm::length(d.toward);
-    if (!(len > 0.0)) continue;  // no direction: adds nothing (the reference), takes no slot
+    const std::optional<glm::dvec3> toward = lighting::unit_direction(d.toward);
+    if (!toward) continue;  // no direction: adds nothing (the reference), takes no slot
     if (nd == limits.directional) {
       ++l.dropped;
       continue;
     }
-    put(&l.dir_toward[3 * nd], d.toward / len);
-    put(&l.dir_colour[3 * nd], glm::dvec3(d.colour) * double(d.intensity));
+    put(&l.dir_toward[3 * nd], *toward);
+    put(&l.dir_colour[3 * nd], lighting::clamp_radiance(glm::dvec3(d.colour) * double(d.intensity)));
     ++nd;
   }
   for (const lighting::PointLight& p : lights->point) {
@@ -293,7 +294,7 @@ FrameLights pack_lights(const lighting::LightSet* lights, const glm::dvec3& cent
     }
     const double intensity = p.intensity > 0.0f ? double(p.intensity) : 0.0;
     put(&l.point_position[3 * np], p.position - centre);
-    put(&l.point_colour[3 * np], glm::dvec3(p.colour) * intensity);
+    put(&l.point_colour[3 * np], lighting::clamp_radiance(glm::dvec3(p.colour) * intensity));
     put(&l.point_falloff[3 * np], {std::max(double(p.k), 0.0), double(p.range), double(uint32_t(p.falloff))});
     ++np;
   }

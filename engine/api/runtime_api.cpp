@@ -445,6 +445,8 @@ ObjectHandle Runtime::create_object(const ObjectDesc& desc) {
   runtime::DrawObject d{sprite, to_glm(desc.position), desc.rotation_deg, {}};
   if (desc.clipped) {
     if (!finite(desc.clip.min) || !finite(desc.clip.max)) throw usage("ObjectDesc.clip: must be finite");
+    if (!(desc.clip.max.x >= desc.clip.min.x && desc.clip.max.y >= desc.clip.min.y && desc.clip.max.z >= desc.clip.min.z))
+      throw usage("ObjectDesc.clip: max must be >= min on every axis (as a scene's clip_box)");
     d.clip = runtime::ClipBox{to_glm(desc.clip.min), to_glm(desc.clip.max)};
   }
   m.objects.push_back(d);

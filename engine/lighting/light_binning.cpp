@@ -17,6 +17,24 @@ struct Disc {
   double radius;  // screen px; may be +infinity
 };
 
+// A light as the lists see it: listed wherever `strong` touches a tile; between `strong` and `weak` it
+// is a weak candidate, listed only in tiles where the weak candidates together could add more than half
+// the threshold (their bounds summed); past `weak` it adds less than threshold / (2 m) anywhere, m being
+// the number of lights with no finite range. So what a tile leaves out sums to less than the threshold,
+// however many lights it leaves out.
+struct BinnedLight {
+  Disc strong, weak;
+  const PointLight* light = nullptr;  // for the weak candidates' bounds
+  double zoom = 1.0;
+};
+
+// Screen distance from a point to a tile's closed rectangle.
+double distance_to_tile(glm::dvec2 c, int tx, int ty, int ts) {
+  const double dx = std::max({double(tx * ts) - c.x, 0.0, c.x - double((tx + 1) * ts)});
+  const double dy = std::max({double(ty * ts) - c.y, 0.0, c.y - double((ty + 1) * ts)});
+  return std::hypot(dx, dy);
+}
+
 // Visits every tile whose closed rectangle [tx*ts, (tx+1)*ts] x [...] the disc touches, a row at a time:
 // f(first tile index of the row, x0, x1). Huge or infinite radii are clamped in double before
 // converting, so they cannot overflow an int.
@@ -43,10 +61,12 @@ void visit_rows(const Disc& d, const TileLists& grid, F&& f) {
   }
 }
 
-// Three passes over each disc's rows of tiles: the total (in 64 bits, refused past the limit before
-// anything is allocated), the counts, then the fill. Filling in light order makes every list ascending
-// and the result independent of anything but the input.
-void bin_discs(const std::vector<Disc>& discs, const View& view, int tile_size, TileLists& out) {
+// Passes over each light's rows of tiles: the weak candidates' bounds summed per tile (only when some
+// light has no finite range), the total (in 64 bits, refused past the limit before anything is
+// allocated), the counts, then the fill. Filling in light order makes every list ascending and the
+// result independent of anything but the input.
+void bin_lights(const std::vector<BinnedLight>& lights, const View& view, int tile_size, double threshold,
+                TileLists& out) {
   out.tile_size = std::max(1, tile_size);
   const int ts = out.tile_size;
   out.tiles_x = std::max(0, (view.width + ts - 1) / ts);
@@ -55,40 +75,86 @@ void bin_discs(const std::vector<Disc>& discs, const View& view, int tile_size, 
   out.offsets.assign(tiles + 1, 0);  // assign/resize keep the capacity of a reused TileLists
   out.indices.clear();
   if (tiles == 0) return;
-  if (discs.size() > kMaxTileListEntries)
-    throw Error(ErrorKind::input, "light lists: " + std::to_string(discs.size()) + " lights of one kind; at most " +
+  if (lights.size() > kMaxTileListEntries)
+    throw Error(ErrorKind::input, "light lists: " + std::to_string(lights.size()) + " lights of one kind; at most " +
                                       std::to_string(kMaxTileListEntries) + " are binned");
 
+  // Which tiles list their weak candidates: where those could add half the threshold or more together.
+  std::vector<uint8_t> take_weak;
+  const bool any_weak = std::any_of(lights.begin(), lights.end(),
+                                    [](const BinnedLight& b) { return !(b.weak.radius <= b.strong.radius); });
+  if (any_weak) {
+    std::vector<double> weak_sum(tiles, 0.0);
+    for (const BinnedLight& b : lights) {
+      if (b.weak.radius <= b.strong.radius) continue;
+      visit_rows(b.weak, out, [&](size_t row, int x0, int x1) {
+        const int ty = int(row / size_t(out.tiles_x));
+        for (int tx = x0; tx <= x1; ++tx) {
+          const double d = distance_to_tile(b.weak.centre, tx, ty, ts);
+          if (d <= b.strong.radius) continue;  // listed anyway
+          weak_sum[row + size_t(tx)] += peak_contribution(*b.light, d / b.zoom);
+        }
+      });
+    }
+    take_weak.resize(tiles);
+    for (size_t t = 0; t < tiles; ++t) take_weak[t] = weak_sum[t] >= 0.5 * threshold;
+  }
+  // f(tile) for every tile the light is listed in.
+  auto listed = [&](const BinnedLight& b, auto&& f) {
+    const bool weak = !take_weak.empty() && !(b.weak.radius <= b.strong.radius);
+    visit_rows(weak ? b.weak : b.strong, out, [&](size_t row, int x0, int x1) {
+      const int ty = int(row / size_t(out.tiles_x));
+      for (int tx = x0; tx <= x1; ++tx) {
+        const size_t t = row + size_t(tx);
+        if (!weak || take_weak[t] || distance_to_tile(b.strong.centre, tx, ty, ts) <= b.strong.radius) f(t);
+      }
+    });
+  };
+
   uint64_t total = 0;
-  for (const Disc& d : discs) visit_rows(d, out, [&](size_t, int x0, int x1) { total += uint64_t(x1 - x0 + 1); });
+  for (const BinnedLight& b : lights) listed(b, [&](size_t) { ++total; });
   if (total > kMaxTileListEntries)
     throw Error(ErrorKind::input,
-                "light lists: " + std::to_string(discs.size()) + " lights reach " + std::to_string(total) +
+                "light lists: " + std::to_string(lights.size()) + " lights reach " + std::to_string(total) +
                     " (light, tile) pairs of a " + std::to_string(view.width) + "x" + std::to_string(view.height) +
                     " frame, more than the " + std::to_string(kMaxTileListEntries) +
                     " the lists hold; give the lights a range (or fewer lights, a smaller frame)");
 
-  for (const Disc& d : discs)
-    visit_rows(d, out, [&](size_t row, int x0, int x1) {
-      for (int tx = x0; tx <= x1; ++tx) ++out.offsets[row + size_t(tx) + 1];
-    });
+  for (const BinnedLight& b : lights) listed(b, [&](size_t t) { ++out.offsets[t + 1]; });
   for (size_t t = 0; t < tiles; ++t) out.offsets[t + 1] += out.offsets[t];
   out.indices.resize(out.offsets[tiles]);
   // offsets[t] serves as tile t's write cursor; afterwards it has advanced to the next tile's start,
   // so shifting the array down by one restores it.
-  for (size_t i = 0; i < discs.size(); ++i)
-    visit_rows(discs[i], out, [&](size_t row, int x0, int x1) {
-      for (int tx = x0; tx <= x1; ++tx) out.indices[out.offsets[row + size_t(tx)]++] = uint32_t(i);
-    });
+  for (size_t i = 0; i < lights.size(); ++i)
+    listed(lights[i], [&](size_t t) { out.indices[out.offsets[t]++] = uint32_t(i); });
   for (size_t t = tiles; t > 0; --t) out.offsets[t] = out.offsets[t - 1];
   out.offsets[0] = 0;
 }
 
-Disc disc_of(const PointLight& light, const View& view, double threshold) {
-  // An orthographic projection maps a sphere of radius r to a disc of radius r (times zoom): the
-  // rotation keeps lengths, and dropping the depth axis takes the sphere's silhouette.
-  return {to_screen(view, light.position), binning_radius(light, threshold) * view.zoom};
+// An orthographic projection maps a sphere of radius r to a disc of radius r (times zoom): the rotation
+// keeps lengths, and dropping the depth axis takes the sphere's silhouette.
+BinnedLight binned(const PointLight& light, const View& view, double threshold, size_t unbounded) {
+  const glm::dvec2 centre = to_screen(view, light.position);
+  BinnedLight b{{centre, binning_radius(light, threshold) * view.zoom}, {}, &light, view.zoom};
+  b.weak = b.strong;
+  if (unbounded > 1 && !has_finite_range(light))
+    b.weak.radius = binning_radius(light, threshold / (2.0 * double(unbounded))) * view.zoom;
+  return b;
 }
+
+template <typename Light>
+void bin(std::span<const Light> lights, const View& view, TileLists& out, int tile_size, double threshold,
+         const PointLight& (*point_of)(const Light&)) {
+  size_t unbounded = 0;
+  for (const Light& l : lights) unbounded += !has_finite_range(point_of(l));
+  std::vector<BinnedLight> binned_lights;
+  binned_lights.reserve(lights.size());
+  for (const Light& l : lights) binned_lights.push_back(binned(point_of(l), view, threshold, unbounded));
+  bin_lights(binned_lights, view, tile_size, threshold, out);
+}
+
+const PointLight& point_of_point(const PointLight& l) { return l; }
+const PointLight& point_of_spot(const SpotLight& l) { return l.light; }
 
 }  // namespace
 
@@ -104,26 +170,22 @@ std::optional<glm::dvec3> from_screen(const View& view, const glm::dvec2& screen
   return view.centre + *p;
 }
 
+bool has_finite_range(const PointLight& light) { return light.falloff == Falloff::inverse_square && light.range > 0.0f; }
+
 double binning_radius(const PointLight& light, double threshold) {
   // A windowed light is listed wherever it adds anything at all, however little: exact lists.
-  if (light.falloff == Falloff::inverse_square && light.range > 0.0f) return double(light.range);
+  if (has_finite_range(light)) return double(light.range);
   return influence_radius(light, threshold);
 }
 
 void bin_point_lights(std::span<const PointLight> lights, const View& view, TileLists& out, int tile_size,
                       double threshold) {
-  std::vector<Disc> discs;
-  discs.reserve(lights.size());
-  for (const PointLight& l : lights) discs.push_back(disc_of(l, view, threshold));
-  bin_discs(discs, view, tile_size, out);
+  bin(lights, view, out, tile_size, threshold, point_of_point);
 }
 
 void bin_spot_lights(std::span<const SpotLight> lights, const View& view, TileLists& out, int tile_size,
                      double threshold) {
-  std::vector<Disc> discs;
-  discs.reserve(lights.size());
-  for (const SpotLight& l : lights) discs.push_back(disc_of(l.light, view, threshold));
-  bin_discs(discs, view, tile_size, out);
+  bin(lights, view, out, tile_size, threshold, point_of_spot);
 }
 
 TileLists bin_point_lights(std::span<const PointLight> lights, const View& view, int tile_size, double threshold) {

@@ -1,8 +1,8 @@
 // Per-screen-tile light lists, built on the CPU every frame (the runtime uploads them), so each pixel
 // evaluates only the point and spot lights that can reach it. Directional and ambient lights are
 // global and never binned. Error bound (docs/LIGHTING.md): a light left out of a tile adds exactly 0
-// there if its falloff has a finite range, and less than `threshold` (of full scale, per light and
-// channel) otherwise.
+// there if its falloff has a finite range; all the others a tile leaves out add less than `threshold`
+// together (of full scale, per channel), however many.
 #pragma once
 
 #include <cstdint>
@@ -55,12 +55,18 @@ struct BinStats {
   size_t total = 0;  // sum of all list lengths
 };
 
-// World radius beyond which the binning drops a light: the range of a windowed inverse square (so the
-// lists are exact), influence_radius(light, threshold) for every other falloff.
+// Whether the light adds exactly nothing past some distance (a windowed inverse square).
+bool has_finite_range(const PointLight& light);
+
+// World radius beyond which a light adds less than `threshold` (influence_radius), or nothing at all
+// (the range of a windowed inverse square: those lists are exact).
 double binning_radius(const PointLight& light, double threshold);
 
-// A light is listed in a tile iff its projected disc (centre to_screen(position), radius
-// binning_radius * zoom) touches the tile's closed rectangle. Spot lights are binned by their sphere.
+// A light is listed in every tile its projected disc (centre to_screen(position), radius binning_radius
+// * zoom) touches. Of the m lights without a finite range, what a tile leaves out must also sum to less
+// than `threshold`, however many there are: a light past its disc but within the disc at
+// threshold / (2m) is listed too in the tiles where such lights could add threshold / 2 together (each
+// bounded by its peak at the tile's nearest point). Spot lights are binned by their sphere.
 TileLists bin_point_lights(std::span<const PointLight> lights, const View& view, int tile_size = 16,
                            double threshold = kDefaultThreshold);
 TileLists bin_spot_lights(std::span<const SpotLight> lights, const View& view, int tile_size = 16,

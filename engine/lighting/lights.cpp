@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include <glm/geometric.hpp>
+
 namespace relume::lighting {
 
 namespace {
@@ -11,12 +13,25 @@ namespace {
 // A negative k would make 1 + k d reach 0 (infinite light); treat it as "no falloff".
 double falloff_k(const PointLight& light) { return std::max(0.0, double(light.k)); }
 
-double peak(const PointLight& light) {
-  double c = std::max({double(light.colour.r), double(light.colour.g), double(light.colour.b)});
-  return std::max(0.0, double(light.intensity)) * std::max(0.0, c);
+double peak(const PointLight& light) {  // the most the light adds to a channel, as the renderers read it
+  const glm::dvec3 r = clamp_radiance(glm::dvec3(light.colour) * std::max(0.0, double(light.intensity)));
+  return std::max({0.0, r.r, r.g, r.b});
 }
 
 }  // namespace
+
+std::optional<glm::dvec3> unit_direction(const glm::dvec3& v) {
+  const double largest = std::max({std::abs(v.x), std::abs(v.y), std::abs(v.z)});
+  if (!(largest > 0.0) || !std::isfinite(largest)) return std::nullopt;
+  const glm::dvec3 scaled = v / largest;  // its largest component is +-1: the length is in [1, sqrt(3)]
+  return scaled / glm::length(scaled);
+}
+
+glm::dvec3 clamp_radiance(const glm::dvec3& radiance) {
+  glm::dvec3 out;
+  for (int c = 0; c < 3; ++c) out[c] = std::isnan(radiance[c]) ? 0.0 : std::min(radiance[c], kMaxRadiance);
+  return out;
+}
 
 double attenuation(const PointLight& light, double d) {
   double k = falloff_k(light);
@@ -38,6 +53,8 @@ double attenuation(const PointLight& light, double d) {
   }
   return 0.0;
 }
+
+double peak_contribution(const PointLight& light, double distance) { return peak(light) * attenuation(light, distance); }
 
 double influence_radius(const PointLight& light, double threshold) {
   const double inf = std::numeric_limits<double>::infinity();

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <cstddef>
+#include <optional>
 #include <vector>
 
 #include <glm/vec3.hpp>
@@ -86,8 +87,25 @@ inline constexpr size_t kMaxShadowedLights = 8;
 // How many of `lights` cast shadows, of every kind.
 size_t shadow_casters(const LightSet& lights);
 
+// The unit vector along `v`, with scaling, so every finite non-zero `v` has one: components near 1e308
+// overflow a plain length and subnormal ones underflow it (either made a valid light vanish). nullopt
+// for a zero or non-finite `v`. Every reader of a light's direction goes through it.
+std::optional<glm::dvec3> unit_direction(const glm::dvec3& v);
+
+// What a light contributes at most, per channel: colour x intensity, and the ambient term, are read
+// through clamp_radiance. 1e24 is far past anything that can be told from white, yet 2^20 such lights
+// summed through the sharpest specular peak stay finite in float: a light of intensity 3e38, or an
+// ambient of 1e39 (inf as a float), used to sum to inf and, times a black albedo, to NaN (written as 0:
+// black where it should be brightest). The reference and every renderer use it, so they agree.
+inline constexpr double kMaxRadiance = 1e24;
+glm::dvec3 clamp_radiance(const glm::dvec3& radiance);  // each channel min(x, kMaxRadiance); NaN -> 0
+
 // Attenuation al(d) of a point/spot light (double; the reference and the binning share it).
 double attenuation(const PointLight& light, double distance);
+
+// The most the light adds to any channel at `distance` (albedo <= 1, N.L <= 1): its peak, intensity *
+// max(colour) read through clamp_radiance, times al(distance).
+double peak_contribution(const PointLight& light, double distance);
 
 // Largest distance at which the light's peak contribution, intensity * max(colour) * al(d) (the most it
 // adds to any channel: albedo <= 1, N.L <= 1), is still >= threshold. 0 if it never reaches it,

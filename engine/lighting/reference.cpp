@@ -32,9 +32,9 @@ glm::dvec3 view_direction(double view_angle_deg) {
 }
 
 double spot_factor(const SpotLight& spot, const glm::dvec3& to_light_unit) {
-  double len = glm::length(spot.direction);
-  if (!(len > 0.0)) return 0.0;
-  double cos_angle = glm::dot(-to_light_unit, spot.direction / len);
+  const std::optional<glm::dvec3> axis = unit_direction(spot.direction);
+  if (!axis) return 0.0;
+  double cos_angle = glm::dot(-to_light_unit, *axis);
   double cos_outer = std::cos(double(spot.outer_deg) * (M_PI / 180.0));
   double cos_inner = std::cos(double(spot.inner_deg) * (M_PI / 180.0));
   if (cos_inner <= cos_outer) return cos_angle >= cos_outer ? 1.0 : 0.0;
@@ -44,8 +44,10 @@ double spot_factor(const SpotLight& spot, const glm::dvec3& to_light_unit) {
 
 double shininess(double gloss) { return shading::shininess_of_gloss(saturate(gloss)); }
 
+double exposure_of(const Options& options) { return std::clamp(options.exposure, 0.0, shading::kMaxExposure); }
+
 double tone_map(ToneMap op, double x) {
-  x = std::max(0.0, x);
+  x = std::isnan(x) ? 0.0 : std::clamp(x, 0.0, shading::kToneMapInputMax);
   switch (op) {
     case ToneMap::clamp: return saturate(x);
     case ToneMap::reinhard: return shading::tone_map_reinhard(x);
@@ -69,7 +71,7 @@ double display_slope(const Options& options) {
     u0 = u;
     g0 = g;
   }
-  return best * 1.001 * std::max(0.0, options.exposure);
+  return best * 1.001 * exposure_of(options);
 }
 
 Shaded shade(const Surface& s, const LightSet& lights, const Options& options, const ShadowTest& shadows) {
@@ -108,34 +110,34 @@ Shaded shade(const Surface& s, const LightSet& lights, const Options& options, c
   };
 
   for (const DirectionalLight& d : lights.directional) {
-    double len = glm::length(d.toward);
-    if (!(len > 0.0)) continue;
-    const glm::dvec3 l = d.toward / len;
+    const std::optional<glm::dvec3> toward = unit_direction(d.toward);
+    if (!toward) continue;
+    const glm::dvec3 l = *toward;
     std::optional<Caster> caster;
     if (d.shadow.enabled) caster = Caster{s.position + l * lights.shadows.reach, double(d.shadow.softness)};
-    add(l, dv(d.colour) * double(d.intensity), caster);
+    add(l, clamp_radiance(dv(d.colour) * double(d.intensity)), caster);
   }
   auto local = [&](const PointLight& p, const SpotLight* spot) {
     glm::dvec3 to = p.position - s.position;
     double d = glm::length(to);
     if (!(d > 0.0)) return;  // a light exactly at the surface point has no direction: adds nothing
     glm::dvec3 l = to / d;
-    double scale = attenuation(p, d) * double(p.intensity);
+    double scale = attenuation(p, d);
     if (spot) scale *= spot_factor(*spot, l);
-    if (scale <= 0.0) return;
+    if (scale <= 0.0 || !(p.intensity > 0.0f)) return;
     std::optional<Caster> caster;
     if (p.shadow.enabled) caster = Caster{p.position, double(p.shadow.softness)};
-    add(l, dv(p.colour) * scale, caster);
+    add(l, clamp_radiance(dv(p.colour) * double(p.intensity)) * scale, caster);
   };
   for (const PointLight& p : lights.point) local(p, nullptr);
   for (const SpotLight& sp : lights.spot) local(sp.light, &sp);
 
   Shaded out;
   out.specular = sum.specular;
-  out.linear = dv(lights.ambient.colour) * md + sum.diffuse + sum.specular;
+  out.linear = clamp_radiance(dv(lights.ambient.colour)) * md + sum.diffuse + sum.specular;
   for (int c = 0; c < 3; ++c) {
     double x = out.linear[c];
-    double display = paper ? saturate(x) : srgb_encode(tone_map(options.tone_map, options.exposure * x));
+    double display = paper ? saturate(x) : srgb_encode(tone_map(options.tone_map, exposure_of(options) * x));
     out.display[c] = 255.0 * display;
   }
   return out;

@@ -54,7 +54,10 @@ glm::dvec3 view_direction(double view_angle_deg);
 double spot_factor(const SpotLight& spot, const glm::dvec3& to_light_unit);
 
 double shininess(double gloss);         // exp2(1 + 10*gloss)
-double tone_map(ToneMap op, double x);  // per channel, x >= 0, result in [0,1]
+// Per channel, result in [0, 1]: x is read as clamped to [0, shading::kToneMapInputMax] (NaN as 0).
+double tone_map(ToneMap op, double x);
+// The exposure the model applies: options.exposure clamped to [0, shading::kMaxExposure].
+double exposure_of(const Options& options);
 double srgb_encode(double linear);      // IEC 61966-2-1, input clamped to [0,1]
 double srgb_decode(double encoded);
 

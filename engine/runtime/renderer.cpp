@@ -87,14 +87,14 @@ gpu::GpuPointLight to_gpu(const lighting::PointLight& l, const glm::dvec3& centr
   // As the reference: a negative k means no falloff, a light of intensity <= 0 adds nothing.
   const double intensity = l.intensity > 0.0f ? double(l.intensity) : 0.0;
   return gpu::GpuPointLight{v4(l.position - centre, double(uint32_t(l.falloff))),
-                            v4(glm::dvec3(l.colour) * intensity),
+                            v4(lighting::clamp_radiance(glm::dvec3(l.colour) * intensity)),
                             {std::max(l.k, 0.0f), l.range, 0.0f, 0.0f}};
 }
 
 gpu::GpuSpotLight to_gpu(const lighting::SpotLight& s, const glm::dvec3& centre) {
   const gpu::GpuPointLight base = to_gpu(s.light, centre);
-  const double len = glm::length(s.direction);
-  const glm::dvec3 axis = len > 0.0 ? s.direction / len : glm::dvec3(0.0, 0.0, -1.0);
+  const std::optional<glm::dvec3> unit_axis = lighting::unit_direction(s.direction);
+  const glm::dvec3 axis = unit_axis.value_or(glm::dvec3(0.0, 0.0, -1.0));
   const double cos_outer = std::cos(double(s.outer_deg) * (M_PI / 180.0));
   const double cos_inner = std::cos(double(s.inner_deg) * (M_PI / 180.0));
   gpu::GpuSpotLight g{base.position,
@@ -102,7 +102,7 @@ gpu::GpuSpotLight to_gpu(const lighting::SpotLight& s, const glm::dvec3& centre)
                       base.falloff,
                       v4(axis, cos_outer),
                       {float(cos_inner), cos_inner <= cos_outer ? 1.0f : 0.0f, 0.0f, 0.0f}};
-  if (!(len > 0.0)) g.radiance = {0, 0, 0, 0};  // the reference: a spot without an axis adds nothing
+  if (!unit_axis) g.radiance = {0, 0, 0, 0};  // the reference: a spot without an axis adds nothing
   return g;
 }
 
@@ -718,13 +718,13 @@ void Renderer::prepare_lights(const lighting::View& view, const FrameDesc& frame
     unshadowed_.directional.clear(), unshadowed_.point.clear(), unshadowed_.spot.clear();
     std::vector<gpu::GpuShadowLight> shadowed;
     for (const lighting::DirectionalLight& d : frame_lights.directional) {
-      const double len = glm::length(d.toward);
+      const std::optional<glm::dvec3> toward = lighting::unit_direction(d.toward);
       if (!d.shadow.enabled) {
         unshadowed_.directional.push_back(d);
-      } else if (len > 0.0) {
+      } else if (toward) {
         gpu::GpuSpotLight g{};
-        g.radiance = v4(glm::dvec3(d.colour) * double(d.intensity));
-        g.direction = v4(d.toward / len);
+        g.radiance = v4(lighting::clamp_radiance(glm::dvec3(d.colour) * double(d.intensity)));
+        g.direction = v4(*toward);
         shadowed.push_back(shadow_to_gpu(g, gpu::kShadowKindDirectional, d.shadow.softness));
       }
     }
@@ -752,9 +752,9 @@ void Renderer::prepare_lights(const lighting::View& view, const FrameDesc& frame
     lights = &unshadowed_;
   }
   for (const lighting::DirectionalLight& d : lights->directional) {
-    const double len = glm::length(d.toward);
-    if (!(len > 0.0)) continue;
-    out.directional.push_back({v4(d.toward / len), v4(glm::dvec3(d.colour) * double(d.intensity))});
+    const std::optional<glm::dvec3> toward = lighting::unit_direction(d.toward);
+    if (!toward) continue;
+    out.directional.push_back({v4(*toward), v4(lighting::clamp_radiance(glm::dvec3(d.colour) * double(d.intensity)))});
   }
   for (const lighting::PointLight& l : lights->point) out.point_lights.push_back(to_gpu(l, frame.view.centre));
   for (const lighting::SpotLight& s : lights->spot) out.spot_lights.push_back(to_gpu(s, frame.view.centre));
@@ -802,12 +802,12 @@ Renderer::PreparedFrame Renderer::prepare(VkExtent2D extent, const FrameDesc& fr
 
   const double width = extent.width, height = extent.height;
   const double t_min = out.t_min, t_max = out.t_max;
-  const glm::vec3 ambient = lights_of(frame).ambient.colour;
+  const glm::dvec3 ambient = lighting::clamp_radiance(glm::dvec3(lights_of(frame).ambient.colour));
   gpu::FrameUniforms& u = out.uniforms;
   u.screen = {float(width), float(height), float(1.0 / width), float(1.0 / height)};
   u.view_dir = v4(out.view_dir, frame.options.exposure);
   u.depth = {float(-1.0 / (t_max - t_min)), float(t_max / (t_max - t_min)), 0.0f, 0.0f};
-  u.ambient = {ambient.r, ambient.g, ambient.b, 0.0f};
+  u.ambient = v4(ambient);
   u.background = {frame.background.r, frame.background.g, frame.background.b, 1.0f};
   u.tiles = {uint32_t(point_tiles_.tile_size), uint32_t(point_tiles_.tiles_x), uint32_t(point_tiles_.tiles_y), 0u};
   u.counts = {uint32_t(out.directional.size()), uint32_t(out.point_lights.size()), uint32_t(out.spot_lights.size()),

@@ -135,7 +135,8 @@ LightKeyValue timeline_at(const LightTimeline& timeline, double time_s) {
   if (a->intensity && b->intensity) v.intensity = *a->intensity + (*b->intensity - *a->intensity) * f;
   if (a->color && b->color) v.color = *a->color + (*b->color - *a->color) * f;
   if (a->direction && b->direction) {
-    const glm::dvec3 from = glm::normalize(*a->direction), to = glm::normalize(*b->direction);
+    const glm::dvec3 from = lighting::unit_direction(*a->direction).value_or(glm::dvec3(0.0, 0.0, 1.0));
+    const glm::dvec3 to = lighting::unit_direction(*b->direction).value_or(from);
     const glm::dvec3 mid = from + (to - from) * f;
     v.direction = glm::length(mid) > 1e-9 ? glm::normalize(mid) : from;  // opposite keys: hold the first
   }
@@ -587,8 +588,9 @@ Scene parse_scene_json(const std::string& text, const std::filesystem::path& fil
         r.attenuation(list[i], path, l.falloff, l.k, l.range);
         if (const Json* v = r.optional(list[i], "inner_deg")) l.inner_deg = r.number(*v, path + ".inner_deg");
         if (const Json* v = r.optional(list[i], "outer_deg")) l.outer_deg = r.number(*v, path + ".outer_deg");
-        if (!(l.inner_deg >= 0.0 && l.inner_deg <= l.outer_deg && l.outer_deg < 90.0))
-          r.fail(path, "expected 0 <= inner_deg <= outer_deg < 90");
+        // As the API's SpotLightDesc: an inner angle at or past the outer one is a hard edge at the outer.
+        if (!(l.outer_deg > 0.0 && l.outer_deg <= 180.0)) r.fail(path + ".outer_deg", "expected a number in (0, 180]");
+        if (!(l.inner_deg >= 0.0 && l.inner_deg <= 180.0)) r.fail(path + ".inner_deg", "expected a number in [0, 180]");
         l.shadow = read_shadow(r, list[i], path);
         read_animation(r, list[i], path, l.timeline, l.flicker);
         s.lights.spot.push_back(l);

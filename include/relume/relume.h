@@ -136,7 +136,7 @@ struct ObjectDesc {
   Vec3 position;              // world px of the sprite's origin (where the model's origin projects)
   double rotation_deg = 0.0;  // about Z; the nearest pre-rendered facing is drawn
   bool clipped = false;       // draw only inside `clip`
-  ClipBox clip;
+  ClipBox clip;               // max >= min on every axis
 };
 
 struct AnimationInfo {

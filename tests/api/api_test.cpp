@@ -115,6 +115,9 @@ TEST_F(ApiTest, StaleHandlesAreRefusedAndNeverAliasANewObject) {
   EXPECT_THROW(runtime->set_light_intensity(sun, 2.0f), relume::Error);
   EXPECT_THROW(runtime->create_light(relume::PointLightDesc{.intensity = -1.0f}), relume::Error);
   EXPECT_THROW(runtime->set_position(b, {std::nan(""), 0, 0}), relume::Error);
+  // A clip box with max < min on an axis would hide the whole sprite: refused, as scene files refuse it.
+  EXPECT_THROW(runtime->create_object({.sprite = tile, .clipped = true, .clip = {{0, 0, 0}, {10, -1, 10}}}), relume::Error);
+  EXPECT_EQ(runtime->object_count(), 1u) << "a refused create creates nothing";
   // Owned-device calls only: record() belongs to the embedded path.
   EXPECT_THROW(runtime->record(VK_NULL_HANDLE, {}, 0), relume::Error);
 }

@@ -384,48 +384,69 @@ TEST(Binning, ToScreenFollowsTheDesignConvention) {
   EXPECT_NEAR(s.y, 50.0 - sy, 1e-12);
 }
 
-TEST(Binning, UnlistedLightsStayBelowTheThresholdAndListsMatchBruteForce) {
+TEST(Binning, UnlistedLightsStayBelowTheThresholdTogetherAndListsMatchBruteForce) {
   const View v = test_view();
   const int ts = 16;
+  const double t = kDefaultThreshold;
   std::vector<PointLight> lights = random_lights(v, 240, 7);
   TileLists lists = bin_point_lights(lights, v, ts);
   ASSERT_EQ(lists.tiles_x, 11);
   ASSERT_EQ(lists.tiles_y, 7);
+  size_t unbounded = 0;
+  for (const PointLight& p : lights) unbounded += !has_finite_range(p);
+  ASSERT_GT(unbounded, 10u);
 
+  auto peak_of = [](const PointLight& p) { return double(p.intensity) * std::max({p.colour.r, p.colour.g, p.colour.b}); };
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> depth(-400.0, 400.0);
-  size_t unlisted_checked = 0, listed_total = 0;
+  size_t unlisted_checked = 0, listed_total = 0, weak_listed = 0;
   for (int ty = 0; ty < lists.tiles_y; ++ty) {
     for (int tx = 0; tx < lists.tiles_x; ++tx) {
       auto list = lists.tile(tx, ty);
       ASSERT_TRUE(std::is_sorted(list.begin(), list.end()));
       ASSERT_EQ(std::adjacent_find(list.begin(), list.end()), list.end());
       listed_total += list.size();
-      // Brute force, an independent path: closest point of the tile rectangle to each projected light.
-      std::vector<uint32_t> want;
+      // Brute force, an independent path: the tile rectangle's closest point to each projected light;
+      // listed within the light's own disc, and within its disc at t / (2m) where the lights there
+      // could add t / 2 together (light_binning.h).
+      std::vector<double> distance(lights.size());
+      double weak_sum = 0.0;
       for (size_t i = 0; i < lights.size(); ++i) {
         glm::dvec2 c = to_screen(v, lights[i].position);
         double dx = std::max({double(tx * ts) - c.x, 0.0, c.x - double((tx + 1) * ts)});
         double dy = std::max({double(ty * ts) - c.y, 0.0, c.y - double((ty + 1) * ts)});
-        if (std::hypot(dx, dy) <= binning_radius(lights[i], kDefaultThreshold) * v.zoom) want.push_back(uint32_t(i));
+        distance[i] = std::hypot(dx, dy);
+        const bool strong = distance[i] <= binning_radius(lights[i], t) * v.zoom;
+        if (!strong && !has_finite_range(lights[i]) &&
+            distance[i] <= binning_radius(lights[i], t / (2.0 * double(unbounded))) * v.zoom)
+          weak_sum += peak_of(lights[i]) * attenuation(lights[i], distance[i] / v.zoom);
+      }
+      std::vector<uint32_t> want;
+      for (size_t i = 0; i < lights.size(); ++i) {
+        const bool strong = distance[i] <= binning_radius(lights[i], t) * v.zoom;
+        const bool weak = !strong && !has_finite_range(lights[i]) &&
+                          distance[i] <= binning_radius(lights[i], t / (2.0 * double(unbounded))) * v.zoom;
+        if (strong || (weak && weak_sum >= 0.5 * t)) want.push_back(uint32_t(i));
+        weak_listed += weak && weak_sum >= 0.5 * t;
       }
       EXPECT_EQ(std::vector<uint32_t>(list.begin(), list.end()), want) << tx << "," << ty;
 
       for (int y = ty * ts; y < std::min(v.height, (ty + 1) * ts); ++y) {
         for (int x = tx * ts; x < std::min(v.width, (tx + 1) * ts); ++x) {
           glm::dvec3 q = unproject(v, x + 0.5, y + 0.5, depth(rng));
+          double bounds = 0.0, reference = 0.0;
           for (size_t i = 0; i < lights.size(); ++i) {
             if (std::binary_search(list.begin(), list.end(), uint32_t(i))) continue;
             const PointLight& p = lights[i];
             // Worst case over all depths this pixel can show: the point of its view ray nearest the light.
             glm::dvec2 c = to_screen(v, p.position);
             double nearest = std::hypot(c.x - (x + 0.5), c.y - (y + 0.5)) / v.zoom;
-            double peak = double(p.intensity) * std::max({p.colour.r, p.colour.g, p.colour.b});
-            double bound = peak * attenuation(p, nearest);
-            if (p.falloff == Falloff::inverse_square && p.range > 0.0f) {
+            double bound = peak_of(p) * attenuation(p, nearest);
+            if (has_finite_range(p)) {
               ASSERT_EQ(bound, 0.0) << "finite range: a culled light adds exactly nothing";
             }
-            ASSERT_LT(bound, kDefaultThreshold);
+            ASSERT_LT(bound, t);
+            bounds += bound;
             // And through the reference itself, at a random depth, facing the light, white albedo.
             LightSet one;
             one.point.push_back(p);
@@ -433,15 +454,49 @@ TEST(Binning, UnlistedLightsStayBelowTheThresholdAndListsMatchBruteForce) {
             s.position = q;
             s.normal = glm::normalize(p.position - q);
             Shaded r = shade(s, one, paper_options());
-            ASSERT_LT(std::max({r.linear.r, r.linear.g, r.linear.b}), kDefaultThreshold);
+            reference += std::max({r.linear.r, r.linear.g, r.linear.b});
             ++unlisted_checked;
           }
+          // However many lights a tile leaves out, together they stay below the threshold.
+          ASSERT_LT(bounds, t) << "pixel " << x << "," << y;
+          ASSERT_LT(reference, t) << "pixel " << x << "," << y;
         }
       }
     }
   }
   EXPECT_GT(unlisted_checked, 100000u);  // the test exercised culling, not just full lists
   EXPECT_GT(listed_total, 0u);
+  std::printf("%zu (light, tile) pairs listed, %zu of them weak candidates\n", listed_total, weak_listed);
+}
+
+// Issue 11: sixteen paper-linear lights, each just past its own disc from a tile, add about 0.155 of an
+// 8-bit step each there: 2.4 steps together, all of it culled when each light was judged alone.
+TEST(Binning, ManyWeakLightsAreNotCulledPastTheBoundTogether) {
+  View v;
+  v.width = 256;
+  v.height = 256;
+  v.angle_deg = 90.0;  // top-down: screen distance is ground distance
+  const double t = kDefaultThreshold;
+  std::vector<PointLight> lights;
+  const double r = binning_radius(point({}, Falloff::paper_linear, 1.0f), t);
+  for (int i = 0; i < 16; ++i) {
+    const double a = 2.0 * M_PI * i / 16.0;
+    // Just past its own disc from the centre tile's nearest point (the tile spans [128, 144)).
+    lights.push_back(point({136.0 - 128.0 + (r + 12.0) * std::cos(a), (r + 12.0) * std::sin(a), 0.0},
+                           Falloff::paper_linear, 1.0f));
+  }
+  const TileLists lists = bin_point_lights(lights, v, 16);
+  double culled = 0.0;
+  const glm::dvec2 pixel{136.5, 128.5};  // a pixel of the tile (8, 8)
+  auto listed = lists.tile(8, 8);
+  for (size_t i = 0; i < lights.size(); ++i) {
+    if (std::binary_search(listed.begin(), listed.end(), uint32_t(i))) continue;
+    const glm::dvec2 c = to_screen(v, lights[i].position);
+    culled += attenuation(lights[i], glm::length(c - pixel));
+  }
+  double each = attenuation(lights[0], r + 12.0);
+  EXPECT_GT(each * 16.0, t) << "the scene must be one where judging lights alone culls too much";
+  EXPECT_LT(culled, t);
 }
 
 TEST(Binning, PaperLinearFalloffReachesEveryTile) {

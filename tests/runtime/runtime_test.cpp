@@ -513,6 +513,87 @@ TEST_F(RuntimeTest, RemovedSpritesFreeTheirPagesAndTheLimitHolds) {
   pages.add("f", test::make_dome({.radius = 10.0}));  // nothing leaked: room on the pages is as before
 }
 
+// Valid values that break naive arithmetic (issue 11): directions whose plain length overflows or
+// underflows, intensities and an ambient past float's range, exposures huge and tiny. Each frame matches
+// the double reference, and what should be bright is bright: no light vanishes, no NaN turns black.
+TEST_F(RuntimeTest, HardLightValuesMatchTheReferenceAndStayBright) {
+  const lighting::Surface up{.albedo = glm::dvec3(0.5), .normal = {0.0, 0.0, 1.0}};
+  auto lit = [](const lighting::LightSet& lights, const lighting::Options& o, const lighting::Surface& s) {
+    return lighting::shade(s, lights, o).display;
+  };
+  auto directional = [](glm::dvec3 toward) {
+    lighting::LightSet set;
+    lighting::DirectionalLight d;
+    d.toward = toward;
+    set.directional.push_back(d);
+    return set;
+  };
+  const glm::dvec3 plain = lit(directional({1, 1, 1}), {}, up);
+  ASSERT_GT(plain.r, 50.0);
+  for (glm::dvec3 toward : {glm::dvec3(1e308, 1e308, 1e308), glm::dvec3(1e-308, 1e-308, 1e-308)}) {
+    EXPECT_NEAR(lit(directional(toward), {}, up).r, plain.r, 1e-9) << toward.x;
+    expect_matches_reference(test::make_dome({}), directional(toward), {}, "directional toward " + std::to_string(toward.x));
+  }
+  const glm::dvec3 side = lit(directional({1, 0, 0}), {}, {.albedo = glm::dvec3(0.5), .normal = {1.0, 0.0, 0.0}});
+  EXPECT_NEAR(lit(directional({5e-324, 0, 0}), {}, {.albedo = glm::dvec3(0.5), .normal = {1.0, 0.0, 0.0}}).r, side.r,
+              1e-9);
+  expect_matches_reference(test::make_dome({}), directional({5e-324, 0, 0}), {}, "directional toward 5e-324");
+
+  lighting::LightSet spot_set;
+  lighting::SpotLight spot;
+  spot.light = point({-60, 0, 60}, Falloff::paper_linear, 0.001f);
+  spot.direction = {1e308, 0, -1e308};  // down at 45 degrees, toward the dome
+  spot.outer_deg = 40;
+  spot_set.spot.push_back(spot);
+  lighting::LightSet spot_unit = spot_set;
+  spot_unit.spot[0].direction = {1, 0, -1};
+  const lighting::Surface facing{.albedo = glm::dvec3(0.5), .normal = glm::normalize(glm::dvec3(-1, 0, 1))};
+  EXPECT_GT(lit(spot_set, {}, facing).r, 50.0);
+  EXPECT_NEAR(lit(spot_set, {}, facing).r, lit(spot_unit, {}, facing).r, 1e-9);
+  expect_matches_reference(test::make_dome({}), spot_set, {}, "spot axis 1e308");
+
+  // Past float's range: a light of 3e38 (two of them sum to inf in float) and an ambient of 1e39 (inf as
+  // a float). Both models stay white where lit, the extended one through every tone map.
+  lighting::LightSet blinding = directional({0, 0, 1});
+  blinding.directional[0].intensity = 3e38f;
+  blinding.directional.push_back(blinding.directional[0]);
+  blinding.ambient.colour = glm::vec3(float(1e39));
+  for (lighting::ToneMap op : {lighting::ToneMap::clamp, lighting::ToneMap::reinhard, lighting::ToneMap::aces_fitted})
+    for (lighting::Mode mode : {lighting::Mode::paper, lighting::Mode::extended}) {
+      lighting::Options o;
+      o.mode = mode;
+      o.tone_map = op;
+      EXPECT_NEAR(lit(blinding, o, up).r, 255.0, 0.5) << int(mode) << " " << int(op);
+      expect_matches_reference(test::make_dome({.gloss = 0.6}), blinding, o,
+                               "blinding, mode " + std::to_string(int(mode)) + " tone map " + std::to_string(int(op)));
+    }
+  // ACES returned NaN once exposure x intensity passed about 1.2e19; a tiny exposure is black.
+  for (double exposure : {1e20, 1e38, 1e-30}) {
+    lighting::Options o;
+    o.mode = lighting::Mode::extended;
+    o.exposure = exposure;
+    EXPECT_NEAR(lit(directional({0, 0, 1}), o, up).r, exposure > 1.0 ? 255.0 : 0.0, 0.5) << exposure;
+    expect_matches_reference(test::make_dome({}), directional({0, 0, 1}), o, "exposure " + std::to_string(exposure));
+  }
+}
+
+// Issue 11's culling case on the GPU: sixteen weak paper-linear lights (k = 1) in a ring just past their
+// influence radius from the dome; judged one by one every tile culled them all, 2.4 steps too dark.
+TEST_F(RuntimeTest, ManyWeakLightsStayWithinTheCullingBound) {
+  lighting::LightSet ring;
+  const double r = lighting::influence_radius(point({}, Falloff::paper_linear, 1.0f), lighting::kDefaultThreshold);
+  for (int i = 0; i < 16; ++i) {
+    const double a = 2.0 * M_PI * (i + 0.5) / 16.0;
+    // Top-down, so screen distance is ground distance: every tile around the dome is past each light's
+    // own disc (the nearest tile corner is 36 + 16 px from the centre), yet the dome's sides face them.
+    ring.point.push_back(point({(r + 60.0) * std::cos(a), (r + 60.0) * std::sin(a), 0.0}, Falloff::paper_linear, 1.0f));
+  }
+  ring.ambient.colour = glm::vec3(0.2f);
+  const Comparison c = expect_matches_reference(test::make_dome({.radius = 36.0, .view_angle_deg = 90.0}), ring, {},
+                                                "sixteen weak lights");
+  EXPECT_LE(c.max_error, 1.0);
+}
+
 TEST_F(RuntimeTest, ZoomedViewMatchesReference) {
   // Zoom 2: each texel covers 2x2 screen pixels (nearest texel, as the reference maps them).
   expect_matches_reference(test::make_dome({.radius = 28.0}), mixed_lights(), {}, "zoom 2", glm::dvec3(0.0), {}, 2.0);

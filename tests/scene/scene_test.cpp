@@ -607,6 +607,16 @@ TEST(SceneJson, MotionIntensityOutputAndSpecularErrorsNameTheFileAndTheJsonPath)
             f + "lights.spot[0].motion.orbit.period_s: missing");
   EXPECT_EQ(with_lights(R"({"directional": [{"direction": [1, 0, 0], "color": [1, 1, 1], "motion": {}}]})"),
             f + "lights.directional[0].motion.spin: missing");
+  // Spot angles as the API takes them (docs/SCENE_FORMAT.md): inner past outer is a hard edge.
+  auto spot_with = [&](const std::string& angles) {
+    return with_lights(R"({"spot": [{"position": [0, 0, 9], "direction": [0, 0, -1], "color": [1, 1, 1], "range": 9, )" +
+                       angles + "}]}");
+  };
+  EXPECT_EQ(spot_with(R"("inner_deg": -1, "outer_deg": 30)"), f + "lights.spot[0].inner_deg: expected a number in [0, 180]");
+  EXPECT_EQ(spot_with(R"("inner_deg": 0, "outer_deg": 0)"), f + "lights.spot[0].outer_deg: expected a number in (0, 180]");
+  EXPECT_EQ(spot_with(R"("inner_deg": 10, "outer_deg": 181)"), f + "lights.spot[0].outer_deg: expected a number in (0, 180]");
+  EXPECT_EQ(spot_with(R"("inner_deg": 40, "outer_deg": 30)"), "(no error)");
+  EXPECT_EQ(spot_with(R"("inner_deg": 0, "outer_deg": 135)"), "(no error)");
   EXPECT_EQ(broken("\"specular\": false", "\"specular\": \"no\""), f + "lighting.specular: expected true or false");
   EXPECT_EQ(broken("\"fps\": 60.0", "\"fps\": \"60\""), f + "output.fps: expected a number");
   EXPECT_EQ(broken("\"fps\": 60.0", "\"frame_rate\": 60.0"), f + "output.frame_rate: unknown key");

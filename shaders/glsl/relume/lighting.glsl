@@ -11,7 +11,8 @@ float srgb_decode(float x) { return linear_from_srgb(clamp(x, 0.0, 1.0)); }
 vec3 srgb_decode(vec3 c) { return vec3(srgb_decode(c.r), srgb_decode(c.g), srgb_decode(c.b)); }
 
 vec3 tone_map(vec3 x) {
-  x = max(x, vec3(0.0));
+  // NaN (comparisons false) and negatives to 0, then the tone maps' domain (relume/shading.h).
+  x = mix(vec3(0.0), min(x, vec3(RELUME_TONE_MAP_INPUT_MAX)), greaterThan(x, vec3(0.0)));
   if (spec_tone_map == kToneMapReinhard)
     return vec3(tone_map_reinhard(x.r), tone_map_reinhard(x.g), tone_map_reinhard(x.b));
   if (spec_tone_map == kToneMapAcesFitted)
@@ -223,7 +224,7 @@ vec3 shade(ShadeInput surface, vec2 pixel) {
   for (uint i = 0u; i < spec_shadow_lights; ++i) add_shadowed(s, surface.position, light_uniforms.shadow[i]);
 
   vec3 linear = frame.ambient.rgb * md + s.sum;
-  return paper ? clamp(linear, 0.0, 1.0) : srgb_encode(tone_map(frame.view_dir.w * linear));
+  return paper ? clamp(linear, 0.0, 1.0) : srgb_encode(tone_map(min(frame.view_dir.w, RELUME_MAX_EXPOSURE) * linear));
 }
 
 // What to write to the colour target for a display value: an sRGB target encodes by itself.

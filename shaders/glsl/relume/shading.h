@@ -27,7 +27,13 @@ RELUME_FN linear_from_srgb(real x) {
   return x <= real(0.04045) ? x / real(12.92) : RELUME_POW((x + real(0.055)) / real(1.055), real(2.4));
 }
 
-// Tone maps for x >= 0 (results may exceed 1 only for the unclamped forms; callers saturate).
+// Tone maps take x in [0, kToneMapInputMax]: both are within 1e-6 of their limits there (the same
+// 8-bit code as any larger x), and ACES' x * x stays finite in float (past about 1.8e19 it overflowed
+// and inf / inf gave NaN: black where the light was brightest). Exposure is read as at most
+// kMaxExposure, so exposure x linear stays ordered (never inf x 0). Results may exceed 1 only for the
+// unclamped forms; callers saturate.
+#define RELUME_TONE_MAP_INPUT_MAX 1.0e6
+#define RELUME_MAX_EXPOSURE 1.0e30
 RELUME_FN tone_map_reinhard(real x) { return x / (real(1.0) + x); }
 // Narkowicz 2015's fit of the ACES RRT + ODT.
 RELUME_FN tone_map_aces_fitted(real x) {
@@ -38,6 +44,12 @@ RELUME_FN tone_map_aces_fitted(real x) {
 #define RELUME_SHININESS_OCTAVES 10.0
 RELUME_FN shininess_of_gloss(real gloss) { return RELUME_EXP2(real(1.0) + real(RELUME_SHININESS_OCTAVES) * gloss); }
 
+#ifdef __cplusplus
+inline constexpr double kToneMapInputMax = RELUME_TONE_MAP_INPUT_MAX;
+inline constexpr double kMaxExposure = RELUME_MAX_EXPOSURE;
+#undef RELUME_TONE_MAP_INPUT_MAX
+#undef RELUME_MAX_EXPOSURE
+#endif
 #undef RELUME_FN
 #undef RELUME_SHININESS_OCTAVES
 #undef RELUME_POW
