@@ -107,13 +107,24 @@ void on_scroll(GLFWwindow*, double, double y) {
 // back to the largest size of its shape that fits, and not drawn until it is: true while it waits.
 bool fit_window_to_device(platform::Window& window, const runtime::FrameLimits& limits) {
   static bool told = false;
+  static int waits = 0;  // in a row: a window manager that keeps the size must not stall the viewer silently
   const VkExtent2D size = window.framebuffer_extent();
   const VkExtent2D fit = runtime::clamp_frame_extent(limits, size, kSwapchainTexelBytes, false);
-  if (fit.width == size.width && fit.height == size.height) return false;
+  if (fit.width == size.width && fit.height == size.height) {
+    waits = 0;
+    return false;
+  }
   if (!std::exchange(told, true))
     std::fprintf(stderr, "%s: note: the window was made %ux%u, larger than %s can draw: shrinking it to %ux%u\n",
                  command_prefix().c_str(), size.width, size.height, limits.device_name.c_str(), fit.width, fit.height);
-  window.set_size(fit.width, fit.height);
+  if (++waits > 100)  // five seconds
+    throw Error(ErrorKind::gpu, "the window stays " + std::to_string(size.width) + "x" + std::to_string(size.height) +
+                                    " pixels, larger than " + limits.device_name + " can draw; make it smaller");
+  // The window's size is in screen coordinates, its framebuffer's in pixels (they differ on HiDPI).
+  const VkExtent2D screen = window.size();
+  const double scale_x = size.width ? double(screen.width) / size.width : 1.0;
+  const double scale_y = size.height ? double(screen.height) / size.height : 1.0;
+  window.set_size(std::max(1u, uint32_t(fit.width * scale_x)), std::max(1u, uint32_t(fit.height * scale_y)));
   window.wait_events(0.05);
   return true;
 }

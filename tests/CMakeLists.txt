@@ -240,7 +240,12 @@ relume_cli_test(Faults.BadSettingIsAUsageError RC 2
 add_test(NAME View.LosingTheDisplayIsAnOrderlyGpuError
          COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/view_display_lost_test.sh $<TARGET_FILE:relume>
                  ${SHARED_DIR}/seed-assets/maps/testMap.yaml)
-set_tests_properties(View.LosingTheDisplayIsAnOrderlyGpuError PROPERTIES ENVIRONMENT "${RELUME_TEST_ENV}" TIMEOUT 60)
+set(view_drawing_after_s 4)
+if(RELUME_SANITIZE)
+  set(view_drawing_after_s 20)  # ten times slower to its first frame
+endif()
+set_tests_properties(View.LosingTheDisplayIsAnOrderlyGpuError PROPERTIES
+                     ENVIRONMENT "${RELUME_TEST_ENV};RELUME_VIEW_DRAWING_AFTER_S=${view_drawing_after_s}" TIMEOUT 90)
 relume_cli_test(View.ScreenshotWithoutFramesIsAUsageError RC 2
   COMMAND $<TARGET_FILE:relume> view ${SHARED_DIR}/seed-assets/maps/testMap.yaml --screenshot ${CLI_OUT}/x.png
   STDERR "--screenshot needs --frames")

@@ -11,7 +11,7 @@ while [ ! -s "$work/display" ] && [ $i -lt 100 ]; do sleep 0.1; i=$((i + 1)); do
 [ -s "$work/display" ] || { echo "Xvfb did not start"; kill $server; exit 1; }
 DISPLAY=":$(head -n1 "$work/display")" "$1" view "$2" >"$work/log" 2>&1 &
 viewer=$!
-sleep 4  # drawing by now (the first frame takes about a second on lavapipe)
+sleep "${RELUME_VIEW_DRAWING_AFTER_S:-4}"  # drawing by now (the first frame takes about a second on lavapipe)
 kill $server
 wait $viewer
 rc=$?

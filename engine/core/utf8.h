@@ -1,4 +1,4 @@
-// Whether bytes are well-formed UTF-8 (RFC 3629: no overlong forms, no surrogates, at most U+10FFFF).
+// Text checks for names. Whether bytes are well-formed UTF-8 (RFC 3629: no overlong forms, no surrogates, at most U+10FFFF).
 // Every name a format accepts must be, since sprite.json and scene.json (JSON) can only hold UTF-8:
 // YAML readers do not check it, and a name that cannot be written back would fail far from its file.
 #pragma once
@@ -38,6 +38,13 @@ inline bool is_valid_utf8(std::string_view text) {
     i += length;
   }
   return true;
+}
+
+// C0 controls and DEL: no name may hold them (a NUL would cut a path short where it is opened).
+inline bool has_control_character(std::string_view text) {
+  for (char c : text)
+    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) return true;
+  return false;
 }
 
 }  // namespace relume

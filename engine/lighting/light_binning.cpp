@@ -83,7 +83,7 @@ void bin_lights(const std::vector<BinnedLight>& lights, const View& view, int ti
   std::vector<uint8_t> take_weak;
   const bool any_weak = std::any_of(lights.begin(), lights.end(),
                                     [](const BinnedLight& b) { return !(b.weak.radius <= b.strong.radius); });
-  if (any_weak) {
+  if (any_weak) {  // only lights without a finite range have weak candidates; the strong disc bounds them
     std::vector<double> weak_sum(tiles, 0.0);
     for (const BinnedLight& b : lights) {
       if (b.weak.radius <= b.strong.radius) continue;
@@ -111,8 +111,15 @@ void bin_lights(const std::vector<BinnedLight>& lights, const View& view, int ti
     });
   };
 
+  // Counted by row spans where no tile-by-tile test is needed: a frame of millions of unbounded lights is
+  // refused at once (a weak candidate's tiles are counted one by one, at most the frame's tiles each).
   uint64_t total = 0;
-  for (const BinnedLight& b : lights) listed(b, [&](size_t) { ++total; });
+  for (const BinnedLight& b : lights) {
+    if (take_weak.empty() || b.weak.radius <= b.strong.radius)
+      visit_rows(b.strong, out, [&](size_t, int x0, int x1) { total += uint64_t(x1 - x0 + 1); });
+    else
+      listed(b, [&](size_t) { ++total; });
+  }
   if (total > kMaxTileListEntries)
     throw Error(ErrorKind::input,
                 "light lists: " + std::to_string(lights.size()) + " lights reach " + std::to_string(total) +

@@ -21,8 +21,9 @@ double peak(const PointLight& light) {  // the most the light adds to a channel,
 }  // namespace
 
 std::optional<glm::dvec3> unit_direction(const glm::dvec3& v) {
+  if (!std::isfinite(v.x) || !std::isfinite(v.y) || !std::isfinite(v.z)) return std::nullopt;
   const double largest = std::max({std::abs(v.x), std::abs(v.y), std::abs(v.z)});
-  if (!(largest > 0.0) || !std::isfinite(largest)) return std::nullopt;
+  if (!(largest > 0.0)) return std::nullopt;
   const glm::dvec3 scaled = v / largest;  // its largest component is +-1: the length is in [1, sqrt(3)]
   return scaled / glm::length(scaled);
 }

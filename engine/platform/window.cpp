@@ -44,7 +44,11 @@ int on_x_io_error(void*) {
 void install_x_io_error_handler() {
   using Handler = int (*)(void*);
   using SetHandler = Handler (*)(Handler);
-  if (void* set = dlsym(RTLD_DEFAULT, "XSetIOErrorHandler")) reinterpret_cast<SetHandler>(set)(on_x_io_error);
+  void* set = dlsym(RTLD_DEFAULT, "XSetIOErrorHandler");
+  if (!set) {  // a GLFW that loads libX11 privately (3.4 does): find it among the loaded libraries
+    if (void* x11 = dlopen("libX11.so.6", RTLD_LAZY | RTLD_NOLOAD)) set = dlsym(x11, "XSetIOErrorHandler");
+  }
+  if (set) reinterpret_cast<SetHandler>(set)(on_x_io_error);
 }
 
 void acquire_glfw() {
@@ -131,6 +135,12 @@ VkExtent2D Window::framebuffer_extent() const {
   int width = 0, height = 0;
   glfwGetFramebufferSize(window_, &width, &height);
   return {uint32_t(width), uint32_t(height)};
+}
+
+VkExtent2D Window::size() const {
+  int width = 0, height = 0;
+  glfwGetWindowSize(window_, &width, &height);
+  return {uint32_t(std::max(width, 0)), uint32_t(std::max(height, 0))};
 }
 
 bool Window::take_resized() { return std::exchange(resized_, false); }

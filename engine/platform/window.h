@@ -39,7 +39,8 @@ class Window {
   bool should_close() const;
   void poll_events() const;
   void wait_events(double timeout_s) const;
-  VkExtent2D framebuffer_extent() const;
+  VkExtent2D framebuffer_extent() const;  // pixels
+  VkExtent2D size() const;                // screen coordinates (set_size's units)
   // True once after the framebuffer changed size (the swapchain must be rebuilt).
   bool take_resized();
   void set_size(uint32_t width, uint32_t height);

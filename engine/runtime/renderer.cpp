@@ -760,8 +760,16 @@ void Renderer::prepare_lights(const lighting::View& view, const FrameDesc& frame
   for (const lighting::SpotLight& s : lights->spot) out.spot_lights.push_back(to_gpu(s, frame.view.centre));
 
   const double threshold = binning_threshold(frame.options, specular);
-  lighting::bin_point_lights(lights->point, view, point_tiles_, desc_.tile_size, threshold);
-  lighting::bin_spot_lights(lights->spot, view, spot_tiles_, desc_.tile_size, threshold);
+  // The two kinds share the bound: each gets the share of the threshold its lights of unbounded reach
+  // hold, so what a pixel's tile leaves out of both lists stays below it together.
+  size_t unbounded_points = 0, unbounded_spots = 0;
+  for (const lighting::PointLight& l : lights->point) unbounded_points += !lighting::has_finite_range(l);
+  for (const lighting::SpotLight& l : lights->spot) unbounded_spots += !lighting::has_finite_range(l.light);
+  const double unbounded = double(std::max<size_t>(1, unbounded_points + unbounded_spots));
+  const double point_share = unbounded_spots ? double(unbounded_points) / unbounded : 1.0;
+  const double spot_share = unbounded_points ? double(unbounded_spots) / unbounded : 1.0;
+  lighting::bin_point_lights(lights->point, view, point_tiles_, desc_.tile_size, threshold * std::max(point_share, 1e-9));
+  lighting::bin_spot_lights(lights->spot, view, spot_tiles_, desc_.tile_size, threshold * std::max(spot_share, 1e-9));
   flatten(point_tiles_, out.point_tiles);
   flatten(spot_tiles_, out.spot_tiles);
 

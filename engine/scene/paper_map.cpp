@@ -69,7 +69,7 @@ PaperMap parse_paper_map_yaml(const std::string& text, const std::filesystem::pa
     if (!tiles[i].IsScalar() || tiles[i].Scalar().empty())
       throw SpriteFormatError(file, "tiles[" + std::to_string(i) + "]", "expected a sprite folder");
     const std::string& tile = tiles[i].Scalar();
-    if (!is_valid_utf8(tile) || std::any_of(tile.begin(), tile.end(), [](char c) { return (unsigned char)c < 0x20; }))
+    if (!is_valid_utf8(tile) || has_control_character(tile))
       throw SpriteFormatError(file, "tiles[" + std::to_string(i) + "]",
                               "is not a sprite folder name (not UTF-8, or holds a control character)");
     map.tiles.push_back(tile);

@@ -1,6 +1,7 @@
 #include "engine/scene/scene.h"
 
 #include "engine/core/limits.h"
+#include "engine/core/utf8.h"
 
 #include <algorithm>
 #include <cmath>
@@ -479,7 +480,7 @@ Scene parse_scene_json(const std::string& text, const std::filesystem::path& fil
     if (!names.insert(sp.name).second) r.fail(path + ".name", "\"" + sp.name + "\" is named twice");
     // Relative to the scene's folder, or absolute; no NUL or other control character (a NUL would cut
     // the path short where the folder is opened).
-    if (std::any_of(sp.path.begin(), sp.path.end(), [](char c) { return (unsigned char)c < 0x20 || c == 0x7f; }))
+    if (has_control_character(sp.path))
       r.fail(path + ".path", "holds a NUL or other control character");
     s.sprites.push_back(std::move(sp));
   }
@@ -659,8 +660,11 @@ Scene scene_from_paper_map(const PaperMap& map, const PaperSceneOptions& options
   Scene s;
   s.output = options.output;
   s.view.angle_deg = 30.0;  // the paper's tiles are rendered at 30 degrees only
+  // One sprite per distinct folder: a map may list a folder twice (its tiles then share the sprite).
+  std::set<std::string> listed;
   for (const std::string& tile : map.tiles)
-    s.sprites.push_back({tile, (std::filesystem::path(options.seed_assets) / tile).generic_string()});
+    if (listed.insert(tile).second)
+      s.sprites.push_back({tile, (std::filesystem::path(options.seed_assets) / tile).generic_string()});
 
   const PaperMapGeometry& g = options.geometry;
   for (const PlacedTile& t : map.placed) {

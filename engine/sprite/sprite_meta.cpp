@@ -61,9 +61,7 @@ std::string to_json(const SpriteMeta& meta) {
 }
 
 bool is_file_inside_folder(std::string_view name) {
-  if (name.empty() || !is_valid_utf8(name)) return false;
-  for (char c : name)
-    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) return false;
+  if (name.empty() || !is_valid_utf8(name) || has_control_character(name)) return false;
   const std::filesystem::path relative{std::string(name)};
   if (relative.is_absolute() || relative.has_root_name() || relative.has_root_directory()) return false;
   const std::string normal = relative.lexically_normal().generic_string();

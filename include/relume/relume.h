@@ -236,9 +236,10 @@ class RELUME_API Runtime {
   SpriteHandle load_sprite(const std::filesystem::path& folder);
   SpriteInfo sprite_info(SpriteHandle sprite) const;
   // Frees the sprite's texels; its handle becomes stale. Refused (Error, usage) while objects show it.
-  // A page left holding no loaded sprite is cleared and reused, so loading and unloading levels over
-  // and over needs no more pages than the most ever loaded at once. Call it between frames (embedded:
-  // after the game submitted the frames it recorded).
+  // A page left holding no loaded sprite is cleared and reused, so loading and unloading whole levels
+  // over and over needs no more pages than the most ever loaded at once. A page that still holds a
+  // loaded sprite keeps an unloaded one's space until it empties (pages are not repacked). Call it
+  // between frames (embedded: after the game submitted the frames it recorded).
   void unload_sprite(SpriteHandle sprite);
   size_t sprite_count() const;
   uint32_t sprite_page_count() const;  // pages opened (GPU memory held): grows to the peak, then reused

@@ -59,6 +59,7 @@ TEST(Limits, ParseRefusesWhatIsNoLimit) {
   EXPECT_TRUE(contains(message("file_bytes=17179869184G"), "too large"));
   try {
     parse_limits("x=1", {}, "--limit");
+    ADD_FAILURE() << "an unknown limit was accepted";
   } catch (const Error& e) {
     EXPECT_EQ(e.kind(), ErrorKind::usage);
   }
@@ -160,6 +161,7 @@ TEST(FrameLimits, FramesPastTheHeapAreRefusedNamingTheLargestThatFits) {
   EXPECT_TRUE(contains(m, "the largest frame of this shape is 7327x7327")) << m;
   try {
     runtime::check_frame_extent(lavapipe(), {7700, 7700}, 4, true, "x");
+    ADD_FAILURE() << "a frame past the heap was accepted";
   } catch (const Error& e) {
     EXPECT_EQ(e.kind(), ErrorKind::input);  // the user's size to change: exit 1
   }

@@ -3,6 +3,9 @@
 # by what `relume demo` writes (scene, sprite descriptions, layers, self-contained glTF models); new
 # inputs it finds stay in the build tree's corpus folders. docs/TESTING.md has the long-run command.
 set(RELUME_FUZZ_SECONDS 30 CACHE STRING "Seconds each fuzz test runs for under ctest")
+# A fixed seed makes CI's short runs repeat the same mutations (a landing fails for its own change, not
+# for what a lucky seed found in old code); 0 draws a new seed each run, for the long runs that explore.
+set(RELUME_FUZZ_SEED 1 CACHE STRING "libFuzzer -seed for the ctest runs (0: random)")
 
 set(fuzz_targets scene_json sprite_json paper_sprite_yaml paper_map png_layer gltf)
 set(fuzz_libs_scene_json relume_scene)
@@ -27,7 +30,7 @@ foreach(target IN LISTS fuzz_targets)
   # -timeout: one input taking this long is a hang (reported as a finding); -rss_limit_mb likewise for
   # memory; -max_len keeps the models' larger seeds from slowing every mutation.
   add_test(NAME Fuzz.${target}
-           COMMAND $<TARGET_FILE:relume_fuzz_${target}> -max_total_time=${RELUME_FUZZ_SECONDS} -timeout=20
+           COMMAND $<TARGET_FILE:relume_fuzz_${target}> -max_total_time=${RELUME_FUZZ_SECONDS} -seed=${RELUME_FUZZ_SEED} -timeout=20
                    -rss_limit_mb=3072 -max_len=1048576 -print_final_stats=1 -close_fd_mask=1
                    -artifact_prefix=${fuzz_dir}/findings/${target}- ${fuzz_dir}/corpus/${target})
   # Harnesses that decode PNGs take full stacks for leaks: the suppression names a frame of OpenImageIO's

@@ -47,8 +47,8 @@ auto accepted(const Parse& parse, const std::string& text, const std::string& fi
   }
 }
 
-// What a parser accepted, written back by `write`, parses again to the same text: nothing accepted is
-// lost or changed by the format's own writer.
+// What a parser accepted, written back by `write`, parses and writes again to the same text: the
+// writer's output is always readable and a fixed point of read + write.
 template <typename Parse, typename Write, typename Value>
 void expect_round_trip(const Parse& parse, const Write& write, const Value& value) {
   const std::string written = write(value);

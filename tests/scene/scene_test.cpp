@@ -330,8 +330,13 @@ TEST(PaperMap, ErrorsNameTheFileAndTheField) {
   EXPECT_EQ(error_of([&] { parse_paper_map_yaml("meta: {width: 1, height: 1}\ntiles: [a]\nrows: [[[0]]]\nrows: []\n", "m.yaml"); }),
             "m.yaml: rows: appears twice in this mapping");
   // Tile folders end up in scene.json: UTF-8 only, no control characters.
-  EXPECT_EQ(error_of([&] { parse_paper_map_yaml("meta: {width: 1, height: 1}\ntiles: [a\x9b]\nrows: [[[0]]]\n", "m.yaml"); }),
-            "m.yaml: tiles[0]: is not a sprite folder name (not UTF-8, or holds a control character)");
+  for (const char* tile : {"a\x9b", "a\x7f"})  // not UTF-8; DEL (found by the fuzzer: scene.json refused it)
+    EXPECT_EQ(error_of([&] {
+                parse_paper_map_yaml(std::string("meta: {width: 1, height: 1}\ntiles: [") + tile + "]\nrows: [[[0]]]\n",
+                                     "m.yaml");
+              }),
+              "m.yaml: tiles[0]: is not a sprite folder name (not UTF-8, or holds a control character)")
+        << tile;
 }
 
 // YAML aliases repeat what they name: a few kilobytes can describe billions of cells or facings. What
@@ -633,6 +638,17 @@ TEST(SceneJson, PositionPrecisionHoldsAtAMillionPixels) {
   Scene back = parse_scene_json(to_json(s), "s.json");
   ASSERT_EQ(back.objects.size(), s.objects.size());
   for (std::size_t i = 0; i < s.objects.size(); ++i) EXPECT_EQ(back.objects[i].position, s.objects[i].position) << i;
+}
+
+// Found by the map fuzzer: a map may list one folder twice; its scene has one sprite for it (two would
+// be a scene that does not read back: "named twice"), and both tile indices draw it.
+TEST(SceneJson, AMapListingAFolderTwiceMakesOneSprite) {
+  const PaperMap map = parse_paper_map_yaml("meta: {width: 2, height: 1}\ntiles: [a, b, a]\nrows: [[[0], [2, 1]]]\n", "m.yaml");
+  const Scene s = scene_from_paper_map(map);
+  ASSERT_EQ(s.sprites.size(), 2u);
+  ASSERT_EQ(s.objects.size(), 3u);
+  for (const SceneObject& o : s.objects) EXPECT_TRUE(o.sprite == "a" || o.sprite == "b") << o.sprite;
+  EXPECT_EQ(to_json(parse_scene_json(to_json(s), "again.json")), to_json(s));
 }
 
 TEST(SceneJson, ThePapersMapBecomesAScene) {
