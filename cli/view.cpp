@@ -105,9 +105,14 @@ void on_scroll(GLFWwindow*, double, double y) {
 
 // A window resized past the device's limits (an image side, or a G-buffer beyond its memory) is shrunk
 // back to the largest size of its shape that fits, and not drawn until it is: true while it waits.
-bool fit_window_to_device(platform::Window& window, const runtime::FrameLimits& limits) {
-  static bool told = false;
-  static int waits = 0;  // in a row: a window manager that keeps the size must not stall the viewer silently
+struct WindowFit {
+  bool told = false;  // the note is printed once
+  int waits = 0;      // in a row: a window manager that keeps the size must not stall the viewer silently
+};
+
+bool fit_window_to_device(platform::Window& window, const runtime::FrameLimits& limits, WindowFit& fit_state) {
+  bool& told = fit_state.told;
+  int& waits = fit_state.waits;
   const VkExtent2D size = window.framebuffer_extent();
   const VkExtent2D fit = runtime::clamp_frame_extent(limits, size, kSwapchainTexelBytes, false);
   if (fit.width == size.width && fit.height == size.height) {
@@ -546,7 +551,8 @@ int run_view(const GlobalOptions& global, const ViewOptions& options) {
   scene::Scene& scene = scene_runtime.scene();
   // UNORM where offered: the renderer writes display values itself, so the window shows (and the
   // screenshot holds) the bytes `relume render` writes, translucent edges blended the same way too.
-  fit_window_to_device(window, frame_limits);  // before the swapchain's images are made at its size
+  WindowFit window_fit;
+  fit_window_to_device(window, frame_limits, window_fit);  // before the swapchain's images are made at its size
   platform::Swapchain swapchain(device, surface.get(), window, {.prefer_unorm = true});
 
   ViewState state;
@@ -575,7 +581,7 @@ int run_view(const GlobalOptions& global, const ViewOptions& options) {
   Clock::time_point last = start;
   while (!window.should_close() && (options.frames == 0 || times.frames < options.frames)) {
     window.poll_events();
-    if (fit_window_to_device(window, frame_limits)) continue;  // not drawn at a size the device cannot hold
+    if (fit_window_to_device(window, frame_limits, window_fit)) continue;  // not drawn at a size the device cannot hold
     const Clock::time_point now = Clock::now();
     const double dt = std::chrono::duration<double>(now - last).count();
     last = now;
