@@ -58,6 +58,7 @@ struct RenderOptions {
   uint32_t first_frame = 0;
   std::string object_path = "push";  // push | instance (per-object data path, see engine/runtime/renderer.h)
   uint32_t width = 0, height = 0;    // 0: the scene's output size
+  std::string placement;             // pixel | exact; empty: the scene's view.placement
   OutputFlags flags;
 };
 void add_render_command(CLI::App& app, RenderOptions& options);
@@ -72,9 +73,16 @@ struct ViewOptions {
   bool force = false;                // replace a screenshot file Relume did not write
   std::string object_path = "push";  // push | instance, as `relume render`
   bool paused = false;               // start with the lights stopped at t = 0 (P toggles)
+  std::string placement;             // pixel | exact; empty: the scene's view.placement
 };
 void add_view_command(CLI::App& app, ViewOptions& options);
 int run_view(const GlobalOptions& global, const ViewOptions& options);
+
+// The sprite placement --placement names (already checked to be one), or the scene's own.
+view::Placement placement_option(const std::string& option, view::Placement scene_placement);
+inline constexpr const char* kPlacementHelp =
+    "Sprite placement: pixel (image corners on whole pixels: no shimmer when panning) or exact (the exact "
+    "projected point, nearest texel per pixel); default: the scene's view.placement";
 
 // Headless frames are drawn into an 8-bit RGBA target (runtime::check_frame_extent's texel size).
 inline constexpr uint32_t kTargetTexelBytes = 4;

@@ -1,5 +1,6 @@
 // What every subcommand shares: the message prefix, warnings, and the flags of commands that write.
 #include <cstdio>
+#include <optional>
 
 #include <CLI/CLI.hpp>
 
@@ -24,6 +25,12 @@ void add_output_flags(CLI::App& command, OutputFlags& flags) {
   command.add_flag("--no-warnings", flags.no_warnings, "Do not print warnings");
   command.add_flag("--force", flags.force,
                    "Replace --out even when Relume did not write it (a folder or file of yours is deleted)");
+}
+
+view::Placement placement_option(const std::string& option, view::Placement scene_placement) {
+  if (option.empty()) return scene_placement;
+  if (std::optional<view::Placement> p = view::parse_placement(option)) return *p;
+  throw Error(ErrorKind::usage, "--placement " + option + ": expected pixel or exact");
 }
 
 }  // namespace relume::cli

@@ -31,6 +31,7 @@ void add_render_command(CLI::App& app, RenderOptions& render) {
                   "Per-object data: push (push constants) or instance (an instance buffer)")
       ->capture_default_str()
       ->check(CLI::IsMember({"push", "instance"}));
+  cmd->add_option("--placement", render.placement, kPlacementHelp)->check(CLI::IsMember({"pixel", "exact"}));
   cmd->add_option("--width", render.width, "Override the scene's output width")->check(CLI::Range(1, 16384));
   cmd->add_option("--height", render.height, "Override the scene's output height")->check(CLI::Range(1, 16384));
   add_output_flags(*cmd, render.flags);
@@ -109,6 +110,7 @@ int run_render(const GlobalOptions& global, const RenderOptions& options) {
   runtime::SceneRuntime scene(device, options.scene);
   if (options.width) scene.scene().output.width = options.width;
   if (options.height) scene.scene().output.height = options.height;
+  scene.scene().view.placement = placement_option(options.placement, scene.scene().view.placement);
   // Before any frame image exists: a size the device cannot hold is the user's to change (exit 1).
   runtime::check_frame_extent(gpu::image_limits(device.info()),
                               {scene.scene().output.width, scene.scene().output.height}, kTargetTexelBytes, true,

@@ -511,6 +511,7 @@ void add_view_command(CLI::App& app, ViewOptions& view) {
   cmd->add_option("--object-path", view.object_path, "Per-object data at start: push or instance (O toggles)")
       ->capture_default_str()
       ->check(CLI::IsMember({"push", "instance"}));
+  cmd->add_option("--placement", view.placement, kPlacementHelp)->check(CLI::IsMember({"pixel", "exact"}));
   cmd->add_flag("--paused", view.paused, "Start with the lights stopped at t = 0 (P toggles)");
 }
 
@@ -527,6 +528,7 @@ int run_view(const GlobalOptions& global, const ViewOptions& options) {
   scene::Scene parsed = runtime::read_scene_file(options.scene);
   if (options.width) parsed.output.width = options.width;
   if (options.height) parsed.output.height = options.height;
+  parsed.view.placement = placement_option(options.placement, parsed.view.placement);
 
   gpu::Instance instance({.validation = global.validation,
                           .extensions = platform::Window::required_instance_extensions(),

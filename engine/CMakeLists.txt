@@ -1,6 +1,6 @@
 # Libraries, lowest first; each links only what is below it (tests/CMakeLists.txt checks the includes).
 #   relume_core      the process's limits (relume/limits.h); core/'s other headers are header-only
-#   relume_image     CPU images and PNG/EXR files (OpenImageIO), no Vulkan
+#   relume_image     CPU images and PNG/EXR files (OpenImageIO), the FLIP image metric; no Vulkan
 #   relume_lighting  lights, the double-precision reference, light binning (pure CPU)
 #   relume_sprite    the sprite format: sprite.json, the paper's sprite.yaml, every layer codec (pure CPU)
 #   relume_scene     scene input: the JSON scene format, the paper's map (pure CPU)
@@ -11,7 +11,7 @@ add_library(relume_core core/limits.cpp)
 target_include_directories(relume_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(relume_core PUBLIC relume_public_headers PRIVATE relume_warnings)
 
-add_library(relume_image image/image_io.cpp)
+add_library(relume_image image/image_io.cpp image/flip.cpp)
 target_include_directories(relume_image PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(relume_image PUBLIC glm::glm relume_public_headers relume_core PRIVATE PkgConfig::OpenImageIO relume_warnings)
 

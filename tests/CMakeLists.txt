@@ -102,6 +102,7 @@ set_tests_properties(Cli.DemoWritesPng PROPERTIES ENVIRONMENT "${RELUME_TEST_ENV
 add_subdirectory(shaderc)
 add_subdirectory(atlas)
 add_subdirectory(core)
+add_subdirectory(image)
 add_subdirectory(layers)
 add_subdirectory(model)
 add_subdirectory(lighting)
@@ -162,6 +163,12 @@ relume_cli_test(Cli.PrerenderFpsForAnAnimationNotRenderedIsAUsageError RC 2
 relume_cli_test(Cli.RenderPaperMapWritesFrames RC 0
   COMMAND $<TARGET_FILE:relume> --validation render ${SHARED_DIR}/seed-assets/maps/testMap.yaml --out ${CLI_OUT}/map.png --frames 2 --width 320 --height 240
   STDOUT "map-0000.png.*map-0001.png" FILE ${CLI_OUT}/map-0001.png REMOVE ${CLI_OUT}/map-0001.png)
+relume_cli_test(Cli.RenderPlacementExactWritesAFrame RC 0
+  COMMAND $<TARGET_FILE:relume> --validation render ${SHARED_DIR}/seed-assets/maps/testMap.yaml --out ${CLI_OUT}/exact.png --width 160 --height 120 --placement exact
+  FILE ${CLI_OUT}/exact.png REMOVE ${CLI_OUT}/exact.png)
+relume_cli_test(Cli.RenderUnknownPlacementIsAUsageError RC 2
+  COMMAND $<TARGET_FILE:relume> render ${SHARED_DIR}/seed-assets/maps/testMap.yaml --out ${CLI_OUT}/bad.png --placement subpixel
+  STDERR "--placement: subpixel not in \\{pixel,exact\\}")
 file(WRITE ${CLI_OUT}/bad-scene.json "{\"format\": \"relume-scene\", \"version\": 1, \"sprites\": [{\"name\": \"t\", \"path\": \"no-such-folder\"}], \"objects\": []}")
 relume_cli_test(Cli.RenderMissingSpriteIsBadInput RC 1
   COMMAND $<TARGET_FILE:relume> render ${CLI_OUT}/bad-scene.json --out ${CLI_OUT}/bad.png

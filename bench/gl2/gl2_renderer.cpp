@@ -316,14 +316,14 @@ struct Placed {
 };
 
 std::optional<Placed> place(const SpriteGl& s, const runtime::CpuObject& object, const lighting::View& view,
-                            bool clip) {
+                            view::Placement placement, bool clip) {
   const runtime::PagedSprite& sprite = s.paged;
   if (sprite.facings.empty()) return std::nullopt;
   const double zoom = view.zoom;
   const uint32_t facing = runtime::nearest_facing(sprite, object.rotation_deg, object.pose).index;
   const runtime::PagedFacing& f = sprite.facings[facing];
   if (f.empty) return std::nullopt;
-  const glm::dvec2 o = runtime::snapped_origin(view, sprite, object.position);
+  const glm::dvec2 o = runtime::placed_origin(view, placement, sprite, object.position);
   double x0 = o.x + zoom * (f.trim_x - sprite.origin_x), y0 = o.y + zoom * (f.trim_y - sprite.origin_y);
   double x1 = x0 + zoom * f.rect.w, y1 = y0 + zoom * f.rect.h;
   const glm::dvec3 box_size = sprite.box_max - sprite.box_min;
@@ -809,7 +809,7 @@ Gl2Stats Renderer::render(const runtime::CpuFrameDesc& frame) {
     // The first renderer: a fresh draw list every frame and every draw's light set rebuilt on the heap.
     std::vector<Placed> placed;
     for (const runtime::CpuObject& object : frame.objects)
-      if (std::optional<Placed> p = place(sprite_of(object), object, view, s.f.clip)) placed.push_back(*p);
+      if (std::optional<Placed> p = place(sprite_of(object), object, view, frame.view.placement, s.f.clip)) placed.push_back(*p);
     for (const Placed& p : placed) {
       const auto lights = std::make_unique<FrameLights>(pack_lights(frame.lights, frame.view.centre, s.f.limits));
       s.draw(p, *lights);
@@ -821,7 +821,7 @@ Gl2Stats Renderer::render(const runtime::CpuFrameDesc& frame) {
     s.lights_dropped = s.lights.dropped;
     s.placed.clear();
     for (const runtime::CpuObject& object : frame.objects)
-      if (std::optional<Placed> p = place(sprite_of(object), object, view, s.f.clip)) s.placed.push_back(*p);
+      if (std::optional<Placed> p = place(sprite_of(object), object, view, frame.view.placement, s.f.clip)) s.placed.push_back(*p);
     for (const Placed& p : s.placed) s.draw(p, s.lights);
   }
   glUseProgram(0);

@@ -11,8 +11,8 @@
 namespace relume::gl2 {
 
 // Screen px with y down, as the Vulkan renderer's quads; the paper's shader projected the object with
-// a view matrix, here the object's snapped screen origin comes from the CPU in double (as
-// runtime::snapped_origin computes it), so both paths put every texel on the same pixel.
+// a view matrix, here the object's placed screen origin comes from the CPU in double (as
+// runtime::placed_origin computes it), so both paths put every texel on the same pixel.
 inline constexpr const char* kVertexShader = R"(
 attribute vec2 a_corner;  // the quad corner in image px relative to the sprite's origin
 attribute vec2 a_texel;   // the same corner in texels of the facing's texture (or its page)
@@ -23,7 +23,7 @@ varying vec3 v_box_min;
 varying vec3 v_box_size;
 #endif
 uniform vec3 u_view;    // 2/width, 2/height, zoom
-uniform vec2 u_origin;  // screen px of the object's origin, snapped so texels land on pixels
+uniform vec2 u_origin;  // screen px of the object's origin (runtime::placed_origin)
 #ifdef CLIP
 uniform vec4 u_quad;    // screen rect of the clip box's projection (+1 px): the quad is cut to it
 #endif

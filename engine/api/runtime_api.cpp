@@ -270,7 +270,8 @@ struct Runtime::Impl {
 
   runtime::FrameDesc frame_desc(uint32_t slot) {
     runtime::FrameDesc f;
-    f.view = {view_angle_deg, to_glm(camera.centre), camera.zoom};
+    f.view = {view_angle_deg, to_glm(camera.centre), camera.zoom,
+              camera.placement == Placement::exact ? view::Placement::exact : view::Placement::pixel};
     f.lights = &lights;
     f.options.mode = lighting.model == LightingModel::extended ? lighting::Mode::extended : lighting::Mode::paper;
     f.options.view_angle_deg = view_angle_deg;
@@ -631,6 +632,8 @@ const LightingDesc& Runtime::lighting() const { return impl_->lighting; }
 void Runtime::set_camera(const Camera& camera) {
   if (!finite(camera.centre)) throw usage("Camera.centre: must be finite");
   if (!(std::isfinite(camera.zoom) && camera.zoom > 0)) throw usage("Camera.zoom: must be > 0");
+  if (camera.placement != Placement::pixel && camera.placement != Placement::exact)
+    throw usage("Camera.placement: must be Placement::pixel or Placement::exact");
   impl_->camera = camera;
 }
 const Camera& Runtime::camera() const { return impl_->camera; }
@@ -709,7 +712,9 @@ Runtime::SceneContents Runtime::load_scene(const std::filesystem::path& scene_fi
   lit.shadow_thickness = s.lighting.shadows.thickness;
   lit.shadow_reach = s.lighting.shadows.reach;
   set_lighting(lit);
-  m.camera = {{s.view.center_x, s.view.center_y, 0.0}, s.view.zoom};
+  m.camera = {{s.view.center_x, s.view.center_y, 0.0},
+              s.view.zoom,
+              s.view.placement == view::Placement::exact ? Placement::exact : Placement::pixel};
   return out;
 }
 

@@ -1,7 +1,7 @@
 // The whole-frame reference: what every GPU path is checked against (reference_frame.h). It mirrors
 // the Vulkan renderer's placement (prepare_object in renderer.cpp) and its passes, but decides every
 // texel in double precision:
-//   - placement: the nearest facing, the image corner at snapped_origin, pixel centre -> image
+//   - placement: the nearest facing, the image origin at placed_origin, pixel centre -> image
 //     coordinate -> texel, as the sprite quad's interpolated texel coordinate and floor() do;
 //   - clip boxes in the offset texture's own space, (clip - box_min) / box_size, as the shader compares;
 //   - opaque (alpha >= kOpaqueAlpha): the texel nearest the camera wins. Exact ties go to the later
@@ -36,7 +36,7 @@ namespace {
 struct Placed {
   const CpuObject* object = nullptr;
   const FacingTexels* facing = nullptr;
-  glm::dvec2 origin{0.0};                      // snapped screen position of the sprite's origin
+  glm::dvec2 origin{0.0};                      // placed screen position of the sprite's origin
   glm::dvec3 clip_min{-1e30}, clip_max{1e30};  // offset-texture space (0..1 over the box)
   int x0 = 0, y0 = 0, x1 = 0, y1 = 0;          // pixels whose centre falls on the facing's trimmed rect
   double t = 0.0;                              // the origin along the view direction (forward sort key)
@@ -111,7 +111,7 @@ class Frame {
       p.facing = &sprite.facings[nearest_facing_index(sprite.facings, object.rotation_deg, poses[object.pose])];
       if (p.facing->width == 0 || p.facing->height == 0) continue;
       const double zoom = desc_.view.zoom;
-      p.origin = snapped_origin(view_, sprite.origin_x, sprite.origin_y, object.position);
+      p.origin = placed_origin(view_, desc_.view.placement, sprite.origin_x, sprite.origin_y, object.position);
       // Pixel px is on the facing when its centre's image coordinate origin_x + (px + 0.5 - o.x)/zoom lies
       // in [f.x, f.x + width): px + 0.5 in [qx0, qx1), the renderer's quad.
       const double qx0 = p.origin.x + zoom * (double(p.facing->x) - sprite.origin_x);

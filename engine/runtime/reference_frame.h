@@ -1,5 +1,5 @@
 // A whole frame as it should be, in double precision on the CPU: every object's texels placed exactly
-// where the renderer places them (snapped_origin, nearest_facing, clip boxes), the nearest opaque
+// where the renderer places them (placed_origin, nearest_facing, clip boxes), the nearest opaque
 // texel of each pixel lit by engine/lighting/reference.h, translucent texels nearer than it blended
 // over it back to front. What relume-bench and the tests hold every GPU path against.
 #pragma once

@@ -257,15 +257,16 @@ const PagedSprite& sprite_to_draw(const SpritePages& pages, const DrawObject& ob
 // clipped away).
 // view_dir: lighting::view_direction(view.angle_deg), computed once per frame.
 std::optional<PreparedObject> prepare_object(const PagedSprite& sprite, const DrawObject& object,
-                                             const lighting::View& view, const glm::dvec3& view_dir) {
+                                             const lighting::View& view, view::Placement placement,
+                                             const glm::dvec3& view_dir) {
   if (sprite.facings.empty()) return std::nullopt;
   const double zoom = view.zoom;
   const PagedFacing& f = sprite.facing(nearest_facing(sprite, object.rotation_deg, object.pose));
   if (f.empty) return std::nullopt;
-  // The image's corner snapped to the pixel grid: at zoom 1 every texel centre then falls on a pixel
-  // centre (no texel skipped or doubled, whatever the view centre); positions keep their exact world
-  // values, only where the image lands moves, by less than half a pixel.
-  const glm::dvec2 o = snapped_origin(view, sprite, object.position);
+  // With pixel placement the image's corner is snapped to the pixel grid: at zoom 1 every texel centre
+  // then falls on a pixel centre (no texel skipped or doubled, whatever the view centre); positions keep
+  // their exact world values, only where the image lands moves, by at most half a pixel.
+  const glm::dvec2 o = placed_origin(view, placement, sprite, object.position);
   double x0 = o.x + zoom * (f.trim_x - sprite.origin_x), y0 = o.y + zoom * (f.trim_y - sprite.origin_y);
   double x1 = x0 + zoom * f.rect.w, y1 = y0 + zoom * f.rect.h;
   glm::dvec3 clip_min(-1e30), clip_max(1e30);
@@ -284,7 +285,7 @@ std::optional<PreparedObject> prepare_object(const PagedSprite& sprite, const Dr
     }
     clip_hull_size = convex_hull(projected, clip_hull);
     // Only pixels inside the clip box's projection are rasterized at all (the paper's culling).
-    // (1 px of margin: the snapped image may sit up to half a pixel off the projection.)
+    // (1 px of margin: a pixel-placed image may sit up to half a pixel off the projection.)
     x0 = std::max(x0, std::floor(cx0) - 1.0), y0 = std::max(y0, std::floor(cy0) - 1.0);
     x1 = std::min(x1, std::ceil(cx1) + 1.0), y1 = std::min(y1, std::ceil(cy1) + 1.0);
   }
@@ -339,13 +340,14 @@ VkExtent2D clamp_frame_extent(const FrameLimits& limits, VkExtent2D wanted, uint
   return gpu::largest_image_extent(limits, wanted, frame_image_bytes({1, 1}, target_texel_bytes, readback));
 }
 
-glm::dvec2 snapped_origin(const lighting::View& view, double origin_x, double origin_y, const glm::dvec3& position) {
-  const glm::dvec2 origin = view.zoom * glm::dvec2(origin_x, origin_y);
-  return glm::round(lighting::to_screen(view, position) - origin) + origin;
+glm::dvec2 placed_origin(const lighting::View& view, view::Placement placement, double origin_x, double origin_y,
+                         const glm::dvec3& position) {
+  return view::placed_origin(placement, lighting::to_screen(view, position), view.zoom, {origin_x, origin_y});
 }
 
-glm::dvec2 snapped_origin(const lighting::View& view, const PagedSprite& sprite, const glm::dvec3& position) {
-  return snapped_origin(view, sprite.origin_x, sprite.origin_y, position);
+glm::dvec2 placed_origin(const lighting::View& view, view::Placement placement, const PagedSprite& sprite,
+                         const glm::dvec3& position) {
+  return placed_origin(view, placement, sprite.origin_x, sprite.origin_y, position);
 }
 
 struct Renderer::Slot {
@@ -602,7 +604,7 @@ void Renderer::prepare_objects(const lighting::View& view, const FrameDesc& fram
   out.objects.reserve(frame.objects.size());
   for (const DrawObject& object : frame.objects) {
     const PagedSprite& sprite = sprite_to_draw(pages_, object, view.angle_deg);
-    std::optional<PreparedObject> p = prepare_object(sprite, object, view, view_dir);
+    std::optional<PreparedObject> p = prepare_object(sprite, object, view, frame.view.placement, view_dir);
     if (!p) {
       ++stats.objects_culled;
       continue;

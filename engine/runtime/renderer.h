@@ -33,6 +33,7 @@
 #include "engine/lighting/lights.h"
 #include "engine/lighting/reference.h"
 #include "engine/runtime/sprite_pages.h"
+#include "engine/view/placement.h"
 
 namespace relume::runtime {
 
@@ -79,6 +80,7 @@ struct FrameView {
   double angle_deg = 30.0;
   glm::dvec3 centre{0.0};  // world point at the centre of the target
   double zoom = 1.0;       // screen px per world px
+  view::Placement placement = view::Placement::pixel;  // where sprite images land (engine/view/placement.h)
 };
 
 struct FrameDesc {
@@ -193,10 +195,13 @@ class Renderer {
   gpu::RetireList retired_;  // last, so destroyed first: before the sampler a retired G-buffer's set names
 };
 
-// Where the object origin lands on screen (px, y down): its projection, moved so the sprite image's
-// top-left corner sits on a whole pixel (what the renderer draws; CPU references use it too).
-glm::dvec2 snapped_origin(const lighting::View& view, const PagedSprite& sprite, const glm::dvec3& position);
-glm::dvec2 snapped_origin(const lighting::View& view, double origin_x, double origin_y, const glm::dvec3& position);
+// Where the object origin lands on screen (px, y down): its projection, placed by view::placed_origin
+// (with Placement::pixel, moved so the image's top-left corner sits on a whole pixel). What the renderer
+// draws; the CPU reference and the GL2 path use it too.
+glm::dvec2 placed_origin(const lighting::View& view, view::Placement placement, const PagedSprite& sprite,
+                         const glm::dvec3& position);
+glm::dvec2 placed_origin(const lighting::View& view, view::Placement placement, double origin_x, double origin_y,
+                         const glm::dvec3& position);
 
 // Which of `facings` (anything with a facing_deg: PagedFacing, FacingTexels) an object rotated by
 // `rotation_deg` in pose `pose` shows: the nearest of the pose's facings across the 360-degree wrap, ties to

@@ -102,7 +102,8 @@ FrameDesc SceneRuntime::frame_at(double time_s) {
     objects_[i].pose = clip.first_pose + animation_frame_at(a.start_s + a.speed * time_s, clip.fps, clip.frames, a.loop);
   }
   FrameDesc f;
-  f.view = {scene_.view.angle_deg, {scene_.view.center_x, scene_.view.center_y, 0.0}, scene_.view.zoom};
+  f.view = {scene_.view.angle_deg, {scene_.view.center_x, scene_.view.center_y, 0.0}, scene_.view.zoom,
+            scene_.view.placement};
   f.lights = &lights_;
   f.options = scene::lighting_options(scene_);
   f.specular = scene::specular_enabled(scene_);

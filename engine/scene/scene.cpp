@@ -214,7 +214,10 @@ std::string to_json(const Scene& s) {
   Json j;
   j["format"] = kSceneFormatName;
   j["version"] = kSceneFormatVersion;
-  j["view"] = {{"angle_deg", s.view.angle_deg}, {"center", {s.view.center_x, s.view.center_y}}, {"zoom", s.view.zoom}};
+  j["view"] = {{"angle_deg", s.view.angle_deg},
+               {"center", {s.view.center_x, s.view.center_y}},
+               {"zoom", s.view.zoom},
+               {"placement", std::string(view::placement_name(s.view.placement))}};
   j["output"] = {{"width", s.output.width},
                  {"height", s.output.height},
                  {"background", vec(s.output.background)},
@@ -450,7 +453,7 @@ Scene parse_scene_json(const std::string& text, const std::filesystem::path& fil
 
   Scene s;
   if (const Json* v = r.optional(j, "view")) {
-    r.object(*v, "view", {"angle_deg", "center", "zoom"});
+    r.object(*v, "view", {"angle_deg", "center", "zoom", "placement"});
     if (const Json* a = r.optional(*v, "angle_deg")) {
       s.view.angle_deg = r.number(*a, "view.angle_deg");
       if (s.view.angle_deg < 0.0 || s.view.angle_deg > 90.0) r.fail("view.angle_deg", "expected degrees in [0, 90]");
@@ -461,6 +464,9 @@ Scene parse_scene_json(const std::string& text, const std::filesystem::path& fil
       s.view.center_y = r.number((*c)[1], "view.center[1]");
     }
     if (const Json* z = r.optional(*v, "zoom")) s.view.zoom = r.positive(*z, "view.zoom");
+    if (const Json* p = r.optional(*v, "placement"))
+      s.view.placement = r.choice(*p, "view.placement", {view::Placement::pixel, view::Placement::exact},
+                                  [](view::Placement mode) { return std::string(view::placement_name(mode)); });
   }
   if (const Json* o = r.optional(j, "output")) {
     r.object(*o, "output", {"width", "height", "background", "fps"});

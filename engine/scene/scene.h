@@ -19,6 +19,7 @@
 #include "engine/lighting/lights.h"
 #include "engine/lighting/reference.h"
 #include "engine/scene/paper_map.h"
+#include "engine/view/placement.h"
 
 namespace relume::scene {
 
@@ -35,6 +36,7 @@ struct SceneView {
   double angle_deg = 30.0;                // dimetric view angle; sprites rendered at another angle are refused
   double center_x = 0.0, center_y = 0.0;  // the ground point (x, y, 0), world px, at the output's centre
   double zoom = 1.0;                      // screen px per world px
+  view::Placement placement = view::Placement::pixel;  // where sprite images land (engine/view/placement.h)
   bool operator==(const SceneView&) const = default;
 };
 

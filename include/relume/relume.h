@@ -119,9 +119,16 @@ struct LightingDesc {
 };
 
 // ---- The camera: which world point is at the centre of the image, and how large.
+// Where sprite images land. pixel: each image's top-left corner on the nearest whole pixel (at most half
+// a pixel from the projection), so a sprite looks the same wherever the camera pans (no shimmer at
+// zoom != 1). exact: the image's origin at the exact projected point, the texel under each pixel
+// centre drawn (what the geometry says; texels may double or drop differently as things move).
+enum class Placement : uint8_t { pixel, exact };
+
 struct Camera {
   Vec3 centre;         // world px at the centre of the target
   double zoom = 1.0;   // screen px per world px
+  Placement placement = Placement::pixel;
 };
 
 // ---- Objects: a sprite placed in the world.

@@ -70,12 +70,15 @@ class RuntimeTest : public test::GpuTest {
 
   // Expected display value (0..255) of every pixel of a one-object frame, straight from the texels.
   // covered: 0 background, 1 opaque texel, 2 translucent texel.
+  // origin: where the sprite's origin lands on screen; by default where runtime::placed_origin puts it.
   static std::vector<glm::dvec3> reference(const runtime::SpriteTexels& sprite, const DrawObject& object,
-                                           const FrameDesc& frame, uint32_t w, uint32_t h, std::vector<int>* covered) {
+                                           const FrameDesc& frame, uint32_t w, uint32_t h, std::vector<int>* covered,
+                                           std::optional<glm::dvec2> origin = {}) {
     lighting::Options options = frame.options;
     options.view_angle_deg = frame.view.angle_deg;
     const lighting::View lv{frame.view.angle_deg, frame.view.centre, frame.view.zoom, int(w), int(h)};
-    const glm::dvec2 o = runtime::snapped_origin(lv, sprite.origin_x, sprite.origin_y, object.position);
+    const glm::dvec2 o = origin.value_or(
+        runtime::placed_origin(lv, frame.view.placement, sprite.origin_x, sprite.origin_y, object.position));
     const runtime::FacingTexels& f = sprite.facings[0];
     const glm::dvec3 background = glm::round(glm::dvec3(frame.background) * 255.0);
     std::vector<glm::dvec3> out(size_t(w) * h, background);
@@ -605,6 +608,71 @@ TEST_F(RuntimeTest, ZoomedViewMatchesReference) {
                            glm::dvec3(0.0), {}, 0.7071);
 }
 
+// Placement, at zooms where texels double and drop and at a position whose projection is fractional:
+// exact puts the image's origin at lighting::to_screen of the position, each pixel showing the texel
+// under its centre; pixel moves the image's top-left corner to the nearest whole pixel. Each GPU image
+// against a reference placed by hand (not through runtime::placed_origin); the two placements differ,
+// so the test tells them apart.
+TEST_F(RuntimeTest, PlacementExactIsTheProjectionAndPixelSnapsTheCorner) {
+  const runtime::SpriteTexels dome = test::make_dome({.radius = 30.0, .edge_alpha = 0.5});
+  runtime::SpritePages pages(device());
+  const runtime::SpriteId id = pages.add("dome", dome);
+  const lighting::LightSet lights = mixed_lights();
+  const glm::dvec3 position{3.37, -1.21, 0.43};
+  // Near the 0.7 and 1.5 of the issue that found this, but not those: at a zoom of few digits a texel
+  // edge can fall exactly on a pixel centre, where nearest sampling may take either texel.
+  for (double zoom : {0.7013, 1.5017}) {
+    const std::string name = "zoom " + std::to_string(zoom);
+    const DrawObject object{id, position, 0.0, {}};
+    FrameDesc frame;
+    frame.view = {dome.view_angle_deg, glm::dvec3(0.0), zoom};
+    frame.lights = &lights;
+    frame.background = {20.0f / 255.0f, 40.0f / 255.0f, 60.0f / 255.0f};
+    frame.objects = {&object, 1};
+    const lighting::View lv{dome.view_angle_deg, glm::dvec3(0.0), zoom, int(kWidth), int(kHeight)};
+    const glm::dvec2 projected = lighting::to_screen(lv, position);
+    const glm::dvec2 image_origin = zoom * glm::dvec2(dome.origin_x, dome.origin_y);
+    const glm::dvec2 snapped = glm::round(projected - image_origin) + image_origin;
+    ASSERT_GT(glm::length(snapped - projected), 0.2) << "the projection must be off the pixel grid";
+    // No pixel centre within 2e-4 texel of a texel edge under either placement: nearest sampling is then
+    // unambiguous, and float32 on the GPU picks the texel double precision picks.
+    for (const glm::dvec2& o : {projected, snapped})
+      for (uint32_t p = 0; p < std::max(kWidth, kHeight); ++p)
+        for (double at : {(p + 0.5 - o.x) / zoom, (p + 0.5 - o.y) / zoom})
+          ASSERT_GT(std::abs(at - std::round(at)), 2e-4) << name << ": a texel edge at pixel " << p;
+
+    std::vector<int> covered_exact, covered_pixel;
+    const std::vector<glm::dvec3> exact = reference(dome, object, frame, kWidth, kHeight, &covered_exact, projected);
+    const std::vector<glm::dvec3> pixel = reference(dome, object, frame, kWidth, kHeight, &covered_pixel, snapped);
+    frame.view.placement = view::Placement::exact;
+    const CpuImage exact_image = render(pages, frame);
+    Comparison c = compare(exact_image, exact, covered_exact, "placement exact, " + name);
+    EXPECT_LE(c.max_error, 1.0) << name;
+    EXPECT_LE(c.max_error_translucent, 1.5) << name;
+    EXPECT_EQ(c.max_error_background, 0.0) << name;
+    EXPECT_GT(c.covered, 1000u) << name;
+    frame.view.placement = view::Placement::pixel;
+    const CpuImage pixel_image = render(pages, frame);
+    c = compare(pixel_image, pixel, covered_pixel, "placement pixel, " + name);
+    EXPECT_LE(c.max_error, 1.0) << name;
+    EXPECT_LE(c.max_error_translucent, 1.5) << name;
+    EXPECT_EQ(c.max_error_background, 0.0) << name;
+    // What snapping costs against the exact placement: whole texels moved at the silhouette.
+    double worst = 0.0;
+    size_t moved = 0;
+    for (uint32_t y = 0; y < kHeight; ++y)
+      for (uint32_t x = 0; x < kWidth; ++x)
+        for (uint32_t ch = 0; ch < 3; ++ch) {
+          const double e = std::abs(pixel_image.u8(x, y, ch) - exact[size_t(y) * kWidth + x][ch]);
+          worst = std::max(worst, e);
+          moved += e > 1.0;
+        }
+    std::printf("placement pixel against exact, %s: max %.1f units, %zu channels off by > 1\n", name.c_str(), worst,
+                moved);
+    EXPECT_GT(worst, 20.0) << name << ": snapping moved nothing, so this test cannot tell the placements apart";
+  }
+}
+
 TEST_F(RuntimeTest, ThousandsOfLightsMatchReference) {
   // No light maximum: 3000 windowed point lights and 500 spots over and around one sprite; each pixel
   // evaluates only its tile's list, and still matches the reference that sums every light.
@@ -979,7 +1047,7 @@ TEST_F(RuntimeTest, PaperMapMatchesReferenceAndIsStable) {
   for (const scene::SceneObject& o : sc.objects) {
     const runtime::SpriteTexels& s = sprites[index.at(o.sprite)];
     const runtime::FacingTexels& f = s.facings[0];
-    const glm::dvec2 origin = runtime::snapped_origin(lv, s.origin_x, s.origin_y, o.position);
+    const glm::dvec2 origin = runtime::placed_origin(lv, view::Placement::pixel, s.origin_x, s.origin_y, o.position);
     for (uint32_t y = 0; y < f.height; ++y)
       for (uint32_t x = 0; x < f.width; ++x) {
         runtime::DecodedTexel t = runtime::decode_texel(s, f, x, y);

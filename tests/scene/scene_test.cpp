@@ -370,7 +370,7 @@ namespace {
 
 Scene sample_scene() {
   Scene s;
-  s.view = {45.0, 1e6 + 0.1, -2e6 / 3.0, 1.25};
+  s.view = {45.0, 1e6 + 0.1, -2e6 / 3.0, 1.25, view::Placement::exact};
   s.output = {1920, 1080, {0.02, 0.03, 0.05}, 60.0};
   s.sprites = {{"tile", "../shared/seed-assets/sprites/tiles/grass01/flat"}, {"player", "sprites/player"}};
   s.objects.push_back({"tile", {1e6 + 1.0 / 3.0, -1e6 - 0.1, 1234567.890123456}, 0.0, std::nullopt});
@@ -474,6 +474,7 @@ TEST(SceneJson, OptionalSectionsTakeDefaults) {
   EXPECT_EQ(s, Scene{});
   EXPECT_EQ(s.lighting.model, LightingModel::paper);
   EXPECT_EQ(s.view.angle_deg, 30.0);
+  EXPECT_EQ(s.view.placement, view::Placement::pixel);
   EXPECT_EQ(s.output.fps, 30.0);
   EXPECT_EQ(s.output.background, glm::dvec3(0.0));
   EXPECT_TRUE(s.lighting.specular);
@@ -520,6 +521,10 @@ TEST(SceneJson, ErrorsNameTheFileAndTheJsonPath) {
   EXPECT_EQ(broken("\"width\": 1920", "\"width\": 0"),
             "scene.json: output.width: expected a whole number in [1, 65536]");
   EXPECT_EQ(broken("\"zoom\": 1.25", "\"zoom\": 0"), "scene.json: view.zoom: expected a number > 0");
+  EXPECT_EQ(broken("\"placement\": \"exact\"", "\"placement\": \"subpixel\""),
+            "scene.json: view.placement: expected one of \"pixel\", \"exact\"");
+  EXPECT_EQ(broken("\"placement\": \"exact\"", "\"placement\": 1"),
+            "scene.json: view.placement: expected one of \"pixel\", \"exact\"");
   EXPECT_EQ(broken("\"softness\": 2.5", "\"softness\": -1"),
             "scene.json: lights.point[0].shadow.softness: expected a number >= 0");
   EXPECT_EQ(broken("\"shadow_thickness\": 33.5", "\"shadow_thickness\": 0"),

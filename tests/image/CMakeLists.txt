@@ -1,0 +1,7 @@
+# engine/image: the FLIP metric (pure CPU).
+find_package(GTest REQUIRED)
+include(GoogleTest)
+add_executable(relume_image_tests flip_test.cpp)
+target_link_libraries(relume_image_tests PRIVATE relume_image GTest::gtest_main relume_warnings)
+target_include_directories(relume_image_tests PRIVATE ${PROJECT_SOURCE_DIR})
+gtest_discover_tests(relume_image_tests DISCOVERY_TIMEOUT 60)
