@@ -27,10 +27,10 @@ add_subdirectory(gl2)
 # relume-bench (issue 10): every rendering path in one interleaved run, each speed beside its error against
 # the whole-frame reference; results.json, results.md and chart.png.
 option(RELUME_BENCH_GL2 "relume-bench includes the GL2 path (bench/gl2, EGL + libepoxy)" ON)
-add_executable(relume-bench relume_bench.cpp chart.cpp)
+add_executable(relume-bench relume_bench.cpp bench_common.cpp accuracy.cpp chart.cpp)
 target_include_directories(relume-bench PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(relume-bench PRIVATE relume_runtime relume_engine CLI11::CLI11 nlohmann_json::nlohmann_json
-                      relume_warnings)
+target_link_libraries(relume-bench PRIVATE relume_runtime relume_engine relume_prerender CLI11::CLI11
+                      nlohmann_json::nlohmann_json relume_warnings)
 target_compile_definitions(relume-bench PRIVATE RELUME_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"
                            RELUME_BENCH_GL2=$<BOOL:${RELUME_BENCH_GL2}>)
 if(RELUME_BENCH_GL2)
@@ -45,5 +45,11 @@ if(RELUME_BUILD_TESTS)
            COMMAND ${CMAKE_COMMAND} -DBENCH=$<TARGET_FILE:relume-bench> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/smoke-results
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/smoke_test.cmake)
   set_tests_properties(Bench.QuickRunWritesResults PROPERTIES LABELS "bench;fast" TIMEOUT 300
+                       ENVIRONMENT "${RELUME_TEST_ENV}")
+  # The accuracy table's smoke run (issue 11): the benchmark scene only, 3 frames per row.
+  add_test(NAME Bench.AccuracyQuickRunWritesTheTable
+           COMMAND ${CMAKE_COMMAND} -DBENCH=$<TARGET_FILE:relume-bench> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/accuracy-smoke
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/accuracy_smoke_test.cmake)
+  set_tests_properties(Bench.AccuracyQuickRunWritesTheTable PROPERTIES LABELS "bench" TIMEOUT 900
                        ENVIRONMENT "${RELUME_TEST_ENV}")
 endif()

@@ -49,6 +49,8 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "bench/accuracy.h"
+#include "bench/bench_common.h"
 #include "bench/chart.h"
 #include "engine/gpu/context.h"
 #include "engine/gpu/target.h"
@@ -68,12 +70,19 @@ using namespace relume;
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 using nlohmann::json;
+using bench::ms_since;
+using bench::machine_block;
+using bench::prepare_out_dir;
+using bench::read_first_line;
+using bench::write_text;
+using bench::reference_image;
+#if RELUME_BENCH_GL2
+using bench::gl2_context;
+#endif
 
 constexpr VkFormat kFormat = VK_FORMAT_R8G8B8A8_UNORM;  // what `relume render` draws into
-constexpr const char* kMarker = ".relume-bench";
 const fs::path kMapFile = fs::path(RELUME_SHARED_DIR) / "seed-assets/maps/testMap.yaml";
 
-double ms_since(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
 
 // ---- what is measured ----
 
@@ -260,22 +269,6 @@ struct Skip {
 
 #if RELUME_BENCH_GL2
 // One GL context for the whole run; its failure is reported once and the GL2 paths are skipped.
-gl2::Context* gl2_context(std::string* error) {
-  static std::unique_ptr<gl2::Context> context;
-  static std::string failure;
-  static bool tried = false;
-  if (!tried) {
-    tried = true;
-    try {
-      context = std::make_unique<gl2::Context>();
-    } catch (const std::exception& e) {
-      failure = e.what();
-      std::fprintf(stderr, "relume-bench: no GL2 path: %s\n", e.what());
-    }
-  }
-  if (error) *error = failure;
-  return context.get();
-}
 
 void add_gl2_paths(std::vector<Path>& paths, std::vector<Skip>& skipped, const runtime::SceneRuntime& rt,
                    const Resolution& res, const LightSpec& lights, const Options& o) {
@@ -443,99 +436,6 @@ std::string markdown_table(const Config& c) {
   return md.str();
 }
 
-// ---- the machine ----
-
-std::string first_match(const std::string& text, const std::string& pattern) {
-  std::smatch m;
-  return std::regex_search(text, m, std::regex(pattern)) ? m[1].str() : std::string();
-}
-
-std::string read_first_line(const fs::path& file) {
-  std::ifstream in(file);
-  std::string line;
-  std::getline(in, line);
-  return line;
-}
-
-std::string cpu_model() {
-  std::ifstream in("/proc/cpuinfo");
-  for (std::string line; std::getline(in, line);)
-    if (line.rfind("model name", 0) == 0) return line.substr(line.find(':') + 2);
-  return "unknown";
-}
-
-std::string utc_now() {
-  const std::time_t now = std::time(nullptr);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
-  return buf;
-}
-
-json machine_block(const gpu::Device& device, bool validation, bool gl2_wanted) {
-  const gpu::DeviceInfo& info = device.info();
-  const char* threads = std::getenv("LP_NUM_THREADS");
-  json m = {{"device", info.name},
-            {"driver", info.driver_name},
-            {"driver_info", info.driver_info},
-            {"mesa", first_match(info.driver_info, "Mesa ([0-9][^ ]*)")},
-            {"llvm", first_match(info.name, "LLVM ([0-9][0-9.]*)")},
-            {"vulkan_api", std::to_string(VK_API_VERSION_MAJOR(info.api_version)) + "." +
-                               std::to_string(VK_API_VERSION_MINOR(info.api_version)) + "." +
-                               std::to_string(VK_API_VERSION_PATCH(info.api_version))},
-            {"LP_NUM_THREADS", threads ? threads : "unset (llvmpipe: one per core)"},
-            {"hardware_threads", std::thread::hardware_concurrency()},
-            {"cpu", cpu_model()},
-            {"date", utc_now()},
-            {"load_average_start", read_first_line("/proc/loadavg")},
-            {"malloc_trim_threshold", info.type == VK_PHYSICAL_DEVICE_TYPE_CPU
-                                          ? "256 MiB (CPU device: as relume render, platform::tune_allocator_for)"
-                                          : "glibc default"},
-            {"validation", validation}};
-#if RELUME_BENCH_GL2
-  std::string error = "no GL2 path was asked for";
-  if (gl2::Context* gl = gl2_wanted ? gl2_context(&error) : nullptr)
-    m["GL_RENDERER"] = gl->renderer(), m["GL_VERSION"] = gl->version();
-  else
-    m["GL_RENDERER"] = "unavailable: " + error, m["GL_VERSION"] = nullptr;
-#else
-  m["GL_RENDERER"] = "not built: relume_gl2 did not link when this program was configured";
-  m["GL_VERSION"] = nullptr;
-#endif
-  return m;
-}
-
-// ---- output ----
-
-// Mirrors `relume`'s rule for --out (cli/output_guard.h): only a new folder, an empty one or one this
-// program wrote (its marker file) is written into; anything else is the user's.
-void prepare_out_dir(const fs::path& dir) {
-  if (fs::exists(dir)) {
-    if (!fs::is_directory(dir))
-      throw Error(ErrorKind::input, dir.string() + ": exists and is not a folder; name a new or empty folder");
-    if (!fs::is_empty(dir) && !fs::exists(dir / kMarker))
-      throw Error(ErrorKind::input, dir.string() + ": is not empty and was not written by relume-bench (no " + kMarker +
-                                        " file in it); name a new or empty folder");
-  }
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  std::ofstream marker(dir / kMarker, std::ios::trunc);
-  marker << "Written by relume-bench: its next run may replace results.json, results.md, chart.png and images/ here.\n";
-  if (ec || !marker.flush()) throw Error(ErrorKind::io, dir.string() + ": cannot be written");
-}
-
-// Through a temporary file and a rename: a failed run never leaves half a file.
-void write_text(const fs::path& file, const std::string& text) {
-  const fs::path tmp = file.string() + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    out << text;
-    if (!out.flush()) throw Error(ErrorKind::io, tmp.string() + ": cannot be written");
-  }
-  std::error_code ec;
-  fs::rename(tmp, file, ec);
-  if (ec) throw Error(ErrorKind::io, file.string() + ": cannot be written (" + ec.message() + ")");
-}
-
 bench::ChartDesc chart_of(const std::vector<Config>& configs) {
   bench::ChartDesc chart;
   chart.title = "relume-bench: frame time vs error (dashed: 1 unit; discs GL2, squares Vulkan)";
@@ -558,19 +458,6 @@ bench::ChartDesc chart_of(const std::vector<Config>& configs) {
 }
 
 // ---- the run ----
-
-// The reference rounded to 8 bits, or (with `against`) |against - reference| x 32: where a path is off.
-CpuImage reference_image(const runtime::ReferenceFrame& ref, const CpuImage* against = nullptr) {
-  CpuImage out = CpuImage::make(ref.width, ref.height, 4, PixelType::u8);
-  for (uint32_t y = 0; y < ref.height; ++y)
-    for (uint32_t x = 0; x < ref.width; ++x)
-      for (uint32_t ch = 0; ch < 4; ++ch) {
-        double v = ch == 3 ? 255.0 : ref.display[size_t(y) * ref.width + x][int(ch)];
-        if (against && ch < 3) v = 32.0 * std::abs(against->u8(x, y, ch) - v);
-        out.pixel(x, y)[ch] = std::byte(uint8_t(std::clamp(std::lround(v), 0l, 255l)));
-      }
-  return out;
-}
 
 void run_config(Config& c, const gpu::Device& device, SceneSetup& setup, const Options& o) {
   runtime::SceneRuntime& rt = *setup.runtime;
@@ -752,6 +639,21 @@ int main(int argc, char** argv) {
   app.add_option("--paths", o.paths, "gl2-<variant>, vk-<mode>, or gl2 / vk for a family")
       ->delimiter(',')
       ->check(CLI::IsMember(path_names));
+  bench::AccuracyOptions accuracy;
+  CLI::App* accuracy_cmd = app.add_subcommand(
+      "accuracy", "speed against error for every encoding and runtime option, against the float-layer reference "
+                  "(accuracy.md, accuracy.json, pareto-time.png, pareto-bytes.png)");
+  accuracy_cmd->add_option("--out", accuracy.out, "output folder (new, empty or relume-bench's own)")
+      ->capture_default_str();
+  accuracy_cmd->add_option("--frames", accuracy.frames, "measured frames per row")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  accuracy_cmd->add_flag("--quick", accuracy.quick, "a smoke run: 3 measured frames per row");
+  accuracy_cmd->add_flag("--images", accuracy.images,
+                         "also write every row's frame, the references and |difference| x 32 (images/)");
+  accuracy_cmd->add_option("--scene", accuracy.scenes, "benchmark, models")
+      ->delimiter(',')
+      ->check(CLI::IsMember({"benchmark", "models"}));
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -760,6 +662,7 @@ int main(int argc, char** argv) {
   }
   if (o.quick) o.frames = 10, o.warmup = 1;
   try {
+    if (*accuracy_cmd) return bench::run_accuracy(accuracy);
     return run(o);
   } catch (const Error& e) {
     std::fprintf(stderr, "relume-bench: %s\n", e.what());

@@ -428,6 +428,7 @@ PrerenderReport prerender_sprite(const gpu::Device& device, const PrerenderOptio
     view.time_s = plan_view.time_s;
     const ViewLayers again = render_twice ? render_view(plan_view) : ViewLayers{};
     const ViewLayers& layers = render_twice ? again : resolved[i];
+    if (options.on_view_resolved) options.on_view_resolved(i, layers);
     for (const std::string& layer : options.layers) {
       CpuImage image = encode_layer(layer, layers, options, space);
       if (options.atlas) {

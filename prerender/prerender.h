@@ -23,6 +23,8 @@ class Device;
 
 namespace relume::prerender {
 
+struct ViewLayers;  // prerender/layers/layer_images.h
+
 // A bad combination of options (exit code 2), as opposed to a bad model (ModelError, exit code 1).
 struct UsageError : Error {
   explicit UsageError(const std::string& message) : Error(ErrorKind::usage, message) {}
@@ -57,6 +59,9 @@ struct PrerenderOptions {
   // to this many bytes of resolved views are kept until then; a larger job renders each view twice
   // (once for the box, once to encode it), so its memory stays at one view whatever the view count.
   uint64_t max_resident_view_bytes = 1ull << 30;
+  // Called with each view's resolved float layers just before they are encoded, views in the order
+  // sprite.json lists them: the unquantised values an encoding is measured against (relume-bench accuracy).
+  std::function<void(size_t view, const ViewLayers& layers)> on_view_resolved;
 };
 
 struct PrerenderReport {

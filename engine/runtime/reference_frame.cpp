@@ -161,7 +161,9 @@ class Frame {
 
   Texel decode(const Placed& p, uint32_t c, uint32_t r) const {
     Texel t;
-    t.decoded = decode_texel(*p.object->sprite, *p.facing, c, r);
+    t.decoded = p.object->texels
+                    ? (*p.object->texels)(uint32_t(p.facing - p.object->sprite->facings.data()), c, r)
+                    : decode_texel(*p.object->sprite, *p.facing, c, r);
     t.position = p.object->position + t.decoded.offset;
     t.t = glm::dot(t.position - desc_.view.centre, view_dir_);
     return t;

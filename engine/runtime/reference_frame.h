@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <span>
 #include <vector>
@@ -19,6 +20,11 @@
 
 namespace relume::runtime {
 
+// Values to light instead of the stored (encoded) texels: texel (c, r) of facing `facing` (an index into
+// SpriteTexels::facings, trimmed coordinates). Which texels exist and which pass draws them still follow
+// the stored texels. What relume-bench's accuracy table lights: the pre-renderer's unquantised layers.
+using TexelSource = std::function<DecodedTexel(uint32_t facing, uint32_t c, uint32_t r)>;
+
 // An object with its sprite's texels on the CPU (the GPU paths hold the same texels in their pages).
 struct CpuObject {
   const SpriteTexels* sprite = nullptr;
@@ -26,6 +32,7 @@ struct CpuObject {
   double rotation_deg = 0.0;
   std::optional<ClipBox> clip;
   uint32_t pose = 0;
+  const TexelSource* texels = nullptr;  // reference frames only; null: the stored texels, decoded
 };
 
 // FrameDesc's CPU twin: the same view, lights and options, objects with their texels.

@@ -28,12 +28,20 @@ inline std::optional<Placement> parse_placement(std::string_view name) {
   return std::nullopt;
 }
 
+// Every image lands this many texels up and left of where its placement puts it. At a zoom of few
+// digits (1.5, 0.75, 2) and whole-pixel positions, pixel centres fall exactly on texel edges, where
+// float32 interpolation on the GPU takes either texel; shifted by 1/128 texel (invisible; 16 float
+// steps at texel coordinate 4096) those centres are unambiguously inside one texel, the one
+// floor(image coordinate + 1/128) names, on every path alike.
+inline constexpr double kTexelTieShift = 1.0 / 128.0;
+
 // Screen position of the sprite's origin (image point `origin`, texel units) for an object whose
 // origin projects to `projected` (screen px), at `zoom` screen px per texel.
 inline glm::dvec2 placed_origin(Placement placement, glm::dvec2 projected, double zoom, glm::dvec2 origin) {
-  if (placement == Placement::exact) return projected;
+  const glm::dvec2 tie_shift(kTexelTieShift * zoom);
+  if (placement == Placement::exact) return projected - tie_shift;
   const glm::dvec2 corner = projected - zoom * origin;
-  return glm::dvec2(std::round(corner.x), std::round(corner.y)) + zoom * origin;
+  return glm::dvec2(std::round(corner.x), std::round(corner.y)) + zoom * origin - tie_shift;
 }
 
 }  // namespace relume::view

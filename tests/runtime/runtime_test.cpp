@@ -619,9 +619,8 @@ TEST_F(RuntimeTest, PlacementExactIsTheProjectionAndPixelSnapsTheCorner) {
   const runtime::SpriteId id = pages.add("dome", dome);
   const lighting::LightSet lights = mixed_lights();
   const glm::dvec3 position{3.37, -1.21, 0.43};
-  // Near the 0.7 and 1.5 of the issue that found this, but not those: at a zoom of few digits a texel
-  // edge can fall exactly on a pixel centre, where nearest sampling may take either texel.
-  for (double zoom : {0.7013, 1.5017}) {
+  // Zooms of few digits, where pixel centres fall exactly on texel edges without the tie shift.
+  for (double zoom : {0.7, 1.5}) {
     const std::string name = "zoom " + std::to_string(zoom);
     const DrawObject object{id, position, 0.0, {}};
     FrameDesc frame;
@@ -630,12 +629,14 @@ TEST_F(RuntimeTest, PlacementExactIsTheProjectionAndPixelSnapsTheCorner) {
     frame.background = {20.0f / 255.0f, 40.0f / 255.0f, 60.0f / 255.0f};
     frame.objects = {&object, 1};
     const lighting::View lv{dome.view_angle_deg, glm::dvec3(0.0), zoom, int(kWidth), int(kHeight)};
-    const glm::dvec2 projected = lighting::to_screen(lv, position);
+    // Both placements as CONVENTIONS.md states them, images 1/128 texel up and left (the tie shift).
+    const glm::dvec2 shift(view::kTexelTieShift * zoom);
+    const glm::dvec2 projected = lighting::to_screen(lv, position) - shift;
     const glm::dvec2 image_origin = zoom * glm::dvec2(dome.origin_x, dome.origin_y);
-    const glm::dvec2 snapped = glm::round(projected - image_origin) + image_origin;
+    const glm::dvec2 snapped = glm::round(projected + shift - image_origin) + image_origin - shift;
     ASSERT_GT(glm::length(snapped - projected), 0.2) << "the projection must be off the pixel grid";
-    // No pixel centre within 2e-4 texel of a texel edge under either placement: nearest sampling is then
-    // unambiguous, and float32 on the GPU picks the texel double precision picks.
+    // No pixel centre within 2e-4 texel of a texel edge under either placement (with the shift): nearest
+    // sampling is then unambiguous, and float32 on the GPU picks the texel double precision picks.
     for (const glm::dvec2& o : {projected, snapped})
       for (uint32_t p = 0; p < std::max(kWidth, kHeight); ++p)
         for (double at : {(p + 0.5 - o.x) / zoom, (p + 0.5 - o.y) / zoom})

@@ -1,0 +1,144 @@
+// relume-bench's shared pieces (bench_common.h).
+#include "bench/bench_common.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <ctime>
+#include <fstream>
+#include <memory>
+#include <regex>
+#include <thread>
+
+#include "relume/error.h"
+
+namespace relume::bench {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+constexpr const char* kMarker = ".relume-bench";
+
+std::string first_match(const std::string& text, const std::string& pattern) {
+  std::smatch m;
+  return std::regex_search(text, m, std::regex(pattern)) ? m[1].str() : std::string();
+}
+
+std::string cpu_model() {
+  std::ifstream in("/proc/cpuinfo");
+  for (std::string line; std::getline(in, line);)
+    if (line.rfind("model name", 0) == 0) return line.substr(line.find(':') + 2);
+  return "unknown";
+}
+
+std::string utc_now() {
+  const std::time_t now = std::time(nullptr);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
+  return buf;
+}
+
+}  // namespace
+
+std::string read_first_line(const fs::path& file) {
+  std::ifstream in(file);
+  std::string line;
+  std::getline(in, line);
+  return line;
+}
+
+#if RELUME_BENCH_GL2
+gl2::Context* gl2_context(std::string* error) {
+  static std::unique_ptr<gl2::Context> context;
+  static std::string failure;
+  static bool tried = false;
+  if (!tried) {
+    tried = true;
+    try {
+      context = std::make_unique<gl2::Context>();
+    } catch (const std::exception& e) {
+      failure = e.what();
+      std::fprintf(stderr, "relume-bench: no GL2 path: %s\n", e.what());
+    }
+  }
+  if (error) *error = failure;
+  return context.get();
+}
+#endif
+
+json machine_block(const gpu::Device& device, bool validation, bool gl2_wanted) {
+  const gpu::DeviceInfo& info = device.info();
+  const char* threads = std::getenv("LP_NUM_THREADS");
+  json m = {{"device", info.name},
+            {"driver", info.driver_name},
+            {"driver_info", info.driver_info},
+            {"mesa", first_match(info.driver_info, "Mesa ([0-9][^ ]*)")},
+            {"llvm", first_match(info.name, "LLVM ([0-9][0-9.]*)")},
+            {"vulkan_api", std::to_string(VK_API_VERSION_MAJOR(info.api_version)) + "." +
+                               std::to_string(VK_API_VERSION_MINOR(info.api_version)) + "." +
+                               std::to_string(VK_API_VERSION_PATCH(info.api_version))},
+            {"LP_NUM_THREADS", threads ? threads : "unset (llvmpipe: one per core)"},
+            {"hardware_threads", std::thread::hardware_concurrency()},
+            {"cpu", cpu_model()},
+            {"date", utc_now()},
+            {"load_average_start", read_first_line("/proc/loadavg")},
+            {"malloc_trim_threshold", info.type == VK_PHYSICAL_DEVICE_TYPE_CPU
+                                          ? "256 MiB (CPU device: as relume render, platform::tune_allocator_for)"
+                                          : "glibc default"},
+            {"validation", validation}};
+#if RELUME_BENCH_GL2
+  std::string error = "no GL2 path was asked for";
+  if (gl2::Context* gl = gl2_wanted ? gl2_context(&error) : nullptr)
+    m["GL_RENDERER"] = gl->renderer(), m["GL_VERSION"] = gl->version();
+  else
+    m["GL_RENDERER"] = "unavailable: " + error, m["GL_VERSION"] = nullptr;
+#else
+  m["GL_RENDERER"] = "not built: relume_gl2 did not link when this program was configured";
+  m["GL_VERSION"] = nullptr;
+#endif
+  return m;
+}
+
+// ---- output ----
+
+void prepare_out_dir(const fs::path& dir) {
+  if (fs::exists(dir)) {
+    if (!fs::is_directory(dir))
+      throw Error(ErrorKind::input, dir.string() + ": exists and is not a folder; name a new or empty folder");
+    if (!fs::is_empty(dir) && !fs::exists(dir / kMarker))
+      throw Error(ErrorKind::input, dir.string() + ": is not empty and was not written by relume-bench (no " + kMarker +
+                                        " file in it); name a new or empty folder");
+  }
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  std::ofstream marker(dir / kMarker, std::ios::trunc);
+  marker << "Written by relume-bench: its next run may replace results.json, results.md, chart.png and images/ here.\n";
+  if (ec || !marker.flush()) throw Error(ErrorKind::io, dir.string() + ": cannot be written");
+}
+
+void write_text(const fs::path& file, const std::string& text) {
+  const fs::path tmp = file.string() + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    out << text;
+    if (!out.flush()) throw Error(ErrorKind::io, tmp.string() + ": cannot be written");
+  }
+  std::error_code ec;
+  fs::rename(tmp, file, ec);
+  if (ec) throw Error(ErrorKind::io, file.string() + ": cannot be written (" + ec.message() + ")");
+}
+
+CpuImage reference_image(const runtime::ReferenceFrame& ref, const CpuImage* against) {
+  CpuImage out = CpuImage::make(ref.width, ref.height, 4, PixelType::u8);
+  for (uint32_t y = 0; y < ref.height; ++y)
+    for (uint32_t x = 0; x < ref.width; ++x)
+      for (uint32_t ch = 0; ch < 4; ++ch) {
+        double v = ch == 3 ? 255.0 : ref.display[size_t(y) * ref.width + x][int(ch)];
+        if (against && ch < 3) v = 32.0 * std::abs(against->u8(x, y, ch) - v);
+        out.pixel(x, y)[ch] = std::byte(uint8_t(std::clamp(std::lround(v), 0l, 255l)));
+      }
+  return out;
+}
+
+}  // namespace relume::bench
