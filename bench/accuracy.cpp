@@ -77,16 +77,16 @@ struct Encoding {
 };
 // The first is the default (prerender's): the reference's float layers come from its run.
 const Encoding kEncodings[] = {
-    {"oct16-rgb16box", "octahedral16 + rgb16-box (default)", sprite::NormalEncoding::octahedral16,
-     sprite::OffsetEncoding::rgb16_box},
+    {"oct16-depth16", "octahedral16 + depth16 (default)", sprite::NormalEncoding::octahedral16,
+     sprite::OffsetEncoding::depth16},
     {"rgb8-rgb8box", "rgb8 + rgb8-box (the paper's)", sprite::NormalEncoding::rgb8, sprite::OffsetEncoding::rgb8_box},
-    {"rgb16-rgb16box", "rgb16 + rgb16-box", sprite::NormalEncoding::rgb16, sprite::OffsetEncoding::rgb16_box},
-    {"rgb8-rgb16box", "rgb8 + rgb16-box", sprite::NormalEncoding::rgb8, sprite::OffsetEncoding::rgb16_box},
-    {"oct8-rgb16box", "octahedral8 + rgb16-box", sprite::NormalEncoding::octahedral8,
+    {"oct16-rgb16box", "octahedral16 + rgb16-box", sprite::NormalEncoding::octahedral16,
      sprite::OffsetEncoding::rgb16_box},
+    {"rgb16-rgb16box", "rgb16 + rgb16-box", sprite::NormalEncoding::rgb16, sprite::OffsetEncoding::rgb16_box},
+    {"rgb8-depth16", "rgb8 + depth16", sprite::NormalEncoding::rgb8, sprite::OffsetEncoding::depth16},
+    {"oct8-depth16", "octahedral8 + depth16", sprite::NormalEncoding::octahedral8, sprite::OffsetEncoding::depth16},
     {"oct16-rgb8box", "octahedral16 + rgb8-box", sprite::NormalEncoding::octahedral16,
      sprite::OffsetEncoding::rgb8_box},
-    {"oct16-depth16", "octahedral16 + depth16", sprite::NormalEncoding::octahedral16, sprite::OffsetEncoding::depth16},
 };
 
 // A model of a scene and how it is pre-rendered.
@@ -107,6 +107,7 @@ struct Row {
   std::function<double()> render;  // renders the frame; ms
   std::function<CpuImage()> read;  // the frame last rendered
   const runtime::ReferenceFrame* reference = nullptr;
+  int reference_frame = 0;  // 0: the frame at zoom 1, 1: at zoom 1.5 (another frame: not on either front)
   Metrics metrics;
   double bytes_per_pixel = 0.0;
   std::vector<double> ms;
@@ -269,13 +270,20 @@ void load_runtimes(const gpu::Device& device, SceneSet& set, const scene::Scene&
   }
 }
 
-// Pareto front: no other row is at least as good on both axes and better on one.
-template <typename Cost>
-void mark_front(std::vector<Row>& rows, Cost cost, bool Row::*flag) {
+// Pareto front among `candidates`: a row is on it unless another is no worse in mean error (within
+// kErrorTie) and cheaper by more than `margin` (a share of the cost), or better in error by more than
+// kErrorTie and no dearer beyond the margin. The margin is the timing noise of one run (5%); bytes are exact.
+constexpr double kErrorTie = 0.002;  // 8-bit units of mean error: what two runs of one row differ by
+
+template <typename Cost, typename Candidate>
+void mark_front(std::vector<Row>& rows, Cost cost, double margin, Candidate candidate, bool Row::*flag) {
   for (Row& a : rows) {
+    if (!candidate(a)) continue;
     a.*flag = std::none_of(rows.begin(), rows.end(), [&](const Row& b) {
-      return &a != &b && b.metrics.mean <= a.metrics.mean && cost(b) <= cost(a) &&
-             (b.metrics.mean < a.metrics.mean || cost(b) < cost(a));
+      if (&a == &b || !candidate(b)) return false;
+      const bool cheaper = cost(b) < cost(a) * (1.0 - margin), no_dearer = cost(b) <= cost(a) * (1.0 + margin);
+      return (b.metrics.mean <= a.metrics.mean + kErrorTie && cheaper) ||
+             (b.metrics.mean < a.metrics.mean - kErrorTie && no_dearer);
     });
   }
 }
@@ -357,6 +365,7 @@ SceneResult run_scene(const gpu::Device& device, const std::string& name, const 
         device, gpu::OffscreenDesc{.width = kWidth, .height = kHeight, .color_format = kFormat});
     Row r;
     r.name = std::move(row_name), r.group = std::move(group), r.encoding = encoding, r.reference = ref;
+    r.reference_frame = ref == &reference ? 0 : 1;
     r.render = [renderer, target, frame] {
       const auto start = Clock::now();
       target->render([&](VkCommandBuffer cmd, const gpu::FrameTarget& t) { renderer->record(cmd, t, frame); });
@@ -445,8 +454,16 @@ SceneResult run_scene(const gpu::Device& device, const std::string& name, const 
     r.median_ms = v[v.size() / 2];
     r.read = nullptr, r.render = nullptr;  // renderers and targets go now
   }
-  mark_front(rows, [](const Row& r) { return r.median_ms; }, &Row::front_time);
-  mark_front(rows, [](const Row& r) { return r.bytes_per_pixel; }, &Row::front_bytes);
+  // Time: Relume's runtime options against its default, on the frame at zoom 1 (every encoding draws from
+  // the same page formats, so encodings differ in time by noise only; GL2 is the paper's renderer, shown
+  // beside them, not a choice). Bytes: the encodings.
+  mark_front(
+      rows, [](const Row& r) { return r.median_ms; }, 0.05,
+      [](const Row& r) { return (r.group == "runtime" || r.is_default) && r.reference_frame == 0; },
+      &Row::front_time);
+  mark_front(
+      rows, [](const Row& r) { return r.bytes_per_pixel; }, 0.0, [](const Row& r) { return r.group == "encoding"; },
+      &Row::front_bytes);
   return result;
 }
 

@@ -130,7 +130,7 @@ struct PrerenderCommand {
   std::vector<std::string> fps;         // --fps: N for every animation, NAME=N for one
   std::filesystem::path texture;
   std::string normal_encoding = "octahedral16";
-  std::string offset_encoding = "rgb16-box";
+  std::string offset_encoding = "depth16";
   std::string compat;
   uint64_t resident_mib = 1024;  // --resident-mib: PrerenderOptions::max_resident_view_bytes
   OutputFlags flags;

@@ -50,7 +50,7 @@ struct PrerenderOptions {
   std::optional<std::filesystem::path> texture_override;                       // replaces every base-colour texture
   std::vector<std::string> layers = {"diffuse", "normal", "offset", "gloss"};  // and "depth"
   sprite::NormalEncoding normal_encoding = sprite::NormalEncoding::octahedral16;
-  sprite::OffsetEncoding offset_encoding = sprite::OffsetEncoding::rgb16_box;
+  sprite::OffsetEncoding offset_encoding = sprite::OffsetEncoding::depth16;  // docs/ACCURACY.md: why
   bool atlas = false;
   uint32_t atlas_max_size = 4096;  // sheets are the smallest power of two up to this
   Compat compat = Compat::none;

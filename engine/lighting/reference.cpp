@@ -120,7 +120,7 @@ Shaded shade(const Surface& s, const LightSet& lights, const Options& options, c
   auto local = [&](const PointLight& p, const SpotLight* spot) {
     glm::dvec3 to = p.position - s.position;
     double d = glm::length(to);
-    if (!(d > 0.0)) return;  // a light exactly at the surface point has no direction: adds nothing
+    if (!(d > shading::kMinLightDistance)) return;  // no usable direction: adds nothing (shading.h)
     glm::dvec3 l = to / d;
     double scale = attenuation(p, d);
     if (spot) scale *= spot_factor(*spot, l);

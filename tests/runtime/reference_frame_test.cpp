@@ -262,6 +262,71 @@ TEST_F(ReferenceFrameTest, ADomeCastsItsShadowWhereTheRayCastPutsIt) {
   EXPECT_LT(changed, unshadowed_lamp.pixels.size() / 200) << "the floor shadows itself";
 }
 
+// Translucent sprites stacked over one another: llvmpipe rounds each shaded colour to 8 bits before it
+// blends, and each blend into the 8-bit target rounds again, so the error grows with the layers over a
+// pixel. The bound docs/LIGHTING.md states: over an opaque pixel (within 0.5; the background is exact),
+// e_0 = 0.5, and each layer of alpha a gives e = (1 - a) e_prev + 0.5 a + 0.6 (0.6: the blend's rounding
+// and llvmpipe's fixed-point division by 255): 1.1 for one layer, approaching 0.5 + 0.6 / a for many.
+TEST_F(ReferenceFrameTest, StackedTranslucentSpritesStayWithinTheBlendingBound) {
+  lighting::LightSet lights;
+  lights.ambient.colour = glm::vec3(0.3f);
+  lighting::DirectionalLight sun;
+  sun.toward = {1.0, -0.5, 1.0};
+  sun.intensity = 0.8f;
+  lights.directional.push_back(sun);
+  lighting::PointLight lamp;
+  lamp.position = {20.0, -30.0, 60.0};
+  lamp.falloff = lighting::Falloff::paper_squared;
+  lights.point.push_back(lamp);
+  const glm::dvec3 toward_camera = lighting::view_direction(30.0);
+  constexpr uint32_t w = 160, h = 128;
+  for (const uint8_t alpha_code : {uint8_t(128), uint8_t(64)}) {
+    const double a = alpha_code / 255.0;
+    runtime::SpriteTexels glass = test::make_dome({.radius = 30.0, .albedo_code = {0.9, 0.5, 0.2}});
+    for (runtime::FacingTexels& f : glass.facings)
+      for (uint32_t y = 0; y < f.height; ++y)
+        for (uint32_t x = 0; x < f.width; ++x)
+          if (f.color.u8(x, y, 3) > 0) f.color.pixel(x, y)[3] = std::byte(alpha_code);
+    runtime::SpritePages pages(device());
+    const runtime::SpriteId id = pages.add("glass", glass);
+    double bound = 0.5, worst = 0.0;
+    for (uint32_t layers = 1; layers <= 4; ++layers) {
+      bound = (1.0 - a) * bound + 0.5 * a + 0.6;
+      std::vector<runtime::DrawObject> objects;
+      std::vector<runtime::CpuObject> cpu_objects;
+      for (uint32_t i = 0; i < layers; ++i) {  // one behind the other along the view ray, 3 px apart on screen
+        const glm::dvec3 at = 12.0 * double(i) * toward_camera + glm::dvec3(3.0 * i, 0.0, 0.0);
+        objects.push_back({id, at, 0.0, {}});
+        cpu_objects.push_back({&glass, at});
+      }
+      runtime::FrameDesc frame;
+      frame.view = {30.0, glm::dvec3(0.0), 1.0};
+      frame.lights = &lights;
+      frame.background = {20.0f / 255.0f, 40.0f / 255.0f, 60.0f / 255.0f};  // exact in 8 bits
+      frame.objects = objects;
+      runtime::CpuFrameDesc cpu;
+      cpu.width = w, cpu.height = h;
+      cpu.view = frame.view;
+      cpu.lights = &lights;
+      cpu.background = frame.background;
+      cpu.objects = cpu_objects;
+      runtime::Renderer renderer(device(), pages, {});
+      gpu::OffscreenTarget target(device(), {.width = w, .height = h, .color_format = VK_FORMAT_R8G8B8A8_UNORM});
+      target.render([&](VkCommandBuffer cmd, const gpu::FrameTarget& t) { renderer.record(cmd, t, frame); });
+      const std::string name = std::to_string(layers) + " layers of alpha " + std::to_string(alpha_code) + "/255";
+      const runtime::FrameError e = compare(target.read_color(), reference(cpu), name);
+      std::printf("  bound %.3f\n", bound);
+      EXPECT_GT(e.translucent_pixels, 2000u) << name;
+      EXPECT_EQ(e.opaque_pixels, 0u) << name << ": every texel is translucent";
+      EXPECT_LE(e.max_translucent, bound + 1e-3) << name;
+      EXPECT_EQ(e.max_background, 0.0) << name;
+      worst = std::max(worst, e.max_translucent);
+    }
+    // The layers add up: four are measurably worse than the 1.0 a single layer is held to.
+    EXPECT_GT(worst, 1.0) << "alpha " << int(alpha_code) << ": stacking cost nothing, so the bound is not tested";
+  }
+}
+
 // Negative control: the reference with one light moved must disagree with the renderer, or the
 // comparison proves nothing.
 TEST_F(ReferenceFrameTest, AMovedLightIsCaught) {

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -298,6 +299,98 @@ TEST_F(RuntimeTest, ScenesFarFromTheOriginLightTheSame) {
   lights.point.push_back(point(far + glm::dvec3(10.0, -30.0, 45.0), Falloff::inverse_square, 0.0005f, 150.0f));
   lights.point.push_back(point(far + glm::dvec3(-30.0, 10.0, 30.0), Falloff::paper_squared, 1.0f));
   expect_matches_reference(test::make_dome({}), lights, {}, "10^6 px from the origin", far);
+}
+
+// 10^7 and 10^9 px out: float32 steps 1 and 64 px there; only camera-relative double positions hold.
+TEST_F(RuntimeTest, ScenesVeryFarFromTheOriginLightTheSame) {
+  for (double distance : {1.0e7, 1.0e9}) {
+    const glm::dvec3 far{distance, -distance / 3.0, 0.0};
+    lighting::LightSet lights = ambient_only(0.05f);
+    lights.point.push_back(point(far + glm::dvec3(10.0, -30.0, 45.0), Falloff::inverse_square, 0.0005f, 150.0f));
+    lights.point.push_back(point(far + glm::dvec3(-30.0, 10.0, 30.0), Falloff::paper_squared, 1.0f));
+    lights.spot.push_back({point(far + glm::dvec3(0.0, -20.0, 90.0), Falloff::paper_linear, 0.005f), {0.0, 0.1, -1.0},
+                           10.0f, 25.0f});
+    expect_matches_reference(test::make_dome({}), lights, {}, std::to_string(distance) + " px from the origin", far);
+  }
+}
+
+// Cases where the model is at its edges, each with a defined answer the reference gives and the GPU must
+// match: a point light exactly at a texel's own position (no direction: it adds nothing there, and
+// normally around it); a light inside the sprite's box, behind every surface it faces; directional light
+// grazing the top at 1e-9 rad; attenuation 0 (no falloff), tiny and huge (1e30: nothing; 1e-30 inverse
+// square: clamped radiance); in both lighting models.
+TEST_F(RuntimeTest, HardGeometricCasesMatchTheReference) {
+  const runtime::SpriteTexels dome = test::make_dome({.radius = 36.0, .gloss = 0.4});
+  const runtime::FacingTexels& f = dome.facings[0];
+  const runtime::DecodedTexel top = runtime::decode_texel(dome, f, f.width / 2, f.height / 2 - 4);
+  ASSERT_TRUE(top.covered);
+  lighting::Options extended;
+  extended.mode = lighting::Mode::extended;
+  extended.tone_map = lighting::ToneMap::aces_fitted;
+  for (const lighting::Options& options : {lighting::Options{}, extended}) {
+    const std::string model = options.mode == lighting::Mode::paper ? "paper" : "extended";
+    for (Falloff falloff : {Falloff::paper_linear, Falloff::paper_squared, Falloff::inverse_square}) {
+      lighting::LightSet at_texel = ambient_only(0.05f);
+      at_texel.point.push_back(point(top.offset, falloff, falloff == Falloff::inverse_square ? 0.001f : 0.05f));
+      expect_matches_reference(dome, at_texel, options, model + ": a point light at a texel's own position");
+    }
+    lighting::LightSet inside = ambient_only(0.05f);
+    inside.point.push_back(point({0.0, 0.0, 5.0}, Falloff::paper_linear, 0.0f));  // under the dome's surface
+    inside.spot.push_back({point({3.0, -2.0, 8.0}, Falloff::paper_linear, 0.0f), {0.0, 0.0, 1.0}, 20.0f, 60.0f});
+    const Comparison c = expect_matches_reference(dome, inside, options, model + ": lights inside, behind the surface");
+    EXPECT_LE(c.max_error, 1.0);
+
+    lighting::LightSet grazing = ambient_only(0.05f);
+    grazing.directional.push_back({{1.0, 0.0, 1e-9}, {1.0f, 1.0f, 1.0f}, 1.0f});
+    grazing.directional.push_back({{0.0, -1.0, -1e-9}, {0.5f, 0.5f, 1.0f}, 1.0f});
+    expect_matches_reference(dome, grazing, options, model + ": grazing directional lights");
+
+    lighting::LightSet attenuation = ambient_only(0.05f);
+    attenuation.point.push_back(point({40.0, -40.0, 50.0}, Falloff::paper_linear, 0.0f, 0.0f, {0.3f, 0.2f, 0.1f}));
+    attenuation.point.push_back(point({-40.0, 40.0, 50.0}, Falloff::paper_squared, 1e30f));
+    attenuation.point.push_back(point({0.0, -60.0, 30.0}, Falloff::inverse_square, 1e-30f, 0.0f, {0.2f, 0.1f, 0.3f}));
+    attenuation.point.push_back(point({60.0, 0.0, 40.0}, Falloff::paper_linear, 1e-30f, 0.0f, {0.1f, 0.1f, 0.1f}));
+    expect_matches_reference(dome, attenuation, options, model + ": attenuation 0, tiny and huge");
+  }
+}
+
+// One texel: a sprite of a single opaque pixel, and one of a single translucent pixel, lit and placed
+// like any other.
+TEST_F(RuntimeTest, OnePixelSpritesMatchTheReference) {
+  for (uint8_t alpha : {uint8_t(255), uint8_t(100)}) {
+    runtime::SpriteTexels dot;
+    dot.width = dot.height = 1;
+    dot.origin_x = dot.origin_y = 0.5;
+    dot.box_min = glm::dvec3(-0.5), dot.box_max = glm::dvec3(0.5);
+    runtime::FacingTexels f;
+    f.width = f.height = 1;
+    f.color = CpuImage::make(1, 1, 4, PixelType::u8);
+    f.normal = CpuImage::make(1, 1, 4, PixelType::u16);
+    f.offset = CpuImage::make(1, 1, 4, PixelType::u16);
+    const uint8_t rgba[4] = {200, 120, 40, alpha};
+    for (int i = 0; i < 4; ++i) f.color.pixel(0, 0)[i] = std::byte(rgba[i]);
+    const uint16_t normal[4] = {32768, 32768, 65535, 0}, offset[4] = {32768, 32768, 32768, 0};
+    std::memcpy(f.normal.pixel(0, 0), normal, sizeof normal);
+    std::memcpy(f.offset.pixel(0, 0), offset, sizeof offset);
+    dot.facings.push_back(std::move(f));
+    runtime::SpritePages pages(device());
+    const runtime::SpriteId id = pages.add("dot", dot);
+    lighting::LightSet lights = ambient_only(0.2f);
+    lights.point.push_back(point({5.0, -5.0, 10.0}, Falloff::paper_squared, 1.0f));
+    const DrawObject object{id, {2.0, -3.0, 1.0}, 0.0, {}};
+    FrameDesc frame;
+    frame.view = {30.0, glm::dvec3(0.0), 1.0};
+    frame.lights = &lights;
+    frame.background = {20.0f / 255.0f, 40.0f / 255.0f, 60.0f / 255.0f};
+    frame.objects = {&object, 1};
+    std::vector<int> covered;
+    const std::vector<glm::dvec3> expected = reference(dot, object, frame, kWidth, kHeight, &covered);
+    const Comparison c = compare(render(pages, frame), expected, covered, "one-pixel sprite, alpha " + std::to_string(alpha));
+    EXPECT_EQ(c.covered, 1u);
+    EXPECT_LE(c.max_error, 1.0);
+    EXPECT_LE(c.max_error_translucent, 1.1);
+    EXPECT_EQ(c.max_error_background, 0.0);
+  }
 }
 
 TEST_F(RuntimeTest, ClipBoxDiscardsTexelsOutsideIt) {

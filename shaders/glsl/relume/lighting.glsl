@@ -82,7 +82,7 @@ float local_scale(vec3 p, vec4 position, vec4 falloff, bool is_spot, vec4 direct
   vec3 to = position.xyz - p;
   float d = length(to);
   l = vec3(0.0, 0.0, 1.0);
-  if (!(d > 0.0)) return 0.0;
+  if (!(d > RELUME_MIN_LIGHT_DISTANCE)) return 0.0;
   l = to / d;
   float scale = attenuation(position, falloff, d);
   if (is_spot) {

@@ -34,6 +34,11 @@ RELUME_FN linear_from_srgb(real x) {
 // unclamped forms; callers saturate.
 #define RELUME_TONE_MAP_INPUT_MAX 1.0e6
 #define RELUME_MAX_EXPOSURE 1.0e30
+// A point or spot light nearer than this to a surface point (world px) has no usable direction there:
+// it adds nothing (a light exactly at the point has none at all). Above float32's error in
+// camera-relative positions (~2e-4 px across a 2048 px screen), so the GPU and the double reference
+// agree on which side of it a light is; below any layer encoding's position step.
+#define RELUME_MIN_LIGHT_DISTANCE 1.0e-3
 RELUME_FN tone_map_reinhard(real x) { return x / (real(1.0) + x); }
 // Narkowicz 2015's fit of the ACES RRT + ODT.
 RELUME_FN tone_map_aces_fitted(real x) {
@@ -47,8 +52,10 @@ RELUME_FN shininess_of_gloss(real gloss) { return RELUME_EXP2(real(1.0) + real(R
 #ifdef __cplusplus
 inline constexpr double kToneMapInputMax = RELUME_TONE_MAP_INPUT_MAX;
 inline constexpr double kMaxExposure = RELUME_MAX_EXPOSURE;
+inline constexpr double kMinLightDistance = RELUME_MIN_LIGHT_DISTANCE;
 #undef RELUME_TONE_MAP_INPUT_MAX
 #undef RELUME_MAX_EXPOSURE
+#undef RELUME_MIN_LIGHT_DISTANCE
 #endif
 #undef RELUME_FN
 #undef RELUME_SHININESS_OCTAVES
