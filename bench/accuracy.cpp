@@ -21,8 +21,12 @@
 //    re-rendered from the paper's tile models (seed-assets/tile-models-gltf) at the paper's settings:
 //    128x96, 45.44 px per unit, Z up, facing 0;
 //  - models: the shared glTF models Duck, BoxTextured, CesiumMan and Fox (rest pose), 8 facings each at
-//    128x128, 40 objects on a screen grid, in the benchmark scene's view and lights.
-// Both in the paper's lighting model with its 2 directional + 6 point lights (scene_from_paper_map).
+//    128x128, 40 objects on a screen grid, in the benchmark scene's view and lights;
+//  - many-lights: the benchmark scene with relume-bench's 100p lights (100 windowed point lights spread
+//    over the screen, the paper's 2 directional), the default encoding only: where light culling and
+//    the tile size matter.
+// In the paper's lighting model, with its 2 directional + 6 point lights (scene_from_paper_map) but
+// for many-lights. A control row (the default's settings in a second renderer) shows the run's noise.
 #include "bench/accuracy.h"
 
 #include <algorithm>
@@ -174,6 +178,8 @@ struct SceneSet {
   std::vector<std::unique_ptr<runtime::SceneRuntime>> runtimes;           // by encoding
   std::vector<double> bytes;                                              // by encoding, per sprite pixel
   std::vector<std::string> sprite_models;  // by scene sprite index: the model it shows
+  size_t encodings = std::size(kEncodings);  // the first this many of kEncodings
+  lighting::LightSet many_lights;            // the many-lights scene's
 };
 
 std::vector<Model> tile_models(const scene::PaperMap& map) {
@@ -208,7 +214,7 @@ std::vector<Model> shared_models() {
 }
 
 void prerender_models(const gpu::Device& device, SceneSet& set, const fs::path& out) {
-  for (size_t e = 0; e < std::size(kEncodings); ++e)
+  for (size_t e = 0; e < set.encodings; ++e)
     for (const Model& model : set.models) {
       prerender::PrerenderOptions o = model.options;
       o.model = model.file;
@@ -261,7 +267,8 @@ void load_runtimes(const gpu::Device& device, SceneSet& set, const scene::Scene&
     const std::string key = s.path.empty() ? s.name : fs::path(s.name).filename().string();
     set.sprite_models.push_back(key);
   }
-  for (const Encoding& e : kEncodings) {
+  for (size_t k = 0; k < set.encodings; ++k) {
+    const Encoding& e = kEncodings[k];
     scene::Scene copy = scene;
     for (size_t i = 0; i < copy.sprites.size(); ++i)
       copy.sprites[i].path = (out / "sprites" / e.key / set.sprite_models[i]).string();
@@ -298,6 +305,7 @@ struct SceneResult {
   std::string name, description;
   std::vector<Row> rows;
   double reference_s = 0.0;
+  double time_margin = 0.05;  // the share of frame time below which rows are not told apart
   std::vector<std::string> notes;
 };
 
@@ -308,17 +316,20 @@ SceneResult run_scene(const gpu::Device& device, const std::string& name, const 
   const scene::PaperMap map = scene::benchmark_map(paper, kWidth / 128 + 2, kHeight / 32 + 4);
   SceneSet set;
   set.name = name;
-  set.models = name == "benchmark" ? tile_models(map) : shared_models();
+  set.models = name == "models" ? shared_models() : tile_models(map);
+  if (name == "many-lights") set.encodings = 1;  // what it measures is the light culling
   const fs::path out = o.out / name;
   fs::create_directories(out);
   std::fprintf(stderr, "relume-bench accuracy: %s: pre-rendering %zu models in %zu encodings\n", name.c_str(),
-               set.models.size(), std::size(kEncodings));
+               set.models.size(), set.encodings);
   prerender_models(device, set, out);
-  const scene::Scene scene = name == "benchmark" ? benchmark_scene(map) : models_scene(map, set.models);
-  result.description = name == "benchmark"
-                           ? "DESIGN.md's benchmark scene, " + std::to_string(scene.objects.size()) +
-                                 " tiles re-rendered from the paper's tile models"
-                           : std::to_string(scene.objects.size()) + " objects of Duck, BoxTextured, CesiumMan, Fox";
+  const scene::Scene scene = name == "models" ? models_scene(map, set.models) : benchmark_scene(map);
+  result.description =
+      name == "models" ? std::to_string(scene.objects.size()) + " objects of Duck, BoxTextured, CesiumMan, Fox"
+                       : "DESIGN.md's benchmark scene, " + std::to_string(scene.objects.size()) +
+                             " tiles re-rendered from the paper's tile models" +
+                             (name == "many-lights" ? ", with 100 range-limited point lights and the paper's 2 directional"
+                                                    : "");
   load_runtimes(device, set, scene, out);
 
   // Per sprite, its float layers as a TexelSource (facing f of the sprite is view f of its model).
@@ -340,6 +351,11 @@ SceneResult run_scene(const gpu::Device& device, const std::string& name, const 
   // Frame 0 of each runtime; the FrameDescs point into the runtimes, which are not asked again.
   std::vector<runtime::FrameDesc> frames;
   for (auto& rt : set.runtimes) frames.push_back(rt->frame(0));
+  if (name == "many-lights") {  // relume-bench's 100p: fixed windowed lights over the screen
+    set.many_lights = *frames[0].lights;
+    set.many_lights.point = range_limited_lights(100, frames[0].view, kWidth, kHeight);
+    for (runtime::FrameDesc& f : frames) f.lights = &set.many_lights;
+  }
   auto reference_of = [&](double zoom) {
     runtime::FrameDesc f = frames[0];
     f.view.zoom = zoom;
@@ -374,9 +390,11 @@ SceneResult run_scene(const gpu::Device& device, const std::string& name, const 
     r.read = [target] { return target->read_color(); };
     rows.push_back(std::move(r));
   };
-  for (size_t e = 0; e < std::size(kEncodings); ++e)
+  for (size_t e = 0; e < set.encodings; ++e)
     vulkan_row(kEncodings[e].name, "encoding", e, {}, frames[e], &reference);
   rows[0].is_default = true;
+  // The same renderer settings a second time: how far two identical rows' times differ in this run.
+  vulkan_row("default again (the timing noise)", "control", 0, {}, frames[0], &reference);
   runtime::FrameDesc exact = frames[0];
   exact.view.placement = view::Placement::exact;
   vulkan_row("placement exact", "runtime", 0, {}, exact, &reference);
@@ -394,8 +412,8 @@ SceneResult run_scene(const gpu::Device& device, const std::string& name, const 
   vulkan_row("zoom 1.5, placement exact", "runtime", 0, {}, zoomed, &reference_zoomed);
 
 #if RELUME_BENCH_GL2
-  std::string gl_error;
-  if (gl2::Context* context = gl2_context(&gl_error)) {
+  std::string gl_error = "the paper's renderer holds at most 4 + 8 lights";
+  if (gl2::Context* context = name == "many-lights" ? nullptr : gl2_context(&gl_error)) {
     for (size_t e : {size_t(1), size_t(0)}) {
       runtime::SceneRuntime& rt = *set.runtimes[e];
       std::vector<const runtime::SpriteTexels*> sprites;
@@ -457,8 +475,15 @@ SceneResult run_scene(const gpu::Device& device, const std::string& name, const 
   // Time: Relume's runtime options against its default, on the frame at zoom 1 (every encoding draws from
   // the same page formats, so encodings differ in time by noise only; GL2 is the paper's renderer, shown
   // beside them, not a choice). Bytes: the encodings.
+  // Rows are told apart in time only by more than the spread among rows that draw the same frame with
+  // the same renderer settings (the control row, the other encodings), and never by less than 5%.
+  double base_ms = rows[0].median_ms, spread = 0.0;
+  for (const Row& r : rows)
+    if ((r.group == "control" || r.group == "encoding") && !r.is_default)
+      spread = std::max(spread, std::abs(r.median_ms / base_ms - 1.0));
+  result.time_margin = std::max(0.05, spread);
   mark_front(
-      rows, [](const Row& r) { return r.median_ms; }, 0.05,
+      rows, [](const Row& r) { return r.median_ms; }, result.time_margin,
       [](const Row& r) { return (r.group == "runtime" || r.is_default) && r.reference_frame == 0; },
       &Row::front_time);
   mark_front(
@@ -483,7 +508,9 @@ std::string markdown(const SceneResult& s) {
        << (r.front_time ? "time" : "") << (r.front_time && r.front_bytes ? ", " : "") << (r.front_bytes ? "bytes" : "")
        << " |\n";
   }
-  md << "\nReference: " << fmt("%.1f", s.reference_s) << " s per frame on the CPU.";
+  md << "\nReference: " << fmt("%.1f", s.reference_s) << " s per frame on the CPU. Fronts: times within "
+     << fmt("%.0f", 100.0 * s.time_margin) << "% (this run's noise) and mean errors within " << fmt("%g", kErrorTie)
+     << " are not told apart.";
   for (const std::string& n : s.notes) md << " " << n << ".";
   md << "\n\n";
   return md.str();
@@ -505,7 +532,7 @@ ChartDesc chart(const std::vector<SceneResult>& scenes, bool time) {
   for (const SceneResult& s : scenes) {
     ChartPanel panel{s.name, {}};
     for (const Row& r : s.rows) {
-      const uint32_t g = r.group == "encoding" ? 0u : r.group == "runtime" ? 1u : 2u;
+      const uint32_t g = r.group == "gl2" ? 2u : r.group == "encoding" ? 0u : 1u;  // the control is a runtime row
       const bool front = time ? r.front_time : r.front_bytes;
       panel.points.push_back({r.metrics.mean, time ? r.median_ms : r.bytes_per_pixel, 2 * g + (front ? 1u : 0u)});
     }

@@ -15,7 +15,7 @@ struct AccuracyOptions {
   uint32_t frames = 30;  // measured frames per row (after 3 warm-up rounds)
   bool quick = false;    // 3 frames: a smoke run
   bool images = false;   // also each row's frame and |difference| x 32 against its reference, in images/
-  std::vector<std::string> scenes = {"benchmark", "models"};
+  std::vector<std::string> scenes = {"benchmark", "models", "many-lights"};
 };
 
 // Writes accuracy.md, accuracy.json, pareto-time.png and pareto-bytes.png into options.out (and the

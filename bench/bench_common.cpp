@@ -141,4 +141,31 @@ CpuImage reference_image(const runtime::ReferenceFrame& ref, const CpuImage* aga
   return out;
 }
 
+std::vector<lighting::PointLight> range_limited_lights(uint32_t count, const runtime::FrameView& view, uint32_t width,
+                                                       uint32_t height) {
+  uint64_t state = 0x5EED0000ull + count;
+  auto next = [&] {
+    state = state * 6364136223846793005ull + 1442695040888963407ull;
+    return double(state >> 11) / double(1ull << 53);
+  };
+  const double a = view.angle_deg * M_PI / 180.0;
+  std::vector<lighting::PointLight> lights;
+  for (uint32_t i = 0; i < count; ++i) {
+    // A screen point and a height, back to world space (docs/CONVENTIONS.md): sx = (x + y)/sqrt 2,
+    // sy = (y - x)/sqrt 2 sin a + z cos a, relative to the view centre.
+    const double sx = (next() - 0.5) * width / view.zoom, sy = (next() - 0.5) * height / view.zoom;
+    const double z = 30.0 + 80.0 * next();
+    const double sum = sx * std::sqrt(2.0), diff = (sy - z * std::cos(a)) * std::sqrt(2.0) / std::sin(a);
+    lighting::PointLight l;
+    l.position = view.centre + glm::dvec3((sum - diff) / 2.0, (sum + diff) / 2.0, z);
+    l.colour = {float(0.3 + 0.7 * next()), float(0.3 + 0.7 * next()), float(0.3 + 0.7 * next())};
+    l.intensity = float(std::min(1.0, 60.0 / count));
+    l.falloff = lighting::Falloff::inverse_square;
+    l.k = 0.0004f;
+    l.range = float(96.0 + 96.0 * next());
+    lights.push_back(l);
+  }
+  return lights;
+}
+
 }  // namespace relume::bench

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -32,6 +33,12 @@ void prepare_out_dir(const std::filesystem::path& dir);
 
 // The reference as an 8-bit image; with `against`, |against - reference| x 32 instead (the difference to look at).
 CpuImage reference_image(const runtime::ReferenceFrame& reference, const CpuImage* against = nullptr);
+
+// `count` windowed inverse-square point lights, the same on every run (a fixed LCG), spread evenly over
+// a width x height screen of `view` at 30-110 px above the ground, range 96-192 px, dimmer the more
+// there are (each pixel sees about the same total light whatever the count).
+std::vector<lighting::PointLight> range_limited_lights(uint32_t count, const runtime::FrameView& view, uint32_t width,
+                                                       uint32_t height);
 
 // Through a temporary file and a rename: a failed run never leaves half a file.
 void write_text(const std::filesystem::path& file, const std::string& text);

@@ -76,6 +76,7 @@ using bench::prepare_out_dir;
 using bench::read_first_line;
 using bench::write_text;
 using bench::reference_image;
+using bench::range_limited_lights;
 #if RELUME_BENCH_GL2
 using bench::gl2_context;
 #endif
@@ -206,35 +207,6 @@ scene::SceneLights paper_lights(const scene::PaperMap& map, uint32_t directional
   return scene::scene_from_paper_map(map, options).lights;
 }
 
-// `count` windowed inverse-square point lights, the same on every run (a fixed LCG), spread evenly over
-// the screen at 30-110 px above the ground, range 96-192 px, dimmer the more there are (each pixel sees
-// about the same total light whatever the count).
-std::vector<lighting::PointLight> range_limited_lights(uint32_t count, const runtime::FrameView& view,
-                                                       const Resolution& res) {
-  uint64_t state = 0x5EED0000ull + count;
-  auto next = [&] {
-    state = state * 6364136223846793005ull + 1442695040888963407ull;
-    return double(state >> 11) / double(1ull << 53);
-  };
-  const double a = view.angle_deg * M_PI / 180.0;
-  std::vector<lighting::PointLight> lights;
-  for (uint32_t i = 0; i < count; ++i) {
-    // A screen point and a height, back to world space (docs/CONVENTIONS.md): sx = (x + y)/sqrt 2,
-    // sy = (y - x)/sqrt 2 sin a + z cos a, relative to the view centre.
-    const double sx = (next() - 0.5) * res.width / view.zoom, sy = (next() - 0.5) * res.height / view.zoom;
-    const double z = 30.0 + 80.0 * next();
-    const double sum = sx * std::sqrt(2.0), diff = (sy - z * std::cos(a)) * std::sqrt(2.0) / std::sin(a);
-    lighting::PointLight l;
-    l.position = view.centre + glm::dvec3((sum - diff) / 2.0, (sum + diff) / 2.0, z);
-    l.colour = {float(0.3 + 0.7 * next()), float(0.3 + 0.7 * next()), float(0.3 + 0.7 * next())};
-    l.intensity = float(std::min(1.0, 60.0 / count));
-    l.falloff = lighting::Falloff::inverse_square;
-    l.k = 0.0004f;
-    l.range = float(96.0 + 96.0 * next());
-    lights.push_back(l);
-  }
-  return lights;
-}
 
 // ---- paths ----
 
@@ -470,7 +442,7 @@ void run_config(Config& c, const gpu::Device& device, SceneSetup& setup, const O
   if (c.lights.range_limited) {
     const runtime::FrameDesc f0 = rt.frame(0);
     many = *f0.lights;
-    many.point = range_limited_lights(c.lights.range_limited, f0.view, c.res);
+    many.point = range_limited_lights(c.lights.range_limited, f0.view, c.res.width, c.res.height);
   }
   auto frame_at = [&](uint32_t n) {
     runtime::FrameDesc f = rt.frame(n);
@@ -651,9 +623,9 @@ int main(int argc, char** argv) {
   accuracy_cmd->add_flag("--quick", accuracy.quick, "a smoke run: 3 measured frames per row");
   accuracy_cmd->add_flag("--images", accuracy.images,
                          "also write every row's frame, the references and |difference| x 32 (images/)");
-  accuracy_cmd->add_option("--scene", accuracy.scenes, "benchmark, models")
+  accuracy_cmd->add_option("--scene", accuracy.scenes, "benchmark, models, many-lights")
       ->delimiter(',')
-      ->check(CLI::IsMember({"benchmark", "models"}));
+      ->check(CLI::IsMember({"benchmark", "models", "many-lights"}));
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -87,6 +87,7 @@ SpriteMeta parse_sprite_json(const std::string& text, const std::filesystem::pat
   if (!(meta.view_angle_deg >= 0.0 && meta.view_angle_deg <= 90.0))
     throw SpriteFormatError(file, "view.angle_deg", "must lie in 0..90");
   meta.pixels_per_unit = r.number(view, "pixels_per_unit", "view");
+  if (!(meta.pixels_per_unit > 0.0)) throw SpriteFormatError(file, "view.pixels_per_unit", "must be > 0");
   meta.up_axis = r.string(view, "up_axis", "view");
   const Json& size_json = r.at(j, "size", "");
   if (!size_json.is_array() || size_json.size() != 2) throw SpriteFormatError(file, "size", "expected [width, height]");
