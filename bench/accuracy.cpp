@@ -13,9 +13,10 @@
 //  3. Every row renders that frame once; its 8-bit image against the reference: max and mean |error|
 //     (8-bit units, every channel of every pixel), the share of pixels with a channel off by more than 1,
 //     PSNR, mean FLIP (engine/image/flip.h, 67 px per degree). Bytes per sprite pixel: the stored layers'.
-//  4. Time: rounds in which every row renders the same frame, the order reversed every other round (so
-//     drift in machine load hits all alike); the median of the measured rounds. Vulkan: record + submit +
-//     wait; GL2: issue + glFinish; readback excluded.
+//  4. Time: rounds in which every row renders the same frame, each round starting one row further on and
+//     every other one backwards (so drift in machine load and position in the round hit all alike); the
+//     median of the measured rounds. Vulkan: record + submit + wait; GL2: issue + glFinish; readback
+//     excluded.
 // Scenes:
 //  - benchmark: DESIGN.md's benchmark scene (scene::benchmark_map of the paper's map, 1024x768), every tile
 //    re-rendered from the paper's tile models (seed-assets/tile-models-gltf) at the paper's settings:
@@ -460,9 +461,12 @@ SceneResult run_scene(const gpu::Device& device, const std::string& name, const 
     write_image_file(images / (stem + "-diff.png"), reference_image(*r.reference, &image));
   }
   const uint32_t frames_measured = o.quick ? 3 : o.frames;
+  // Each round starts one row further on and every other round runs backwards, so no row always runs
+  // first or after the same neighbour (the first row of a fixed order measured 4-5% slow).
   for (uint32_t round = 0; round < kWarmup + frames_measured; ++round)
     for (size_t j = 0; j < rows.size(); ++j) {
-      Row& r = rows[round % 2 ? rows.size() - 1 - j : j];
+      const size_t k = (j + round) % rows.size();
+      Row& r = rows[round % 2 ? rows.size() - 1 - k : k];
       const double ms = r.render();
       if (round >= kWarmup) r.ms.push_back(ms);
     }
@@ -523,18 +527,18 @@ ChartDesc chart(const std::vector<SceneResult>& scenes, bool time) {
   c.x_label = "mean |error|, 8-bit units";
   c.y_label = time ? "frame ms" : "bytes per sprite pixel";
   c.x_mark = 0.5;
-  const char* groups[] = {"encoding", "runtime", "gl2"};
-  for (const char* g : groups) {
-    const std::string label = std::string(g) == "gl2" ? "GL2" : std::string(g) == "runtime" ? "runtime option" : "encoding";
-    c.series.push_back({label, false});
-    c.series.push_back({label + " (front)", true});
-  }
+  // Series: 0 encoding, 1 encoding on the front, 2 runtime option, 3 runtime option on the front, 4 GL2
+  // (the paper's renderer, shown beside Relume's choices, never on their front).
+  c.series = {{"encoding", false}, {"encoding, front", true}, {"runtime", false}, {"runtime, front", true},
+              {"GL2", false}};
   for (const SceneResult& s : scenes) {
     ChartPanel panel{s.name, {}};
     for (const Row& r : s.rows) {
-      const uint32_t g = r.group == "gl2" ? 2u : r.group == "encoding" ? 0u : 1u;  // the control is a runtime row
       const bool front = time ? r.front_time : r.front_bytes;
-      panel.points.push_back({r.metrics.mean, time ? r.median_ms : r.bytes_per_pixel, 2 * g + (front ? 1u : 0u)});
+      const uint32_t series = r.group == "gl2"        ? 4u
+                              : r.group == "encoding" ? (front ? 1u : 0u)
+                                                      : (front ? 3u : 2u);  // the control row is a runtime row
+      panel.points.push_back({r.metrics.mean, time ? r.median_ms : r.bytes_per_pixel, series});
     }
     c.panels.push_back(std::move(panel));
   }

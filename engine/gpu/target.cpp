@@ -102,6 +102,10 @@ CpuImage texels_to_image(VkFormat format, VkExtent2D extent, std::vector<std::by
       image.channels = 1;
       image.type = PixelType::f32;
       break;
+    case VK_FORMAT_R32G32B32A32_SFLOAT:  // what tests render into to see NaN and infinity (UNORM hides them)
+      image.channels = 4;
+      image.type = PixelType::f32;
+      break;
     default:
       throw VulkanError(VK_ERROR_FORMAT_NOT_SUPPORTED,
                         "converting read-back texels of format " + std::to_string(int(format)) + " to an image");

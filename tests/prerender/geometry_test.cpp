@@ -123,6 +123,7 @@ struct Case {
   std::vector<std::string> animations;  // rendered besides the rest pose
   std::vector<double> rotations;
   sprite::OffsetEncoding offsets = sprite::OffsetEncoding::rgb16_box;
+  double angle_deg = 30.0;
 };
 
 class GeometryTest : public GpuTest, public ::testing::WithParamInterface<Case> {};
@@ -142,6 +143,7 @@ TEST_P(GeometryTest, LayersMatchTheRayCastWithinTheEncodingBound) {
   options.fps = 2.0;  // a few frames of each animation
   options.normal_encoding = sprite::NormalEncoding::octahedral16;
   options.offset_encoding = c.offsets;
+  options.angle_deg = c.angle_deg;
   prerender::prerender_sprite(device(), options);
   sprite::SpriteMeta meta;
   const DecodedSprite sprite = read_relume_sprite(out, &meta);
@@ -265,7 +267,12 @@ INSTANTIATE_TEST_SUITE_P(
                       Case{"Duck_depth16", kModels / "Duck/glTF-Binary/Duck.glb", {}, {45.0, 300.0},
                            sprite::OffsetEncoding::depth16},
                       Case{"CesiumMan_skinned_depth16", kModels / "CesiumMan/glTF-Binary/CesiumMan.glb", {"all"}, {180.0},
-                           sprite::OffsetEncoding::depth16}),
+                           sprite::OffsetEncoding::depth16},
+                      // The extreme view angles: side (0) and top-down (90).
+                      Case{"Duck_side_view", kModels / "Duck/glTF-Binary/Duck.glb", {}, {0.0, 135.0},
+                           sprite::OffsetEncoding::depth16, 0.0},
+                      Case{"BoxTextured_top_down", kModels / "BoxTextured/glTF-Binary/BoxTextured.glb", {}, {0.0, 30.0},
+                           sprite::OffsetEncoding::rgb16_box, 90.0}),
     [](const ::testing::TestParamInfo<Case>& param) { return param.param.name; });
 
 }  // namespace

@@ -59,14 +59,36 @@ class RuntimeTest : public test::GpuTest {
  protected:
   static constexpr uint32_t kWidth = 160, kHeight = 128;
 
+  // The frame in an 8-bit target (what is compared), and the same frame in a float32 target, where a NaN
+  // or an infinity would show instead of being written as some code: every frame these tests draw is
+  // scanned for them.
   CpuImage render(const runtime::SpritePages& pages, FrameDesc frame, ObjectPath path = ObjectPath::push_constants,
                   uint32_t w = kWidth, uint32_t h = kHeight, runtime::FrameStats* stats = nullptr) {
-    runtime::Renderer renderer(device(), pages, {.color_format = VK_FORMAT_R8G8B8A8_UNORM, .object_path = path});
-    gpu::OffscreenTarget target(device(), {.width = w, .height = h, .color_format = VK_FORMAT_R8G8B8A8_UNORM});
     runtime::FrameStats s;
-    target.render([&](VkCommandBuffer cmd, const gpu::FrameTarget& t) { s = renderer.record(cmd, t, frame); });
+    CpuImage image;
+    for (VkFormat format : {VK_FORMAT_R32G32B32A32_SFLOAT, VK_FORMAT_R8G8B8A8_UNORM}) {
+      runtime::Renderer renderer(device(), pages, {.color_format = format, .object_path = path});
+      gpu::OffscreenTarget target(device(), {.width = w, .height = h, .color_format = format});
+      target.render([&](VkCommandBuffer cmd, const gpu::FrameTarget& t) { s = renderer.record(cmd, t, frame); });
+      image = target.read_color();
+      if (format == VK_FORMAT_R32G32B32A32_SFLOAT) expect_finite(image);
+    }
     if (stats) *stats = s;
-    return target.read_color();
+    return image;
+  }
+
+  static void expect_finite(const CpuImage& image) {
+    size_t bad = 0;
+    uint32_t first_x = 0, first_y = 0;
+    for (uint32_t y = 0; y < image.height; ++y)
+      for (uint32_t x = 0; x < image.width; ++x)
+        for (uint32_t c = 0; c < 4; ++c) {
+          float v;
+          std::memcpy(&v, image.pixel(x, y) + c * sizeof v, sizeof v);
+          if (std::isfinite(v)) continue;
+          if (bad++ == 0) first_x = x, first_y = y;
+        }
+    EXPECT_EQ(bad, 0u) << "NaN or infinity in the frame, first at (" << first_x << ", " << first_y << ")";
   }
 
   // Expected display value (0..255) of every pixel of a one-object frame, straight from the texels.
@@ -688,6 +710,20 @@ TEST_F(RuntimeTest, ManyWeakLightsStayWithinTheCullingBound) {
   const Comparison c = expect_matches_reference(test::make_dome({.radius = 36.0, .view_angle_deg = 90.0}), ring, {},
                                                 "sixteen weak lights");
   EXPECT_LE(c.max_error, 1.0);
+}
+
+// The extreme view angles: a side view (0: the ground is edge-on, no screen point has a ground
+// position) and top-down (90).
+TEST_F(RuntimeTest, SideAndTopDownViewsMatchReference) {
+  for (double angle : {0.0, 90.0}) {
+    lighting::LightSet lights = mixed_lights();
+    lighting::Options o;
+    o.mode = lighting::Mode::extended;
+    expect_matches_reference(test::make_dome({.view_angle_deg = angle, .gloss = 0.3}), lights, {},
+                             "view angle " + std::to_string(int(angle)) + ", paper");
+    expect_matches_reference(test::make_dome({.view_angle_deg = angle, .gloss = 0.3}), lights, o,
+                             "view angle " + std::to_string(int(angle)) + ", extended", {10.0, -20.0, 5.0});
+  }
 }
 
 TEST_F(RuntimeTest, ZoomedViewMatchesReference) {
