@@ -376,6 +376,27 @@ TEST_F(RuntimeTest, HardGeometricCasesMatchTheReference) {
   }
 }
 
+// Normals quantised to (almost) zero length: a normal layer whose codes all sit at the middle (16-bit
+// 32768: 1.5e-5 per axis) lights as the reference says a normal of that length does (normals are used
+// as decoded, not renormalised): next to nothing but the ambient.
+TEST_F(RuntimeTest, NormalsOfAlmostZeroLengthLightAsTheReference) {
+  runtime::SpriteTexels flat = test::make_dome({.radius = 30.0, .gloss = 0.5});
+  for (runtime::FacingTexels& f : flat.facings)
+    for (uint32_t y = 0; y < f.height; ++y)
+      for (uint32_t x = 0; x < f.width; ++x) {
+        uint16_t n[4];
+        std::memcpy(n, f.normal.pixel(x, y), sizeof n);
+        n[0] = n[1] = n[2] = 32768;
+        std::memcpy(f.normal.pixel(x, y), n, sizeof n);
+      }
+  lighting::LightSet lights = mixed_lights();
+  lighting::Options extended;
+  extended.mode = lighting::Mode::extended;
+  for (const lighting::Options& o : {lighting::Options{}, extended})
+    expect_matches_reference(flat, lights, o, o.mode == lighting::Mode::paper ? "zero-length normals, paper"
+                                                                              : "zero-length normals, extended");
+}
+
 // One texel: a sprite of a single opaque pixel, and one of a single translucent pixel, lit and placed
 // like any other.
 TEST_F(RuntimeTest, OnePixelSpritesMatchTheReference) {
