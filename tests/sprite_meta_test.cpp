@@ -103,7 +103,7 @@ TEST(SpriteMeta, HostileDocumentsAreRefusedNamingThePlace) {
             "bad/sprite.json: views[0].facing_deg: appears twice in this object");
   // Numbers: out of double range, a non-integer or huge version, a negative size.
   EXPECT_EQ(message(replaced("\"angle_deg\": 30.0", "\"angle_deg\": 1e999")),
-            "bad/sprite.json: (document): not JSON: a number is outside the range of a double");
+            "bad/sprite.json: view.angle_deg: not JSON: a number outside the range of a double");
   for (const char* version : {"true", "1.9", "4294967297", "-1"})
     EXPECT_EQ(message(replaced("\"version\": 1", std::string("\"version\": ") + version)).rfind("bad/sprite.json: version: ", 0),
               0u)

@@ -155,8 +155,9 @@ struct JsonReader {
 inline constexpr int kMaxJsonDepth = 64;
 
 // Parses a whole document for a format's reader. Everything wrong is the format's error, naming the file
-// and where: a syntax error or a number out of double range by its byte offset ("(document): not JSON:
-// syntax error at byte 118"), nesting deeper than kMaxJsonDepth, and a key that appears twice in one
+// and where: a syntax error or a number out of double range by the member or element being read and
+// the byte offset ("objects[2].position[0]: not JSON: a number outside the range of a double",
+// "view.zoom: not JSON: syntax error at byte 118"), nesting deeper than kMaxJsonDepth, and a key that appears twice in one
 // object by its JSON path ("objects[2].sprite: appears twice in this object"); the library itself would
 // keep the last of two silently, so a file could say two things and mean one.
 template <typename FormatError>
@@ -166,6 +167,7 @@ nlohmann::ordered_json parse_json_document(const std::string& text, const std::f
     bool object = false;
     std::string key;  // the member being read (objects)
     size_t count = 0;  // elements started so far (arrays)
+    bool member_done = false;  // objects: `key`'s value has been read (the parser is between members)
     std::set<std::string> keys;
   };
   std::vector<Level> levels;
@@ -181,9 +183,24 @@ nlohmann::ordered_json parse_json_document(const std::string& text, const std::f
     }
     return path;
   };
+  // Where the parser is when it stops: the member or element being read ("" before the first value).
+  auto reading = [&levels, &path_of]() {
+    if (levels.empty()) return std::string();
+    std::string path = path_of();
+    const Level& l = levels.back();
+    if (l.object) {
+      if (l.key.empty() || l.member_done) return path;  // between members: the object itself
+      return (path.empty() ? "" : path + ".") + l.key;
+    }
+    return path + "[" + std::to_string(l.count) + "]";
+  };
   // An element of an array is about to start: count it, so the path names it.
   auto element = [&levels]() {
     if (!levels.empty() && !levels.back().object) ++levels.back().count;
+  };
+  // A value has been read in the innermost level: an object's member is complete.
+  auto value_done = [&levels]() {
+    if (!levels.empty() && levels.back().object) levels.back().member_done = true;
   };
   Json::parser_callback_t check = [&](int depth, Json::parse_event_t event, Json& parsed) {
     switch (event) {
@@ -192,11 +209,12 @@ nlohmann::ordered_json parse_json_document(const std::string& text, const std::f
         if (depth > kMaxJsonDepth)
           throw FormatError(file, "(document)", "nested deeper than " + std::to_string(kMaxJsonDepth) + " levels");
         element();
-        levels.push_back({event == Json::parse_event_t::object_start, {}, 0, {}});
+        levels.push_back({event == Json::parse_event_t::object_start, {}, 0, false, {}});
         break;
       case Json::parse_event_t::key: {
         Level& l = levels.back();
         l.key = parsed.get<std::string>();
+        l.member_done = false;
         if (!l.keys.insert(l.key).second) {
           std::string where = path_of();
           throw FormatError(file, where.empty() ? l.key : where + "." + l.key, "appears twice in this object");
@@ -206,9 +224,11 @@ nlohmann::ordered_json parse_json_document(const std::string& text, const std::f
       case Json::parse_event_t::object_end:
       case Json::parse_event_t::array_end:
         if (!levels.empty()) levels.pop_back();
+        value_done();
         break;
       case Json::parse_event_t::value:
         element();
+        value_done();
         break;
     }
     return true;
@@ -216,9 +236,11 @@ nlohmann::ordered_json parse_json_document(const std::string& text, const std::f
   try {
     return Json::parse(text, check);
   } catch (const nlohmann::json::parse_error& e) {
-    throw FormatError(file, "(document)", "not JSON: syntax error at byte " + std::to_string(e.byte));
-  } catch (const nlohmann::json::out_of_range&) {  // a number like 1e999
-    throw FormatError(file, "(document)", "not JSON: a number is outside the range of a double");
+    const std::string where = reading();
+    throw FormatError(file, where.empty() ? "(document)" : where, "not JSON: syntax error at byte " + std::to_string(e.byte));
+  } catch (const nlohmann::json::out_of_range&) {  // a number like 1e999: named by the field it was for
+    const std::string where = reading();
+    throw FormatError(file, where.empty() ? "(document)" : where, "not JSON: a number outside the range of a double");
   } catch (const nlohmann::json::exception& e) {
     throw FormatError(file, "(document)", std::string("not JSON (") + e.what() + ")");
   }

@@ -97,11 +97,13 @@ TEST(NumericInputs, SpriteJsonRefusesOutOfRangeNumbersNamingTheField) {
   auto starts = [](const std::string& m, const std::string& prefix) { return m.rfind(prefix, 0) == 0 ? prefix : m; };
   EXPECT_EQ(starts(message("\"pixels_per_unit\": 12.5", "\"pixels_per_unit\": -12.5"), "s/sprite.json: view.pixels_per_unit"), "s/sprite.json: view.pixels_per_unit");
   EXPECT_EQ(starts(message("\"pixels_per_unit\": 12.5", "\"pixels_per_unit\": 0"), "s/sprite.json: view.pixels_per_unit"), "s/sprite.json: view.pixels_per_unit");
-  EXPECT_EQ(starts(message("\"angle_deg\": 30.0", "\"angle_deg\": 1e999"), "s/sprite.json: (document): not JSON"), "s/sprite.json: (document): not JSON");
+  EXPECT_EQ(message("\"angle_deg\": 30.0", "\"angle_deg\": 1e999"),
+            "s/sprite.json: view.angle_deg: not JSON: a number outside the range of a double");
   EXPECT_EQ(starts(message("\"angle_deg\": 30.0", "\"angle_deg\": -30"), "s/sprite.json: view.angle_deg"), "s/sprite.json: view.angle_deg");
   EXPECT_EQ(starts(message("\"size\": [\n    64,", "\"size\": [\n    -64,"), "s/sprite.json: size"), "s/sprite.json: size");
   EXPECT_EQ(starts(message("\"size\": [\n    64,", "\"size\": [\n    64.5,"), "s/sprite.json: size"), "s/sprite.json: size");
-  EXPECT_EQ(starts(message("\"origin\": [\n    32.0,", "\"origin\": [\n    NaN,"), "s/sprite.json: (document): not JSON"), "s/sprite.json: (document): not JSON");
+  EXPECT_EQ(starts(message("\"origin\": [\n    32.0,", "\"origin\": [\n    NaN,"), "s/sprite.json: origin[0]: not JSON"),
+            "s/sprite.json: origin[0]: not JSON");
   // A subnormal origin is a position like any other.
   EXPECT_EQ(message("\"origin\": [\n    32.0,", "\"origin\": [\n    4.9e-324,"), "(accepted)");
 }

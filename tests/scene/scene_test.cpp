@@ -532,8 +532,9 @@ TEST(SceneJson, ErrorsNameTheFileAndTheJsonPath) {
   EXPECT_EQ(broken("\"name\": \"Walk\"", "\"name\": 7"), "scene.json: objects[1].animation.name: expected a non-empty string");
   EXPECT_EQ(broken("\"loop\": false", "\"loop\": 0"), "scene.json: objects[1].animation.loop: expected true or false");
   EXPECT_EQ(
-      error_of([] { parse_scene_json("{\"format\": ", "scene.json"); }).rfind("scene.json: (document): not JSON", 0),
-      0u);
+      error_of([] { parse_scene_json("{\"format\": ", "scene.json"); }).rfind("scene.json: format: not JSON", 0),
+      0u)
+      << "the text ends where format's value should be";
   // A NUL would cut the folder's path short where it is opened (loading "sprites/player" instead).
   EXPECT_EQ(broken("\"sprites/player\"", "\"sprites/player\\u0000.evil\""),
             "scene.json: sprites[1].path: holds a NUL or other control character");
@@ -577,7 +578,8 @@ TEST(SceneJson, MotionIntensityOutputAndSpecularErrorsNameTheFileAndTheJsonPath)
     return error_of([&] { parse_scene_json(edited(base, from, to), "dir/scene.json"); });
   };
   // JSON has no infinity; a number too large for a double is refused as the document's, naming the file.
-  EXPECT_EQ(broken("\"period_s\": 7.5", "\"period_s\": 1e999").rfind(f + "(document): not JSON", 0), 0u);
+  EXPECT_EQ(broken("\"period_s\": 7.5", "\"period_s\": 1e999"),
+            f + "lights.point[2].motion.orbit.period_s: not JSON: a number outside the range of a double");
   EXPECT_EQ(broken("\"phase_deg\": 12.345", "\"phase_deg\": \"12\""),
             f + "lights.point[2].motion.orbit.phase_deg: expected a number");
   EXPECT_EQ(broken("\"phase_deg\": 12.345", "\"phase\": 12.345"),
@@ -1031,5 +1033,5 @@ TEST(SceneJson, HostileDocumentsAreRefusedNamingThePlace) {
   EXPECT_EQ(message(edited(base, "\"format\": \"relume-scene\",", "\"format\": \"relume-scene\", \"format\": \"x\",")),
             "dir/scene.json: format: appears twice in this object");
   EXPECT_EQ(message(edited(base, "\"zoom\": 1.25", "\"zoom\": 1e999")),
-            "dir/scene.json: (document): not JSON: a number is outside the range of a double");
+            "dir/scene.json: view.zoom: not JSON: a number outside the range of a double");
 }
