@@ -12,6 +12,7 @@
 #include "engine/sprite/paper_sprite.h"
 #include "engine/sprite/sprite_meta.h"
 #include "prerender/model/model.h"
+#include "tests/error_of.h"
 #include "tests/temp_dir.h"
 
 namespace relume {
@@ -32,15 +33,7 @@ std::string replaced(std::string text, const std::string& from, const std::strin
   return text;
 }
 
-template <typename F>
-std::string error_of(F&& f) {
-  try {
-    f();
-  } catch (const std::exception& e) {
-    return e.what();
-  }
-  return "(accepted)";
-}
+using test::error_of;
 
 // The paper's sprite.yaml: YAML spells infinity and NaN (.inf, .nan), and 1e999 overflows to infinity.
 TEST(NumericInputs, PaperSpriteYamlRefusesNonFiniteAndNonPositiveNumbersNamingTheField) {
@@ -60,7 +53,7 @@ TEST(NumericInputs, PaperSpriteYamlRefusesNonFiniteAndNonPositiveNumbersNamingTh
   EXPECT_EQ(message("  - 128\n", "  - -128\n").rfind("tile/sprite.yaml: sprite.size", 0), 0u);
   EXPECT_EQ(message("- zRotation: 0.000000", "- zRotation: .nan").rfind("tile/sprite.yaml: images[0].zRotation", 0), 0u);
   // A subnormal scale is a number like any other: read as it is.
-  EXPECT_EQ(message("offsetScale: 45.439999", "offsetScale: 4.9e-324"), "(accepted)");
+  EXPECT_EQ(message("offsetScale: 45.439999", "offsetScale: 4.9e-324"), "(no error)");
 }
 
 TEST(NumericInputs, PaperMapRefusesNonWholeAndNegativeNumbersNamingTheField) {
@@ -90,7 +83,7 @@ TEST(NumericInputs, SpriteJsonRefusesOutOfRangeNumbersNamingTheField) {
   view.layers["diffuse"] = {"diffuse_f000.png", {0, 0, 64, 48}};
   meta.views.push_back(view);
   const std::string base = sprite::to_json(meta);
-  ASSERT_EQ(error_of([&] { sprite::parse_sprite_json(base, "s/sprite.json"); }), "(accepted)") << base;
+  ASSERT_EQ(error_of([&] { sprite::parse_sprite_json(base, "s/sprite.json"); }), "(no error)") << base;
   auto message = [&](const std::string& from, const std::string& to) {
     return error_of([&] { sprite::parse_sprite_json(replaced(base, from, to), "s/sprite.json"); });
   };
@@ -105,7 +98,7 @@ TEST(NumericInputs, SpriteJsonRefusesOutOfRangeNumbersNamingTheField) {
   EXPECT_EQ(starts(message("\"origin\": [\n    32.0,", "\"origin\": [\n    NaN,"), "s/sprite.json: origin[0]: not JSON"),
             "s/sprite.json: origin[0]: not JSON");
   // A subnormal origin is a position like any other.
-  EXPECT_EQ(message("\"origin\": [\n    32.0,", "\"origin\": [\n    4.9e-324,"), "(accepted)");
+  EXPECT_EQ(message("\"origin\": [\n    32.0,", "\"origin\": [\n    4.9e-324,"), "(no error)");
 }
 
 // glTF: accessor data is binary, so NaN and infinity arrive as floats; JSON numbers past a double
@@ -136,13 +129,13 @@ TEST(NumericInputs, GltfRefusesNonFiniteAccessorsAndNodesNamingTheField) {
   {
     const std::string m = message(write_triangle("node", 1.0f, R"(, "translation": [1e999, 0, 0])"));
     EXPECT_NE(m.find("node.gltf"), std::string::npos) << m;
-    EXPECT_NE(m, "(accepted)");
+    EXPECT_NE(m, "(no error)");
   }
   {
     const std::string m = message(write_triangle("scale", 1.0f, R"(, "scale": [1e39, 1, 1])"));
     EXPECT_NE(m.find("scale.gltf: nodes[0].scale"), std::string::npos) << m;
   }
-  EXPECT_EQ(message(write_triangle("subnormal", 1e-40f, "")), "(accepted)");
+  EXPECT_EQ(message(write_triangle("subnormal", 1e-40f, "")), "(no error)");
 }
 
 }  // namespace

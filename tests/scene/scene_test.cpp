@@ -20,6 +20,7 @@
 #include "engine/scene/scene_lights.h"
 #include "engine/sprite/paper_sprite.h"
 #include "engine/view/dimetric.h"
+#include "tests/error_of.h"
 #include "tests/sanitize/slowdown.h"
 
 namespace fs = std::filesystem;
@@ -50,15 +51,7 @@ struct TempDir {
   }
 };
 
-template <typename F>
-std::string error_of(F&& f) {
-  try {
-    f();
-  } catch (const std::exception& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
+using test::error_of;
 
 // `text` with its first `from` replaced by `to` (the edit must find its target).
 std::string edited(std::string text, const std::string& from, const std::string& to) {
