@@ -70,7 +70,10 @@ using Clock = std::chrono::steady_clock;
 using nlohmann::json;
 
 constexpr VkFormat kFormat = VK_FORMAT_R8G8B8A8_UNORM;  // what `relume render` draws into
-constexpr uint32_t kWidth = 1024, kHeight = 768;
+// The frame every row draws: 1024x768, the paper's first resolution; --quick draws a quarter of it.
+struct FrameSize {
+  uint32_t width = 1024, height = 768;
+};
 constexpr uint32_t kWarmup = 3;
 const fs::path kShared = RELUME_SHARED_DIR;
 
@@ -232,25 +235,25 @@ void prerender_models(const gpu::Device& device, SceneSet& set, const fs::path& 
     }
 }
 
-scene::Scene benchmark_scene(const scene::PaperMap& map) {
+scene::Scene benchmark_scene(const scene::PaperMap& map, FrameSize size) {
   scene::PaperSceneOptions options;
   options.directional_lights = 2, options.point_lights = 6;  // the paper's second light set
   options.cull_hidden_sides = true;                          // the paper's clip boxes, as relume-bench draws it
-  options.output = {kWidth, kHeight};
+  options.output = {size.width, size.height};
   return scene::scene_from_paper_map(map, options);
 }
 
 // The benchmark scene's view and lights with the shared models on a screen grid (8 x 5, 120 x 130 px).
-scene::Scene models_scene(const scene::PaperMap& map, const std::vector<Model>& models) {
-  scene::Scene s = benchmark_scene(map);
+scene::Scene models_scene(const scene::PaperMap& map, const std::vector<Model>& models, FrameSize size) {
+  scene::Scene s = benchmark_scene(map, size);
   s.sprites.clear();
   s.objects.clear();
   for (const Model& m : models) s.sprites.push_back({m.key, ""});
-  const lighting::View view{s.view.angle_deg, {s.view.center_x, s.view.center_y, 0.0}, s.view.zoom, int(kWidth),
-                            int(kHeight)};
+  const lighting::View view{s.view.angle_deg, {s.view.center_x, s.view.center_y, 0.0}, s.view.zoom, int(size.width),
+                            int(size.height)};
   for (int row = 0; row < 5; ++row)
     for (int col = 0; col < 8; ++col) {
-      const glm::dvec2 screen{kWidth / 2.0 + (col - 3.5) * 120.0, kHeight / 2.0 + (row - 2.0) * 130.0 + 40.0};
+      const glm::dvec2 screen{size.width / 2.0 + (col - 3.5) * 120.0, size.height / 2.0 + (row - 2.0) * 130.0 + 40.0};
       const std::optional<glm::dvec3> at = lighting::from_screen(view, screen, 0.0);
       scene::SceneObject o;
       o.sprite = models[size_t(col + row) % models.size()].key;
@@ -307,6 +310,7 @@ struct SceneResult {
   std::vector<Row> rows;
   double reference_s = 0.0;
   double time_margin = 0.05;  // the share of frame time below which rows are not told apart
+  FrameSize size;
   std::vector<std::string> notes;
 };
 
@@ -314,7 +318,9 @@ SceneResult run_scene(const gpu::Device& device, const std::string& name, const 
   SceneResult result;
   result.name = name;
   const scene::PaperMap paper = scene::read_paper_map_yaml(kShared / "seed-assets/maps/testMap.yaml");
-  const scene::PaperMap map = scene::benchmark_map(paper, kWidth / 128 + 2, kHeight / 32 + 4);
+  const FrameSize size = o.quick ? FrameSize{512, 384} : FrameSize{};
+  result.size = size;
+  const scene::PaperMap map = scene::benchmark_map(paper, size.width / 128 + 2, size.height / 32 + 4);
   SceneSet set;
   set.name = name;
   set.models = name == "models" ? shared_models() : tile_models(map);
@@ -324,7 +330,7 @@ SceneResult run_scene(const gpu::Device& device, const std::string& name, const 
   std::fprintf(stderr, "relume-bench accuracy: %s: pre-rendering %zu models in %zu encodings\n", name.c_str(),
                set.models.size(), set.encodings);
   prerender_models(device, set, out);
-  const scene::Scene scene = name == "models" ? models_scene(map, set.models) : benchmark_scene(map);
+  const scene::Scene scene = name == "models" ? models_scene(map, set.models, size) : benchmark_scene(map, size);
   result.description =
       name == "models" ? std::to_string(scene.objects.size()) + " objects of Duck, BoxTextured, CesiumMan, Fox"
                        : "DESIGN.md's benchmark scene, " + std::to_string(scene.objects.size()) +
@@ -354,14 +360,14 @@ SceneResult run_scene(const gpu::Device& device, const std::string& name, const 
   for (auto& rt : set.runtimes) frames.push_back(rt->frame(0));
   if (name == "many-lights") {  // relume-bench's 100p: fixed windowed lights over the screen
     set.many_lights = *frames[0].lights;
-    set.many_lights.point = range_limited_lights(100, frames[0].view, kWidth, kHeight);
+    set.many_lights.point = range_limited_lights(100, frames[0].view, size.width, size.height);
     for (runtime::FrameDesc& f : frames) f.lights = &set.many_lights;
   }
   auto reference_of = [&](double zoom) {
     runtime::FrameDesc f = frames[0];
     f.view.zoom = zoom;
     f.view.placement = view::Placement::exact;
-    runtime::CpuFrameDesc cpu = base.cpu_frame(f, kWidth, kHeight);
+    runtime::CpuFrameDesc cpu = base.cpu_frame(f, size.width, size.height);
     std::vector<runtime::CpuObject> objects(cpu.objects.begin(), cpu.objects.end());
     for (runtime::CpuObject& obj : objects) obj.texels = &sources[size_t(obj.sprite - base.texels().data())];
     cpu.objects = objects;
@@ -379,7 +385,7 @@ SceneResult run_scene(const gpu::Device& device, const std::string& name, const 
     desc.frames_in_flight = 1;
     auto renderer = std::make_shared<runtime::Renderer>(device, set.runtimes[encoding]->pages(), desc);
     auto target = std::make_shared<gpu::OffscreenTarget>(
-        device, gpu::OffscreenDesc{.width = kWidth, .height = kHeight, .color_format = kFormat});
+        device, gpu::OffscreenDesc{.width = size.width, .height = size.height, .color_format = kFormat});
     Row r;
     r.name = std::move(row_name), r.group = std::move(group), r.encoding = encoding, r.reference = ref;
     r.reference_frame = ref == &reference ? 0 : 1;
@@ -419,8 +425,9 @@ SceneResult run_scene(const gpu::Device& device, const std::string& name, const 
       runtime::SceneRuntime& rt = *set.runtimes[e];
       std::vector<const runtime::SpriteTexels*> sprites;
       for (const runtime::SpriteTexels& t : rt.texels()) sprites.push_back(&t);
-      auto renderer = std::make_shared<gl2::Renderer>(*context, sprites, gl2::Variant::less_lights, kWidth, kHeight);
-      const runtime::CpuFrameDesc cpu = rt.cpu_frame(frames[e], kWidth, kHeight);
+      auto renderer = std::make_shared<gl2::Renderer>(*context, sprites, gl2::Variant::less_lights, size.width,
+                                                     size.height);
+      const runtime::CpuFrameDesc cpu = rt.cpu_frame(frames[e], size.width, size.height);
       auto objects = std::make_shared<std::vector<runtime::CpuObject>>(cpu.objects.begin(), cpu.objects.end());
       Row r;
       r.name = "GL2 (the paper's final renderer), " + kEncodings[e].name;
@@ -501,7 +508,7 @@ std::string markdown(const SceneResult& s) {
   double base_ms = 0.0;
   for (const Row& r : s.rows)
     if (r.is_default) base_ms = r.median_ms;
-  md << "## " << s.name << ": " << s.description << ", " << kWidth << "x" << kHeight << "\n\n"
+  md << "## " << s.name << ": " << s.description << ", " << s.size.width << "x" << s.size.height << "\n\n"
      << "| row | max | mean | px > 1 | PSNR dB | FLIP | B/px | ms | time / default | front (time, bytes) |\n"
      << "|---|---:|---:|---:|---:|---:|---:|---:|---:|---|\n";
   for (const Row& r : s.rows) {
@@ -555,8 +562,8 @@ int run_accuracy(const AccuracyOptions& o) {
   json results;
   results["machine"] = machine_block(device, instance.validation_enabled(), true);
   results["settings"] = {{"frames", o.quick ? 3u : o.frames}, {"warmup", kWarmup}, {"scenes", o.scenes},
-                         {"width", kWidth},
-                         {"height", kHeight},
+                         {"width", o.quick ? 512u : FrameSize{}.width},
+                         {"height", o.quick ? 384u : FrameSize{}.height},
                          {"flip_pixels_per_degree", FlipOptions{}.pixels_per_degree}};
   std::vector<SceneResult> scenes;
   for (const std::string& name : o.scenes) scenes.push_back(run_scene(device, name, o));

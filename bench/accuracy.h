@@ -13,7 +13,7 @@ namespace relume::bench {
 struct AccuracyOptions {
   std::filesystem::path out = "bench-results/accuracy";
   uint32_t frames = 30;  // measured frames per row (after 3 warm-up rounds)
-  bool quick = false;    // 3 frames: a smoke run
+  bool quick = false;    // a smoke run: 3 frames per row, at 512x384
   bool images = false;   // also each row's frame and |difference| x 32 against its reference, in images/
   std::vector<std::string> scenes = {"benchmark", "models", "many-lights"};
 };

@@ -620,7 +620,7 @@ int main(int argc, char** argv) {
   accuracy_cmd->add_option("--frames", accuracy.frames, "measured frames per row")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
-  accuracy_cmd->add_flag("--quick", accuracy.quick, "a smoke run: 3 measured frames per row");
+  accuracy_cmd->add_flag("--quick", accuracy.quick, "a smoke run: 3 measured frames per row, at 512x384");
   accuracy_cmd->add_flag("--images", accuracy.images,
                          "also write every row's frame, the references and |difference| x 32 (images/)");
   accuracy_cmd->add_option("--scene", accuracy.scenes, "benchmark, models, many-lights")
