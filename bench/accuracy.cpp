@@ -44,6 +44,7 @@
 #include <string>
 #include <vector>
 
+#include <glm/common.hpp>
 #include <glm/geometric.hpp>
 #include <nlohmann/json.hpp>
 
@@ -123,10 +124,18 @@ struct Row {
   bool front_time = false, front_bytes = false;
 };
 
-Metrics measure(const CpuImage& image, const runtime::ReferenceFrame& reference) {
+// The reference as display values in [0, 1], what FLIP compares.
+std::vector<glm::dvec3> display_of(const runtime::ReferenceFrame& reference) {
+  std::vector<glm::dvec3> out(reference.display.size());
+  for (size_t i = 0; i < out.size(); ++i)
+    out[i] = glm::clamp(reference.display[i], glm::dvec3(0.0), glm::dvec3(255.0)) / 255.0;
+  return out;
+}
+
+Metrics measure(const CpuImage& image, const runtime::ReferenceFrame& reference, const FlipReference& flip_reference) {
   Metrics m;
   const size_t n = size_t(reference.width) * reference.height;
-  std::vector<glm::dvec3> want(n), got(n);
+  std::vector<glm::dvec3> got(n);
   double sum = 0.0, squares = 0.0;
   size_t over = 0;
   for (uint32_t y = 0; y < reference.height; ++y)
@@ -139,7 +148,6 @@ Metrics measure(const CpuImage& image, const runtime::ReferenceFrame& reference)
         sum += e, squares += e * e;
         off |= e > 1.0;
         got[i][int(c)] = image.u8(x, y, c) / 255.0;
-        want[i][int(c)] = std::clamp(reference.display[i][int(c)], 0.0, 255.0) / 255.0;
       }
       over += off;
     }
@@ -147,7 +155,7 @@ Metrics measure(const CpuImage& image, const runtime::ReferenceFrame& reference)
   m.share_over_one = double(over) / double(n);
   const double mse = squares / (3.0 * double(n));
   m.psnr = mse > 0.0 ? 10.0 * std::log10(255.0 * 255.0 / mse) : 999.0;
-  m.flip = flip(reference.width, reference.height, want, got).mean;
+  m.flip = flip_reference.compare(got).mean;
   return m;
 }
 
@@ -455,10 +463,14 @@ SceneResult run_scene(const gpu::Device& device, const std::string& name, const 
     write_image_file(images / (name + "-reference.png"), reference_image(reference));
     write_image_file(images / (name + "-reference-zoom1.5.png"), reference_image(reference_zoomed));
   }
+  // FLIP filters each reference once, not once per row.
+  const FlipReference flip_reference(reference.width, reference.height, display_of(reference));
+  const FlipReference flip_reference_zoomed(reference_zoomed.width, reference_zoomed.height,
+                                            display_of(reference_zoomed));
   for (Row& r : rows) {
     r.render();
     const CpuImage image = r.read();
-    r.metrics = measure(image, *r.reference);
+    r.metrics = measure(image, *r.reference, r.reference == &reference ? flip_reference : flip_reference_zoomed);
     r.bytes_per_pixel = set.bytes[r.encoding];
     if (!o.images) continue;
     std::string stem = name + "-" + r.name;

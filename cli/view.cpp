@@ -111,18 +111,16 @@ struct WindowFit {
 };
 
 bool fit_window_to_device(platform::Window& window, const runtime::FrameLimits& limits, WindowFit& fit_state) {
-  bool& told = fit_state.told;
-  int& waits = fit_state.waits;
   const VkExtent2D size = window.framebuffer_extent();
   const VkExtent2D fit = runtime::clamp_frame_extent(limits, size, kSwapchainTexelBytes, false);
   if (fit.width == size.width && fit.height == size.height) {
-    waits = 0;
+    fit_state.waits = 0;
     return false;
   }
-  if (!std::exchange(told, true))
+  if (!std::exchange(fit_state.told, true))
     std::fprintf(stderr, "%s: note: the window was made %ux%u, larger than %s can draw: shrinking it to %ux%u\n",
                  command_prefix().c_str(), size.width, size.height, limits.device_name.c_str(), fit.width, fit.height);
-  if (++waits > 100)  // five seconds
+  if (++fit_state.waits > 100)  // five seconds
     throw Error(ErrorKind::gpu, "the window stays " + std::to_string(size.width) + "x" + std::to_string(size.height) +
                                     " pixels, larger than " + limits.device_name + " can draw; make it smaller");
   // The window's size is in screen coordinates, its framebuffer's in pixels (they differ on HiDPI).

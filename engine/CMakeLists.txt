@@ -13,7 +13,8 @@ target_link_libraries(relume_core PUBLIC relume_public_headers PRIVATE relume_wa
 
 add_library(relume_image image/image_io.cpp image/flip.cpp)
 target_include_directories(relume_image PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(relume_image PUBLIC glm::glm relume_public_headers relume_core PRIVATE PkgConfig::OpenImageIO relume_warnings)
+target_link_libraries(relume_image PUBLIC glm::glm relume_public_headers relume_core
+                      PRIVATE PkgConfig::OpenImageIO relume_gpu_interface relume_warnings)
 
 add_library(relume_engine
   atlas/binary_tree_packer.cpp

@@ -10,6 +10,8 @@
 
 #include <glm/common.hpp>
 
+#include "relume/shading.h"
+
 namespace relume {
 namespace {
 
@@ -47,11 +49,8 @@ glm::dvec3 multiply(const double m[3][3], const glm::dvec3& v) {
           m[2][0] * v.x + m[2][1] * v.y + m[2][2] * v.z};
 }
 
-double srgb_to_linear(double c) {
-  if (!(c > 0.0)) return 0.0;  // NaN too
-  c = std::min(c, 1.0);
-  return c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4);
-}
+// The one sRGB curve (relume/shading.h), for inputs clamped to [0, 1]; NaN reads as 0.
+double srgb_to_linear(double c) { return c > 0.0 ? shading::linear_from_srgb(std::min(c, 1.0)) : 0.0; }
 
 // Linear RGB -> YCxCz (linear in XYZ, so filtering there is filtering light).
 glm::dvec3 linear_to_ycxcz(const glm::dvec3& rgb) {
@@ -192,18 +191,37 @@ Prepared prepare(uint32_t w, uint32_t h, std::span<const glm::dvec3> srgb, const
 
 }  // namespace
 
-FlipResult flip(uint32_t width, uint32_t height, std::span<const glm::dvec3> reference,
-                std::span<const glm::dvec3> test, const FlipOptions& options) {
-  const size_t n = size_t(width) * height;
-  if (reference.size() != n || test.size() != n)
+struct FlipReference::State {
+  uint32_t width = 0, height = 0;
+  Filters filters;
+  Prepared reference;
+};
+
+FlipReference::FlipReference(uint32_t width, uint32_t height, std::span<const glm::dvec3> reference,
+                             const FlipOptions& options)
+    : state_(std::make_unique<State>()) {
+  if (reference.size() != size_t(width) * height)
     throw std::invalid_argument("flip: both images must have width x height pixels");
   if (!(options.pixels_per_degree > 0.0) || !std::isfinite(options.pixels_per_degree))
     throw std::invalid_argument("flip: pixels_per_degree must be > 0");
+  state_->width = width, state_->height = height;
+  if (reference.empty()) return;
+  state_->filters = make_filters(options.pixels_per_degree);
+  state_->reference = prepare(width, height, reference, state_->filters);
+}
+
+FlipReference::~FlipReference() = default;
+FlipReference::FlipReference(FlipReference&&) noexcept = default;
+FlipReference& FlipReference::operator=(FlipReference&&) noexcept = default;
+
+FlipResult FlipReference::compare(std::span<const glm::dvec3> test) const {
+  const size_t n = size_t(state_->width) * state_->height;
+  if (test.size() != n) throw std::invalid_argument("flip: both images must have width x height pixels");
   FlipResult r;
   r.error.resize(n);
   if (n == 0) return r;
-  const Filters f = make_filters(options.pixels_per_degree);
-  const Prepared a = prepare(width, height, reference, f), b = prepare(width, height, test, f);
+  const Prepared& a = state_->reference;
+  const Prepared b = prepare(state_->width, state_->height, test, state_->filters);
   // The largest colour difference there is (green against blue), compressed as every error is.
   const double c_max = std::pow(hyab(hunt_lab({0.0, 1.0, 0.0}), hunt_lab({0.0, 0.0, 1.0})), kColourExponent);
   const double c_break = kRemapBreak * c_max;
@@ -226,6 +244,11 @@ FlipResult flip(uint32_t width, uint32_t height, std::span<const glm::dvec3> ref
   }
   r.mean = sum / double(n);
   return r;
+}
+
+FlipResult flip(uint32_t width, uint32_t height, std::span<const glm::dvec3> reference,
+                std::span<const glm::dvec3> test, const FlipOptions& options) {
+  return FlipReference(width, height, reference, options).compare(test);
 }
 
 }  // namespace relume

@@ -13,6 +13,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <span>
 #include <vector>
 
@@ -36,5 +37,20 @@ struct FlipResult {
 // rows top to bottom. Throws std::invalid_argument when the sizes disagree.
 FlipResult flip(uint32_t width, uint32_t height, std::span<const glm::dvec3> reference,
                 std::span<const glm::dvec3> test, const FlipOptions& options = {});
+
+// The reference's half of flip(), filtered once: each compare() filters only its test image, and gives
+// what flip() gives for the same pair.
+class FlipReference {
+ public:
+  FlipReference(uint32_t width, uint32_t height, std::span<const glm::dvec3> reference, const FlipOptions& options = {});
+  ~FlipReference();
+  FlipReference(FlipReference&&) noexcept;
+  FlipReference& operator=(FlipReference&&) noexcept;
+  FlipResult compare(std::span<const glm::dvec3> test) const;
+
+ private:
+  struct State;
+  std::unique_ptr<State> state_;
+};
 
 }  // namespace relume

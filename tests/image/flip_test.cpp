@@ -87,6 +87,19 @@ TEST(Flip, ErrorIsLocalAndFeaturesCount) {
   EXPECT_GT(r.max, whole.mean) << "edges and points add to the colour term";
 }
 
+// One reference filtered once, compared with several images: each result is flip()'s for that pair.
+TEST(Flip, AReusedReferenceGivesWhatFlipGives) {
+  const std::vector<glm::dvec3> reference = noisy(0.2, 3);
+  const FlipReference once(kSize, kSize, reference);
+  for (double amplitude : {0.0, 0.05, 0.4}) {
+    const std::vector<glm::dvec3> test = noisy(amplitude, 11);
+    const FlipResult a = once.compare(test), b = flip(kSize, kSize, reference, test);
+    EXPECT_EQ(a.error, b.error) << amplitude;
+    EXPECT_EQ(a.mean, b.mean) << amplitude;
+  }
+  EXPECT_THROW(once.compare(std::vector<glm::dvec3>(5)), std::invalid_argument);
+}
+
 TEST(Flip, RefusesMismatchedSizesAndTakesNanAsBlack) {
   EXPECT_THROW(flip(kSize, kSize, flat(0.1), std::vector<glm::dvec3>(3)), std::invalid_argument);
   EXPECT_THROW(flip(kSize, kSize, flat(0.1), flat(0.1), {.pixels_per_degree = 0.0}), std::invalid_argument);
